@@ -24,14 +24,14 @@ from pathlib import Path
 
 import numpy as np
 
-from lar_sim_node.chapter6 import (
+from lar_sim_node.studies.chapter6 import (
     closed_loop_spectral_radius,
     read_force_record,
     simulate_linear,
 )
-from lar_sim_node.config import load_scenario
-from lar_sim_node.gain_design import DesignOptions, design_for_scenario
-from lar_sim_node.linearize import linearize, modes
+from lar_sim_node.config.loader import load_scenario
+from lar_sim_node.design.gain_design import DesignOptions, design_for_scenario
+from lar_sim_node.analysis.linearize import linearize, modes
 
 ROOT = Path(__file__).resolve().parents[1]
 REF = ROOT / "config" / "scenarios" / "chapter6_may27.yaml"

@@ -26,9 +26,9 @@ from pathlib import Path
 
 import numpy as np
 
-from lar_controller.gauss_markov import TABLE_6_3
-from lar_sim_node.chapter6 import ForceRecord, gauss_markov_record, write_force_record
-from lar_sim_node.config import load_scenario
+from lar_controller.design.gauss_markov import TABLE_6_3
+from lar_sim_node.studies.chapter6 import ForceRecord, gauss_markov_record, write_force_record
+from lar_sim_node.config.loader import load_scenario
 
 ROOT = Path(__file__).resolve().parents[1]
 DATA = ROOT / "data"

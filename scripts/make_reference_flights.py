@@ -3,7 +3,7 @@
 
 The thesis' flight logs are not available. Each record here is what the field rig would
 have logged (10 Hz GPS fixes, load cells, anemometer, winch encoders; schema of
-:mod:`lar_sim_node.flight_csv`) during a run of our *complete* model: the rigid-body
+:mod:`lar_sim_node.io.flight_csv`) during a run of our *complete* model: the rigid-body
 aerostat BOB, the leash and tethers, the turbulent wind of the flight's scenario, and the
 controller as flown (none in 2004; the field PID in 2005). They exist to exercise
 ``lar replay`` (sections 4.2.1 and 5.2.3); they are not measurements.
@@ -38,12 +38,12 @@ from pathlib import Path
 
 import numpy as np
 
-from lar_sim_node import aerostat as aero_model
-from lar_sim_node import aerostat_kernel as ak
-from lar_sim_node.config import load_scenario
-from lar_sim_node.flight_csv import FlightRecord, flight_from_histories, write_flight_csv
-from lar_sim_node.loop import run_in_process
-from lar_sim_node.scenario import Scenario
+from lar_sim_node.model import aerostat as aero_model
+from lar_sim_node.kernels import aerostat as ak
+from lar_sim_node.config.loader import load_scenario
+from lar_sim_node.io.flight_csv import FlightRecord, flight_from_histories, write_flight_csv
+from lar_sim_node.sim.loop import run_in_process
+from lar_sim_node.model.scenario import Scenario
 
 ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / "data" / "flights"
@@ -131,7 +131,7 @@ def replay_table(names: tuple[str, ...] | list[str], *, src: Path, seed: int = 0
     """Replay every record (as flown with eq. 4.2 and with the sag-corrected direction,
     and the opposite scheme with the sag correction); return a markdown table of the
     % differences of σ (Table 4.3 layout) and the replay wall times."""
-    from lar_sim_node.replay import load_flight, replay_flight, write_report
+    from lar_sim_node.studies.replay import load_flight, replay_flight, write_report
 
     cases = (("as-flown", "chord"), ("as-flown", "sag"), ("opposite", "sag"))
     rows = ["| flight | controller | leash direction | σx meas → sim [mm] | σy [mm] | σz [mm] "

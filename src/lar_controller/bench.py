@@ -8,7 +8,7 @@ import numpy as np
 
 from lar_controller.gains import GainSet
 from lar_controller.interface import Controller, ControllerContext, Measurement
-from lar_controller.lqg import LqgController
+from lar_controller.laws.lqg import LqgController
 
 __all__ = ["lqg_step_us", "median_update_us"]
 

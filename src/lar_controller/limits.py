@@ -3,7 +3,7 @@
 The field drives accept payout-velocity commands up to ``max_speed`` = 0.23 m/s and change
 them by at most ``max_accel`` = 5 m/s² (section 6.3.2). Controllers apply both limits to
 their own output so that what they *think* they commanded is what the drive will do; the
-anti-windup of :mod:`lar_controller.pid` uses the limited command.
+anti-windup of :mod:`lar_controller.laws.pid` uses the limited command.
 """
 
 from __future__ import annotations

@@ -207,7 +207,7 @@ PID_PARAMS: tuple[ParamSpec, ...] = (
 
 LQG_PARAMS: tuple[ParamSpec, ...] = (
     ParamSpec("gains", object, None, "-",
-              "GainSet (or path to its .npz) from lar_controller.design", None,
+              "GainSet (or path to its .npz) from lar_controller.design.pipeline", None,
               ros_default=""),
     ParamSpec("geometry_hash", str, "", "-",
               "hash of the geometry in use; '' skips the hash check", None),

@@ -23,11 +23,11 @@ from lar_controller.interface import Controller
 __all__ = ["available_controllers", "make_controller"]
 
 _REGISTRY: dict[str, str] = {
-    "none": "lar_controller.null:NullController",
-    "pid": "lar_controller.pid:PidController",
-    "lqg": "lar_controller.lqg:LqgController",
-    "ff_lqg": "lar_controller.feedforward:FfLqgController",
-    "ff_pid": "lar_controller.feedforward:FfPidController",
+    "none": "lar_controller.laws.null:NullController",
+    "pid": "lar_controller.laws.pid:PidController",
+    "lqg": "lar_controller.laws.lqg:LqgController",
+    "ff_lqg": "lar_controller.laws.feedforward:FfLqgController",
+    "ff_pid": "lar_controller.laws.feedforward:FfPidController",
 }
 
 

@@ -2,7 +2,7 @@
 
 ``Plant(scenario)`` builds the wind field, solves the static equilibrium (section 3.7)
 and starts from it; :meth:`Plant.advance` integrates with RK4 sub-steps (compiled
-kernel, :mod:`lar_sim_node.kernel`) under the winch payouts it is given. The same
+kernel, :mod:`lar_sim_node.kernels.tethers`) under the winch payouts it is given. The same
 object serves ``lar simulate`` (in-process) and the plant node (``lar run``).
 """
 
@@ -12,12 +12,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from lar_sim_node import kernel as kn
+from lar_sim_node.analysis.static import StaticSolution, solve_static
 from lar_sim_node.errors import NumericalInstabilityError
-from lar_sim_node.model import Mode
-from lar_sim_node.scenario import Scenario
+from lar_sim_node.kernels import tethers as kn
+from lar_sim_node.model.assembly import Mode
+from lar_sim_node.model.scenario import Scenario
 from lar_sim_node.seeds import rng_for
-from lar_sim_node.static import StaticSolution, solve_static
 from lar_wind.field import WindField, build_wind_field
 
 __all__ = ["H_LAMBDA", "Plant", "PlantOutputs", "build_scenario_wind"]
@@ -134,7 +134,7 @@ class Plant:
 
     @property
     def state(self) -> np.ndarray:
-        """Copy of the current state vector (layout: :mod:`lar_sim_node.kernel`)."""
+        """Copy of the current state vector (layout: :mod:`lar_sim_node.kernels.tethers`)."""
         return self._x.copy()
 
     def set_state(self, x: np.ndarray, t: float | None = None) -> None:
@@ -149,7 +149,7 @@ class Plant:
     def _force_series(self) -> tuple[np.ndarray, np.ndarray]:
         sc = self.scenario
         if self.mode is not Mode.BODY and sc.leash_force.series_file:
-            from lar_sim_node.forcing import load_force_series
+            from lar_sim_node.model.forcing import load_force_series
 
             return load_force_series(sc)
         return np.zeros(1), np.ascontiguousarray(self.equilibrium.top_force[None, :])

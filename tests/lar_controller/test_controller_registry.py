@@ -59,7 +59,8 @@ def test_package_does_not_import_plant_or_rclpy() -> None:
     import subprocess
     import sys
 
-    code = ("import sys, lar_controller, lar_controller.design, lar_controller.feedforward, "
+    code = ("import sys, lar_controller, lar_controller.design.pipeline, "
+            "lar_controller.laws.feedforward, "
             "lar_controller.bench; bad = [m for m in sys.modules if m.split('.')[0] in "
             "('rclpy', 'lar_sim_node', 'lar_wind')]; print(bad); sys.exit(1 if bad else 0)")
     res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=False)

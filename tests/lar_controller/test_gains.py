@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from ctrl_toys import PLATFORM_MASS, SETPOINT, WINCHES, toy_tether_model
 
-from lar_controller.design import design_gains
+from lar_controller.design.pipeline import design_gains
 from lar_controller.errors import ControllerConfigError, GainCompatibilityError
 from lar_controller.gains import GainSet, check_compatible, geometry_hash
 

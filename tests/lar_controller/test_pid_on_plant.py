@@ -18,9 +18,9 @@ pytestmark = pytest.mark.slow
 
 
 def test_pid_reaches_setpoint_step_on_plant() -> None:
-    from lar_sim_node.config import load_scenario, resolve_scenario_path
-    from lar_sim_node.loop import controller_context
+    from lar_sim_node.config.loader import load_scenario, resolve_scenario_path
     from lar_sim_node.plant import Plant
+    from lar_sim_node.sim.loop import controller_context
 
     sc = load_scenario(resolve_scenario_path("calm"))
     plant = Plant(sc, seed=0, duration=50.0)

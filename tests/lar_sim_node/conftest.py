@@ -7,8 +7,8 @@ from pathlib import Path
 
 import pytest
 
-from lar_sim_node.config import load_scenario
-from lar_sim_node.scenario import Scenario
+from lar_sim_node.config.loader import load_scenario
+from lar_sim_node.model.scenario import Scenario
 
 SCENARIOS = Path(__file__).resolve().parents[2] / "config" / "scenarios"
 

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from lar_sim_node.cli import main
-from lar_sim_node.config import load_scenario
+from lar_sim_node.config.loader import load_scenario
 from lar_sim_node.plant import build_scenario_wind
 
 

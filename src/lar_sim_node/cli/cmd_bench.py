@@ -31,21 +31,19 @@ def _require(module: str, what: str) -> None:
 
 def run(args: argparse.Namespace) -> int:
     if args.what == "core":
-        from lar_sim_node.bench_core import bench_core
+        from lar_sim_node.bench.core import bench_core
 
         result: dict[str, object] = dict(bench_core(args.seconds))
     elif args.what == "graph":
-        _require("lar_sim_node.bench_graph", "graph")
-        from lar_sim_node import bench_graph
-
+        _require("lar_sim_node.bench.graph", "graph")
+        from lar_sim_node.bench import graph as bench_graph
         result = dict(bench_graph.run(json=args.json))
     elif args.what == "design":
-        _require("lar_sim_node.bench_design", "design")
-        from lar_sim_node import bench_design
-
+        _require("lar_sim_node.bench.design", "design")
+        from lar_sim_node.bench import design as bench_design
         result = dict(bench_design.run())
     else:
-        from lar_sim_node.recorder import bench_record, bench_record_graph, bench_write
+        from lar_sim_node.io.recorder import bench_record, bench_record_graph, bench_write
 
         result = {"writer_msgs_per_s": bench_write()}
         result.update({f"flood_{k}": v for k, v in bench_record().items()})

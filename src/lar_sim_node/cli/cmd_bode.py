@@ -14,10 +14,10 @@ from pathlib import Path
 
 import numpy as np
 
+from lar_sim_node.analysis.linearize import LinearModel, linearize
 from lar_sim_node.cli.common import emit
-from lar_sim_node.config import add_scenario_arguments, scenario_from_args
+from lar_sim_node.config.loader import add_scenario_arguments, scenario_from_args
 from lar_sim_node.errors import LarConfigError, LarError
-from lar_sim_node.linearize import LinearModel, linearize
 
 __all__ = ["frequency_response", "register", "run"]
 

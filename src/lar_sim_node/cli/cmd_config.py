@@ -16,7 +16,7 @@ __all__ = ["register"]
 
 
 def _list() -> int:
-    from lar_sim_node.config import available_scenarios, load_scenario
+    from lar_sim_node.config.loader import available_scenarios, load_scenario
 
     for name in available_scenarios():
         print(f"{name:20s} {load_scenario(name).description}")
@@ -24,7 +24,7 @@ def _list() -> int:
 
 
 def _show(args: argparse.Namespace) -> int:
-    from lar_sim_node.config import scenario_from_args, scenario_to_dict
+    from lar_sim_node.config.loader import scenario_from_args, scenario_to_dict
 
     if args.list:
         return _list()
@@ -58,7 +58,7 @@ def _show(args: argparse.Namespace) -> int:
 
 def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add the ``config`` subcommand."""
-    from lar_sim_node.config import available_scenarios
+    from lar_sim_node.config.loader import available_scenarios
 
     p = subparsers.add_parser(
         "config",

@@ -17,17 +17,17 @@ from pathlib import Path
 
 import numpy as np
 
-from lar_sim_node.chapter6 import closed_loop_spectral_radius
 from lar_sim_node.cli.common import emit
-from lar_sim_node.config import add_scenario_arguments, scenario_from_args
-from lar_sim_node.errors import LarConfigError
-from lar_sim_node.gain_design import (
+from lar_sim_node.config.loader import add_scenario_arguments, scenario_from_args
+from lar_sim_node.design.gain_design import (
     DESIGN_KINDS,
     DesignOptions,
     cache_path,
     design_for_scenario,
     shaping_from_record,
 )
+from lar_sim_node.errors import LarConfigError
+from lar_sim_node.studies.chapter6 import closed_loop_spectral_radius
 
 __all__ = ["register", "run"]
 

@@ -15,11 +15,11 @@ import argparse
 import math
 from pathlib import Path
 
+from lar_controller.design.gauss_markov import TABLE_6_3, fit_disturbance
 from lar_controller.errors import ControllerError
-from lar_controller.gauss_markov import TABLE_6_3, fit_disturbance
-from lar_sim_node.chapter6 import read_force_record
 from lar_sim_node.cli.common import emit
 from lar_sim_node.errors import LarConfigError
+from lar_sim_node.studies.chapter6 import read_force_record
 
 __all__ = ["register", "run"]
 

@@ -6,9 +6,9 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from lar_sim_node.analysis.linearize import linearize, modes
 from lar_sim_node.cli.common import emit
-from lar_sim_node.config import add_scenario_arguments, scenario_from_args
-from lar_sim_node.linearize import linearize, modes
+from lar_sim_node.config.loader import add_scenario_arguments, scenario_from_args
 
 __all__ = ["register"]
 

@@ -1,6 +1,6 @@
 """``lar play BAG [--rate R] [--start-offset S] [--topics ...] [--clock]``.
 
-Runs the player node (:mod:`lar_sim_node.player_node`) in this process. DDS stays on
+Runs the player node (:mod:`lar_sim_node.nodes.player_node`) in this process. DDS stays on
 loopback (``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST`` unless already set).
 """
 
@@ -14,7 +14,7 @@ __all__ = ["register"]
 
 
 def _play(args: argparse.Namespace) -> int:
-    from lar_sim_node.player import PlaybackOptions, schedule
+    from lar_sim_node.io.player import PlaybackOptions, schedule
 
     options = PlaybackOptions(
         rate=args.rate,
@@ -27,8 +27,7 @@ def _play(args: argparse.Namespace) -> int:
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     if args.domain_id is not None:
         os.environ["ROS_DOMAIN_ID"] = str(args.domain_id)
-    from lar_sim_node import player_node
-
+    from lar_sim_node.nodes import player_node
     return player_node.run(args)
 
 

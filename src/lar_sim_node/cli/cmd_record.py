@@ -1,6 +1,6 @@
 """``lar record OUT [--topics ...] [--storage mcap|sqlite3] [--duration S]``.
 
-Runs the recorder node (:mod:`lar_sim_node.recorder_node`) in this process until
+Runs the recorder node (:mod:`lar_sim_node.nodes.recorder_node`) in this process until
 Ctrl-C / SIGTERM or ``--duration``. DDS stays on loopback
 (``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST`` unless already set); the recorder joins the
 graph of the current ``ROS_DOMAIN_ID`` (or ``--domain-id``).
@@ -16,14 +16,13 @@ __all__ = ["register"]
 
 
 def _record(args: argparse.Namespace) -> int:
-    from lar_sim_node.recorder import TopicFilter
+    from lar_sim_node.io.recorder import TopicFilter
 
     TopicFilter.from_args(args.topics)  # bad names are a configuration error (exit 2)
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     if args.domain_id is not None:
         os.environ["ROS_DOMAIN_ID"] = str(args.domain_id)
-    from lar_sim_node import recorder_node
-
+    from lar_sim_node.nodes import recorder_node
     return recorder_node.run(args)
 
 

@@ -4,7 +4,7 @@ The measured leash force (eq. 4.2) drives the scenario's tethers and leash with 
 aerostat removed (section 4.2.1), under the controller that flew or the opposite scheme
 (section 5.2.3); the report (``report.md``, ``report.json``, PNG figures) compares the
 measured and simulated standard deviations (Tables 4.3, 5.2, 5.3). See
-:mod:`lar_sim_node.replay` and ``docs/recording.md``.
+:mod:`lar_sim_node.studies.replay` and ``docs/recording.md``.
 """
 
 from __future__ import annotations
@@ -18,7 +18,7 @@ __all__ = ["register"]
 
 
 def _run(args: argparse.Namespace) -> int:
-    from lar_sim_node.replay import load_flight, replay_flight, write_report
+    from lar_sim_node.studies.replay import load_flight, replay_flight, write_report
 
     record = load_flight(args.input)
     out = args.out if args.out is not None else Path(f"replay_{Path(args.input).stem}")

@@ -1,4 +1,5 @@
-"""``lar run SCENARIO``: the rig as a multi-process ROS 2 graph (:mod:`lar_sim_node.launcher`)."""
+"""``lar run SCENARIO``: the rig as a multi-process ROS 2 graph
+(:mod:`lar_sim_node.launch.launcher`)."""
 
 from __future__ import annotations
 
@@ -7,7 +8,7 @@ import sys
 from pathlib import Path
 
 from lar_sim_node.cli.common import Progress, emit
-from lar_sim_node.config import add_scenario_arguments
+from lar_sim_node.config.loader import add_scenario_arguments
 from lar_sim_node.errors import LarConfigError
 
 __all__ = ["register", "run"]
@@ -52,7 +53,13 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
 
 def run(args: argparse.Namespace) -> int:
     """Run the graph; exit 0 when it completed, 1 when a node died."""
-    from lar_sim_node.launcher import ClockMode, LaunchOptions, node_command, prepare, run_graph
+    from lar_sim_node.launch.launcher import (
+        ClockMode,
+        LaunchOptions,
+        node_command,
+        prepare,
+        run_graph,
+    )
 
     if args.duration is not None and not args.duration > 0:
         raise LarConfigError(f"--duration must be > 0 s, got {args.duration}")

@@ -13,11 +13,11 @@ from pathlib import Path
 import numpy as np
 
 from lar_sim_node.cli.common import Progress, emit, to_jsonable
-from lar_sim_node.config import add_scenario_arguments, scenario_from_args
+from lar_sim_node.config.loader import add_scenario_arguments, scenario_from_args
 from lar_sim_node.errors import LarConfigError
+from lar_sim_node.model.scenario import Scenario
 from lar_sim_node.plant import Plant, PlantOutputs
-from lar_sim_node.scenario import Scenario
-from lar_sim_node.summary import histories_of, summarize
+from lar_sim_node.sim.summary import histories_of, summarize
 
 __all__ = ["register", "run_passive", "save_histories"]
 
@@ -70,13 +70,13 @@ def run(args: argparse.Namespace) -> int:
     controller = args.controller or str(sc.controller.get("name", "none"))
     progress = Progress(duration, f"lar simulate {sc.name}")
     t0 = time.perf_counter()
-    if controller == "none" or importlib.util.find_spec("lar_sim_node.loop") is None:
+    if controller == "none" or importlib.util.find_spec("lar_sim_node.sim.loop") is None:
         if controller != "none":
             raise LarConfigError(f"controller {controller!r}: the multi-rate loop is not "
                                  "available in this build")
         hist = histories_of(run_passive(sc, duration=duration, seed=seed, progress=progress))
     else:
-        from lar_sim_node.loop import run_in_process
+        from lar_sim_node.sim.loop import run_in_process
 
         result = run_in_process(sc, duration=duration, seed=seed, controller=controller,
                                 progress=progress)

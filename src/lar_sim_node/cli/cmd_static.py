@@ -6,10 +6,10 @@ import argparse
 
 import numpy as np
 
+from lar_sim_node.analysis.static import StaticSolution, solve_static
 from lar_sim_node.cli.common import emit
-from lar_sim_node.config import add_scenario_arguments, scenario_from_args
+from lar_sim_node.config.loader import add_scenario_arguments, scenario_from_args
 from lar_sim_node.plant import build_scenario_wind
-from lar_sim_node.static import StaticSolution, solve_static
 
 __all__ = ["register", "static_report"]
 
@@ -66,8 +66,8 @@ def run(args: argparse.Namespace) -> int:
     sol = solve_static(sc, wind=lambda pts: wind.mean_velocity(pts, t=0.0))
     report = static_report(sol, sc, nodes=args.nodes)
     if args.stability:
+        from lar_sim_node.analysis.stability import stability_report
         from lar_sim_node.plant import Plant
-        from lar_sim_node.stability import stability_report
 
         plant = Plant(sc, duration=1.0, wind=wind, static=sol)
         lu = float(sol.tether_lengths.min() / sc.discretization.tether_elements)

@@ -82,7 +82,7 @@ def _heights(text: str | None, h_ref: float) -> np.ndarray:
 
 
 def _generate(args: argparse.Namespace) -> int:
-    from lar_sim_node.config import scenario_from_args
+    from lar_sim_node.config.loader import scenario_from_args
     from lar_sim_node.plant import build_scenario_wind
     from lar_wind.statistics import scale_lengths, turbulence_sigmas
 
@@ -236,7 +236,7 @@ def _fit(args: argparse.Namespace) -> int:
 
 def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     """Add ``lar wind generate | psd | fit``."""
-    from lar_sim_node.config import add_scenario_arguments
+    from lar_sim_node.config.loader import add_scenario_arguments
 
     p = subparsers.add_parser("wind", help="generate, inspect and fit winds (section 3.6, 4.2.2)",
                               description="Wind model tools: generate a scenario's seeded "

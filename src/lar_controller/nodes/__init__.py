@@ -1,0 +1,1 @@
+"""The controller node: a thin rclpy shell over the controller manager."""

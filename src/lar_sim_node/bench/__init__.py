@@ -1,0 +1,2 @@
+"""Benchmarks behind ``lar bench``: core, graph, design, record (figures printed,
+not timed tests)."""

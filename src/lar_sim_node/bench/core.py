@@ -1,0 +1,116 @@
+"""Speed of the plant core: ``lar bench`` (core) figures.
+
+* ``rhs_us`` — CPU µs per right-hand-side evaluation of the reference system (3 tethers ×
+  10 elements, 2-element leash, prescribed force at the top, wind blowing), timed in a
+  compiled loop so no Python overhead is counted;
+* ``rtf`` (``rtf_cpu``) — simulated seconds per wall (CPU) second of
+  :meth:`Plant.advance` on the same system with turbulent wind, 1 kHz output, the
+  automatic (stable) sub-step count;
+* ``rtf_full`` — the same for the complete model (aerostat rigid body, turbulent wind);
+* ``static_s`` — seconds to solve the static equilibrium; ``wind_us`` — µs per wind
+  lookup of 40 points.
+
+Figures are wall-clock on whatever else the machine is doing: run on a quiet machine
+and compare ratios measured in one run.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+from numba import njit
+
+from lar_sim_node.config.loader import load_scenario
+from lar_sim_node.kernels import tethers as kn
+from lar_sim_node.kernels.jitcache import pop_cache_dir, push_cache_dir
+from lar_sim_node.plant import Plant
+
+__all__ = ["REFERENCE", "bench_core"]
+
+#: The reference system: the chapter 6 symmetric case, tether-only (force at the top).
+REFERENCE = ("symmetric", ["aerostat.model=prescribed"])
+
+
+push_cache_dir((__file__, *kn.KERNEL_SOURCES))
+
+
+@njit(cache=True)
+def _rhs_loop(n, x, EI, E, C, wind_el, wind_p, wind_cm, wt, wv, P, pos, vel, force, mass,
+              tension, w_force):
+    xdot = np.zeros_like(x)
+    u = np.zeros(3)
+    acc = 0
+    for i in range(n):
+        x[0] += 1e-12 * i  # keep the compiler from hoisting the call
+        acc += kn.rhs(0.0, x, u, u, EI, E, C, wind_el, wind_p, wind_cm, wt, wv, P, xdot, pos,
+                      vel, force, mass, tension, w_force)
+    return acc
+
+
+pop_cache_dir()
+
+
+def rhs_us(plant: Plant, n: int = 200_000) -> float:
+    """µs per right-hand side of ``plant``'s system at its equilibrium, in its mean wind."""
+    s = plant.system
+    nt = s.n_tethers
+    nn = s.n_free + nt + 1
+    pos = np.zeros((nn, 3))
+    pos[s.n_free:s.n_free + nt] = s.anchors
+    ne = s.EI.shape[0]
+    positions, _, _ = s.unpack(plant.state)
+    allpos = pos.copy()
+    allpos[: s.n_free] = positions
+    mid = 0.5 * (allpos[s.EI[:, 0]] + allpos[s.EI[:, 1]])
+    wind_el = np.ascontiguousarray(plant.wind.mean_velocity(mid))
+    wind_p = np.ascontiguousarray(plant.wind.mean_velocity(positions[s.platform_node]))[0]
+    args = (plant.state, s.EI, s.E, s.C, wind_el, wind_p, wind_p.copy(), plant._wt,
+            plant._wv, plant._P_aero, pos, np.zeros((nn, 3)), np.zeros((nn, 3)),
+            np.zeros(nn), np.zeros(ne), np.zeros(3))
+    _rhs_loop(10, *args)
+    best = np.inf
+    for _ in range(3):  # CPU time of this process: other load on the machine does not count
+        t0 = time.process_time()
+        _rhs_loop(n, *args)
+        best = min(best, (time.process_time() - t0) / n * 1e6)
+    return float(best)
+
+
+def rtf_of(plant: Plant, seconds: float = 20.0,
+           window: int = 100) -> tuple[float, float, int]:
+    """Real-time factor of ``plant.advance`` in windows of ``window`` steps — by the wall
+    clock and by this process's CPU time (insensitive to other load on the machine) —
+    and the largest sub-step count used."""
+    nt = plant.n_tethers
+    z = np.zeros((window, nt))
+    plant.advance(z[:2], z[:2])  # compile / load the cache outside the timing
+    n_win = round(seconds / plant.dt / window)
+    t0 = time.perf_counter()
+    c0 = time.process_time()
+    sub = 0
+    for _ in range(n_win):
+        sub = max(sub, int(plant.advance(z, z).substeps.max()))
+    wall = time.perf_counter() - t0
+    cpu = time.process_time() - c0
+    sim = n_win * window * plant.dt
+    return sim / wall, sim / cpu, sub
+
+
+def bench_core(seconds: float = 20.0) -> dict[str, float]:
+    """All core figures (see the module docstring)."""
+    name, overrides = REFERENCE
+    sc = load_scenario(name, overrides)
+    t0 = time.perf_counter()
+    plant = Plant(sc, duration=seconds + 5.0)
+    static_s = time.perf_counter() - t0
+    out: dict[str, float] = {"rhs_us": rhs_us(plant)}
+    out["rtf"], out["rtf_cpu"], out["substeps"] = rtf_of(plant, seconds)
+    out["static_s"] = static_s
+    full = Plant(load_scenario("symmetric"), duration=seconds + 5.0)
+    out["rtf_full"], out["rtf_full_cpu"], out["substeps_full"] = rtf_of(full, seconds)
+    out["full_mode"] = full.mode.value  # type: ignore[assignment]
+    from lar_wind.bench import kernel_cost_us
+
+    out["wind_us"] = kernel_cost_us(40)
+    return out

@@ -1,0 +1,448 @@
+"""The recorder's logic without rclpy: what to record, how to stamp it, how to start it.
+
+The recorder node (:mod:`lar_sim_node.nodes.recorder_node`, console script
+``lar-recorder-node``) is a thin rclpy shell over this module and
+:class:`lar_sim_node.bagio.BagWriter`: raw (CDR) subscriptions, one bag connection per
+topic and type, the publishers' QoS profiles in the metadata.
+
+Time stamps (bag log time)
+--------------------------
+``StampPolicy.AUTO`` (default): if ``/clock`` is recorded, every message is stamped with
+the latest sim time received on ``/clock`` -- the time of the lockstep or realtime
+graph, so a bag of a lockstep run is the same whatever the machine's speed. Messages
+that arrive before the first ``/clock`` (the graph handshake, for instance) are held and
+stamped with the first sim time. The recorder keeps waiting as long as the graph has a
+``/clock`` publisher; if there is none for ``hold_s`` (10 s) after the first held
+message, it falls back to wall-clock receive times for the rest of the bag.
+``StampPolicy.SIM`` always waits for ``/clock``; ``StampPolicy.RECEIVE`` uses the wall
+clock (ns since the epoch) at reception, like ``ros2 bag record``. ``StampPolicy.HEADER``
+uses each message's own ``header.stamp`` (exact sim times in a lockstep graph, so playback
+and analysis see the true sample times) and AUTO for header-less types (``/clock``,
+commands, strings); log times are then not monotonic across topics, which indexed MCAP
+files (and ``lar bag repair``) handle.
+"""
+
+from __future__ import annotations
+
+import fnmatch
+import math
+import shutil
+import sys
+import tempfile
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass
+from enum import Enum
+from pathlib import Path
+
+from lar_msgs.topics import CLOCK, DIAGNOSTICS, TOPICS
+from lar_sim_node.io.bagio import BagWriter, StorageFormat, default_typestore
+
+__all__ = [
+    "DEFAULT_PATTERNS",
+    "StampPolicy",
+    "Stamper",
+    "TopicFilter",
+    "bag_gaps",
+    "bench_record",
+    "bench_record_graph",
+    "bench_write",
+    "has_header",
+    "header_stamp_ns",
+    "recorder_command",
+]
+
+#: What ``lar record`` records without ``--topics``: every ``/lar`` topic, the clock
+#: and the diagnostics.
+DEFAULT_PATTERNS: tuple[str, ...] = ("/lar/*", CLOCK, DIAGNOSTICS)
+
+
+class StampPolicy(Enum):
+    """Where a recorded message's log time comes from (see the module docstring)."""
+
+    AUTO = "auto"
+    SIM = "sim"
+    RECEIVE = "receive"
+    HEADER = "header"
+
+
+def has_header(msgtype: str) -> bool:
+    """True if ``msgtype`` starts with a ``std_msgs/Header`` field named ``header``."""
+    ts = default_typestore()
+    try:
+        fields = ts.fielddefs[msgtype][1]
+    except KeyError:
+        return False
+    return bool(fields) and fields[0][0] == "header" and fields[0][1][1] == "std_msgs/msg/Header"
+
+
+def header_stamp_ns(data: bytes) -> int:
+    """``header.stamp`` [ns] of a CDR message whose first field is a ``std_msgs/Header``.
+
+    Reads the stamp straight from the bytes (after the 4-byte encapsulation header:
+    int32 sec, uint32 nanosec, little or big endian as the encapsulation says).
+    """
+    order = "little" if data[1] & 1 else "big"
+    sec = int.from_bytes(data[4:8], order, signed=True)
+    return sec * 1_000_000_000 + int.from_bytes(data[8:12], order)
+
+
+@dataclass(frozen=True)
+class TopicFilter:
+    """Topic selection: exact names, shell-style patterns (``/lar/gps/*``) or ``NAME:TYPE``.
+
+    Attributes
+    ----------
+    patterns : tuple of str
+        ``fnmatch`` patterns; a topic is recorded if it matches any of them.
+    typed : tuple of (str, str)
+        ``NAME:TYPE`` items (e.g. ``/lar/x:std_msgs/msg/String``): subscribed at start-up,
+        before discovery shows the topic, so nothing published after the recorder's
+        readiness is missed. Rows of the ``lar_msgs`` table are typed implicitly.
+    """
+
+    patterns: tuple[str, ...] = DEFAULT_PATTERNS
+    typed: tuple[tuple[str, str], ...] = ()
+
+    @classmethod
+    def from_args(cls, topics: Sequence[str] | None) -> TopicFilter:
+        """``--topics`` list (None or empty = defaults); each item may hold commas."""
+        if not topics:
+            return cls()
+        items = tuple(t.strip() for arg in topics for t in arg.split(",") if t.strip())
+        bad = [t for t in items if not t.startswith("/")]
+        typed = tuple((n, ty) for n, _, ty in (t.partition(":") for t in items) if ty)
+        bad += [f"{n}:{ty}" for n, ty in typed if ty.count("/") != 2 or "/msg/" not in ty]
+        if bad:
+            from lar_sim_node.errors import LarConfigError
+
+            raise LarConfigError(
+                f"--topics: names must start with '/' and types be pkg/msg/Type, "
+                f"got {', '.join(bad)}"
+            )
+        return cls(tuple(t.partition(":")[0] for t in items), typed)
+
+    def matches(self, topic: str) -> bool:
+        """True if ``topic`` is selected."""
+        return any(fnmatch.fnmatchcase(topic, p) for p in self.patterns)
+
+    def known_topics(self) -> list[tuple[str, str]]:
+        """(name, type) to subscribe before discovery: typed items and matching table rows."""
+        rows = [(t.name, t.msg_type) for t in TOPICS if self.matches(t.name)]
+        return list(dict.fromkeys([*self.typed, *rows]))
+
+
+@dataclass
+class Stamper:
+    """Log-time policy of the recorder (pure state machine, no ROS).
+
+    Parameters
+    ----------
+    policy : StampPolicy
+    clock_recorded : bool
+        Whether ``/clock`` is among the recorded topics (AUTO needs it for sim time).
+    hold_s : float
+        AUTO: how long after the first held message to wait for ``/clock`` [s].
+
+    Notes
+    -----
+    Feed :meth:`on_clock` with every ``/clock`` value [ns]; :meth:`stamp` returns the
+    log time for a message received at wall time ``receive_ns`` or ``None`` to hold it;
+    :meth:`release` returns the stamp for held messages once it is known.
+    """
+
+    policy: StampPolicy = StampPolicy.AUTO
+    clock_recorded: bool = True
+    hold_s: float = 10.0
+    sim_ns: int | None = None
+    mode: StampPolicy | None = None  # resolved policy (SIM or RECEIVE), None while undecided
+    _first_held: float | None = None  # wall time [s] of the first held message
+
+    def __post_init__(self) -> None:
+        if self.policy is StampPolicy.HEADER:  # header-less types follow AUTO
+            self.policy = StampPolicy.AUTO
+        if self.policy is StampPolicy.RECEIVE or (
+            self.policy is StampPolicy.AUTO and not self.clock_recorded
+        ):
+            self.mode = StampPolicy.RECEIVE
+        elif self.policy is StampPolicy.SIM:
+            self.mode = StampPolicy.SIM
+
+    def on_clock(self, t_ns: int) -> None:
+        """A ``/clock`` message carried sim time ``t_ns`` [ns] (kept monotonic)."""
+        self.sim_ns = t_ns if self.sim_ns is None else max(self.sim_ns, t_ns)
+        if self.mode is None:
+            self.mode = StampPolicy.SIM
+
+    def stamp(self, receive_ns: int) -> int | None:
+        """Log time [ns] of a message received now, or ``None`` to hold it."""
+        if self.mode is StampPolicy.RECEIVE:
+            return receive_ns
+        if self.sim_ns is not None:
+            return self.sim_ns
+        if self.mode is None:
+            now = time.monotonic()
+            if self._first_held is None:
+                self._first_held = now
+            if now - self._first_held > self.hold_s:
+                self.mode = StampPolicy.RECEIVE
+                return receive_ns
+        return None
+
+    def keep_waiting(self) -> None:
+        """AUTO: a ``/clock`` publisher exists, so restart the wait for its first message."""
+        if self.mode is None and self._first_held is not None:
+            self._first_held = time.monotonic()
+
+    @property
+    def undecided(self) -> bool:
+        """True while AUTO still waits for the first ``/clock``."""
+        return self.mode is None
+
+
+def recorder_command(
+    out: str | Path,
+    *,
+    topics: Sequence[str] | None = None,
+    storage: StorageFormat | str = StorageFormat.MCAP,
+    duration_s: float | None = None,
+    stamp: StampPolicy | str = StampPolicy.AUTO,
+    stats_file: str | Path | None = None,
+    node_name: str = "lar_recorder",
+    flush_period_s: float = 1.0,
+    wait_publishers: Sequence[str] = (),
+    graph_roles: Sequence[str] | None = None,
+    python: str | None = None,
+) -> list[str]:
+    """Command line that starts the recorder node as its own process (for ``lar run``).
+
+    Parameters
+    ----------
+    out : str or Path
+        New bag folder.
+    topics : sequence of str, optional
+        Names or patterns (default :data:`DEFAULT_PATTERNS`).
+    storage : StorageFormat or str
+        ``mcap`` (default) or ``sqlite3``.
+    duration_s : float, optional
+        Stop after this wall time [s] (default: until SIGINT/SIGTERM).
+    stamp : StampPolicy or str
+        Log-time policy (module docstring).
+    stats_file : str or Path, optional
+        Where the node writes its JSON counts on exit (``messages`` per topic).
+    node_name : str
+        ROS node name.
+    flush_period_s : float
+        Maximum time between flushes to disk [s] (what a SIGKILL can lose).
+    wait_publishers : sequence of str
+        Topics that must have a matched publisher before the recorder announces
+        ``"recorder"`` on ``/lar/graph/ready``.
+    graph_roles : sequence of str, optional
+        Roles present in the graph (ROS parameter ``graph_roles``, as for every LAR node):
+        the recorder is then ready only once it matched the publisher of every selected
+        table topic whose publisher role is present.
+    python : str, optional
+        Interpreter (default ``sys.executable``): runs ``-m lar_sim_node.nodes.recorder_node``
+        so no console script needs to be on ``PATH``.
+
+    Returns
+    -------
+    list of str
+        ``argv`` for :class:`subprocess.Popen`. Stop the process with SIGINT (then
+        SIGTERM) so it finalises the bag; the environment must carry the run's
+        ``ROS_DOMAIN_ID`` and ``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST``. The node
+        publishes ``"recorder"`` on ``/lar/graph/ready`` (latched) once ready (see
+        ``graph_roles``); wait for it before the plant starts.
+    """
+    cmd = [python or sys.executable, "-m", "lar_sim_node.nodes.recorder_node", str(out)]
+    if topics:
+        cmd += ["--topics", *topics]
+    cmd += ["--storage", StorageFormat(storage).value, "--stamp", StampPolicy(stamp).value]
+    if duration_s is not None:
+        cmd += ["--duration", repr(float(duration_s))]
+    if stats_file is not None:
+        cmd += ["--stats", str(stats_file)]
+    cmd += ["--flush-period", repr(float(flush_period_s))]
+    if wait_publishers:
+        cmd += ["--wait-publishers", *wait_publishers]
+    cmd += ["--node-name", node_name]
+    if graph_roles:
+        cmd += ["--ros-args", "-p", f"graph_roles:=[{','.join(graph_roles)}]"]
+    return cmd
+
+
+def bench_write(n: int = 100_000, storage: StorageFormat = StorageFormat.MCAP) -> float:
+    """Messages per second :class:`BagWriter` sustains (in-process, no DDS).
+
+    Writes ``n`` serialized ``sensor_msgs/JointState`` load-cell messages (4 efforts,
+    the size of ``/lar/load_cells``) with the default 1 s flush into a temporary bag,
+    closes it and returns n / elapsed wall time [msg/s]. For ``lar bench record``.
+    """
+    ts = default_typestore()
+    T = ts.types
+    import numpy as np
+
+    msg = T["sensor_msgs/msg/JointState"](
+        T["std_msgs/msg/Header"](T["builtin_interfaces/msg/Time"](1, 2), ""),
+        ["tether_1", "tether_2", "tether_3", "leash"],
+        np.zeros(0),
+        np.zeros(0),
+        np.array([1400.0, 1300.0, 1350.0, 3000.0]),
+    )
+    data = bytes(ts.serialize_cdr(msg, "sensor_msgs/msg/JointState"))
+    tmp = Path(tempfile.mkdtemp(prefix="lar_bench_record_"))
+    try:
+        t0 = time.perf_counter()
+        with BagWriter(tmp / "bag", storage=storage) as w:
+            for i in range(n):
+                w.write("/lar/load_cells", "sensor_msgs/msg/JointState", i * 1_000_000, data)
+        return n / (time.perf_counter() - t0)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+def bench_record(
+    n: int = 20_000, *, domain_id: int | None = None, timeout_s: float = 90.0
+) -> dict[str, float]:
+    """Recorder throughput over DDS: a flooding publisher process → a recorder process.
+
+    Starts :mod:`lar_sim_node.nodes.recorder_node` and
+    :mod:`lar_sim_node.nodes.bench_publisher_node`
+    as their own processes on loopback (``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST``, a
+    fresh ``ROS_DOMAIN_ID`` unless given), lets the publisher send ``n`` load-cell messages
+    as fast as one rclpy process can, stops the recorder with SIGINT and reads the bag.
+
+    Returns
+    -------
+    dict
+        ``published`` and ``recorded`` [msgs], ``dropped`` = published − recorded,
+        ``publish_rate`` [msg/s] (how fast the publisher sent), ``recorder_rate`` [msg/s]
+        (recorded / span of receive times: what the recorder sustained; a lower bound on
+        its capacity when nothing was dropped).
+    """
+    import os
+    import random
+    import signal
+    import subprocess
+
+    from lar_sim_node.io.bagio import bag_info
+
+    env = dict(os.environ)
+    env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+    env["ROS_DOMAIN_ID"] = str(domain_id if domain_id is not None else random.randint(1, 100))
+    topic = f"/lar/bench_{os.getpid()}"
+    tmp = Path(tempfile.mkdtemp(prefix="lar_bench_record_"))
+    bag = tmp / "bag"
+    rec = subprocess.Popen(
+        recorder_command(
+            bag,
+            topics=[f"{topic}:sensor_msgs/msg/JointState"],
+            stamp="receive",
+            wait_publishers=[topic],
+        ),
+        env=env,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    pub = subprocess.Popen(
+        [sys.executable, "-m", "lar_sim_node.nodes.bench_publisher_node", topic, str(n)],
+        env=env,
+        stdout=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        out, _ = pub.communicate(timeout=timeout_s)
+        lines = out.split()
+        if "done" not in lines:
+            raise RuntimeError(f"bench publisher failed: {out.strip()!r}")
+        elapsed = float(lines[lines.index("done") + 1])
+        rec.send_signal(signal.SIGINT)
+        rec.wait(timeout=30)
+        info = bag_info(bag)
+        recorded = info.message_count
+        return {
+            "published": float(n),
+            "recorded": float(recorded),
+            "dropped": float(n - recorded),
+            "publish_rate": n / elapsed if elapsed > 0 else math.inf,
+            "recorder_rate": recorded / info.duration_s if info.duration_s > 0 else math.inf,
+        }
+    finally:
+        for p in (pub, rec):
+            if p.poll() is None:
+                p.kill()
+                p.wait()
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+def bag_gaps(path: str | Path) -> dict[str, int]:
+    """Samples missing per periodic topic of a bag of the LAR graph.
+
+    For every topic of the ``lar_msgs`` table with a nominal rate and a header, the
+    header stamps should form a gap-free grid at that rate from the first to the last
+    message (batched ``/lar/winch/state`` messages are expanded to their samples).
+
+    Returns
+    -------
+    dict
+        Topic → number of grid points without a sample (0 everywhere = nothing dropped
+        between the first and the last recorded sample of each topic).
+    """
+    from lar_msgs.topics import TOPIC_BY_NAME, WINCH_STATE
+    from lar_sim_node.io.bagio import bag_topics, read_messages
+
+    ts = default_typestore()
+    gaps: dict[str, int] = {}
+    for topic, msgtype in bag_topics(path).items():
+        row = TOPIC_BY_NAME.get(topic)
+        if row is None or not row.rate_hz or not has_header(msgtype):
+            continue
+        period = round(1e9 / row.rate_hz)
+        stamps: set[int] = set()
+        for m in read_messages(path, [topic]):
+            t0 = header_stamp_ns(m.data)
+            k = 1
+            if topic == WINCH_STATE:
+                names = ts.deserialize_cdr(m.data, msgtype).name
+                k = len(names) // max(1, len(set(names)))
+            stamps.update(t0 + j * period for j in range(k))
+        if stamps:
+            expected = round((max(stamps) - min(stamps)) / period) + 1
+            gaps[topic] = expected - len(stamps)
+    return gaps
+
+
+def bench_record_graph(
+    scenario: str = "symmetric", duration_s: float = 10.0, controller: str | None = None
+) -> dict[str, float]:
+    """Recorder in a lockstep run of the graph (``lar run SCENARIO --record``): drops.
+
+    Returns ``recorded`` [msgs], ``dropped`` (sum of :func:`bag_gaps`), ``rtf`` of the run
+    and ``record_rate`` (recorded messages per wall second of the run) [msg/s].
+    """
+    from lar_sim_node.io.bagio import bag_info
+    from lar_sim_node.launch.launcher import LaunchOptions, run_graph
+
+    tmp = Path(tempfile.mkdtemp(prefix="lar_bench_graph_record_"))
+    try:
+        out = run_graph(
+            LaunchOptions(
+                scenario=scenario,
+                controller=controller,
+                duration=duration_s,
+                run_dir=tmp / "run",
+                record=tmp / "bag",
+            )
+        )
+        if out.message:
+            raise RuntimeError(f"lar run {scenario}: {out.message}")
+        info = bag_info(tmp / "bag")
+        wall = float(out.summary.get("wall_s", out.summary.get("wall_time_s", math.nan)))  # type: ignore[arg-type]
+        return {
+            "recorded": float(info.message_count),
+            "dropped": float(sum(bag_gaps(tmp / "bag").values())),
+            "rtf": float(out.summary.get("rtf", math.nan)),  # type: ignore[arg-type]
+            "record_rate": info.message_count / wall if wall > 0 else math.nan,
+        }
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)

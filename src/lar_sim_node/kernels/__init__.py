@@ -1,0 +1,2 @@
+"""Compiled (numba) twins of the ``model`` equations: the tether/platform/leash step loop and the
+aerostat rigid-body kernel, with the source-hash keyed numba cache. Tested against ``model``."""

@@ -1,0 +1,314 @@
+"""The in-process multi-rate loop: the same composition as the ROS 2 graph, in one process.
+
+Rates and ordering (shared with ``lar run --clock lockstep``; the graph reproduces this
+loop message for message):
+
+* plant: 1 kHz (``scenario.simulation.dt``), advanced one control period (100 steps) at
+  a time with :meth:`Plant.advance`;
+* winch drives: 500 Hz (:class:`~lar_sim_node.winch.WinchBank`). Drive sample ``j`` is
+  held over the two plant steps that start inside its tick
+  (:func:`~lar_sim_node.winch.drive_rows`);
+* GPS: 10 Hz fixes measured at ``t_m = m / 10`` s, released ``gps_latency`` later (the
+  truth is sampled at 100 Hz, so the latency counts in 10 ms); the controller at ``t_m``
+  uses the newest released fix, measured ``fix_lag`` earlier; ticks before the first fix
+  command zero speed without running the controller;
+* controller: 10 Hz at the same instants ``t_m`` (m ≥ 1), from the GPS fix, the encoder
+  payout (drive sample at ``t_m`` plus encoder noise), the load cells and the eq. 4.2
+  leash force at ``t_m``. Its command applies from the next drive tick, ``t_m + 2 ms``.
+  Before the first tick (``t < 0.1`` s) the drives hold zero speed (the PX4-style
+  freewheel: the plant runs before the controller's first reply).
+
+Random streams (:mod:`lar_sim_node.seeds`): ``SeedSequence(seed).spawn(...)`` in the
+fixed order wind, gps, payout, …; the plant draws the wind, the GPS emulator the
+``gps`` stream (six normals per fix) and the encoder noise the ``payout`` stream
+(n normals per control tick). The graph nodes use the same streams.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from lar_controller.interface import ControllerContext, Measurement
+from lar_controller.registry import make_controller
+from lar_sim_node.devices.gps import GpsEmulator, fix_lag
+from lar_sim_node.devices.sensors import sample_sensors
+from lar_sim_node.devices.winch import WinchBank, drive_rows
+from lar_sim_node.errors import LarConfigError
+from lar_sim_node.model.scenario import Scenario
+from lar_sim_node.seeds import rng_for
+
+__all__ = ["History", "LoopTiming", "RunResult", "controller_context", "controller_params",
+           "loop_timing", "run_in_process"]
+
+#: Controller keys of a scenario that are settings of the loop, not controller parameters.
+LOOP_KEYS = ("name", "rate_hz")
+
+
+@dataclass(frozen=True)
+class LoopTiming:
+    """Integer step counts of the multi-rate loop.
+
+    Attributes
+    ----------
+    dt : float  Plant step [s].
+    steps_per_tick : int  Plant steps per drive tick (2).
+    ticks_per_period : int  Drive ticks per control period (50).
+    steps_per_period : int  Plant steps per control period (100).
+    control_rate_hz : float  Controller and GPS rate [Hz] (10).
+    n_periods : int  Control periods in the run.
+    truth_every : int  Plant steps between truth samples (10 → 100 Hz).
+    """
+
+    dt: float
+    steps_per_tick: int
+    ticks_per_period: int
+    steps_per_period: int
+    control_rate_hz: float
+    n_periods: int
+    truth_every: int = 10
+
+
+def _ratio(a: float, b: float, what: str) -> int:
+    r = a / b
+    k = round(r)
+    if k < 1 or abs(r - k) > 1e-9 * max(1.0, r):
+        raise LarConfigError(f"{what} must be an integer multiple, got {a!r}/{b!r} = {r!r}")
+    return int(k)
+
+
+def loop_timing(scenario: Scenario, duration: float | None = None) -> LoopTiming:
+    """Step counts of the loop for ``scenario`` (checks the rates divide evenly)."""
+    dt = scenario.simulation.dt
+    rate = float(scenario.controller.get("rate_hz", 10.0))  # type: ignore[arg-type]
+    spt = _ratio(1.0 / scenario.winch.rate_hz, dt, "drive period / plant step")
+    tpp = _ratio(scenario.winch.rate_hz, rate, "drive rate / control rate")
+    T = scenario.simulation.duration if duration is None else float(duration)
+    if not (math.isfinite(T) and T > 0.0):
+        raise LarConfigError(f"duration must be > 0 s, got {T!r}")
+    n = max(1, round(T * rate))
+    return LoopTiming(dt, spt, tpp, spt * tpp, rate, n, max(1, round(0.01 / dt)))
+
+
+def controller_params(scenario: Scenario, name: str,
+                      extra: Mapping[str, object] | None = None) -> dict[str, object]:
+    """Parameters for controller ``name``: the scenario's (if it names the same
+    controller) updated with ``extra``; loop settings (``rate_hz``) removed."""
+    out: dict[str, object] = {}
+    if scenario.controller.get("name", "none") == name and name != "none":
+        out.update({k: v for k, v in scenario.controller.items() if k not in LOOP_KEYS})
+    out.update(extra or {})
+    return out
+
+
+def controller_context(scenario: Scenario) -> ControllerContext:
+    """The rig as the controller sees it (winches, set point r_d, rate, limits)."""
+    rate = float(scenario.controller.get("rate_hz", 10.0))  # type: ignore[arg-type]
+    return ControllerContext(
+        winch_positions=scenario.geometry.winch_positions(),
+        setpoint=scenario.geometry.platform_target(), rate_hz=rate,
+        max_speed=scenario.winch.max_speed, max_accel=scenario.winch.max_accel)
+
+
+@dataclass
+class RunResult:
+    """Everything a run produced.
+
+    Attributes
+    ----------
+    scenario : Scenario
+    controller : str  Controller name.
+    seed : int
+    duration : float  Simulated time [s].
+    wall_time : float  Wall-clock time of the loop [s].
+    histories : dict[str, numpy.ndarray]
+        1 kHz plant rows (end of each step): ``t``, ``platform_position``,
+        ``platform_velocity``, ``aerostat_position``, ``aerostat_velocity``,
+        ``aerostat_euler``, ``tether_tension_top``, ``tether_tension_bottom``,
+        ``leash_tension``, ``leash_force_platform``, ``wind_platform``, ``slack``; the
+        applied drive rows ``payout``, ``payout_rate`` (at the start of each step);
+        10 Hz controller rows ``control_t``, ``gps_platform``, ``gps_aerostat``,
+        ``measured_payout``, ``commands``.
+    events : list[dict]  Warnings (``{"t", "level", "name", "message"}``): slack tether,
+        tripped watchdog, late steps (graph).
+    timing : dict[str, float]  Timing keys (``rtf``; graph runs add
+        ``late_steps_fraction``, ``step_lateness_p99_ms``).
+    """
+
+    scenario: Scenario
+    controller: str
+    seed: int
+    duration: float
+    wall_time: float
+    histories: dict[str, np.ndarray]
+    events: list[dict[str, object]] = field(default_factory=list)
+    timing: dict[str, float] = field(default_factory=dict)
+
+    @property
+    def rtf(self) -> float:
+        """Real-time factor: simulated seconds per wall second."""
+        return self.duration / self.wall_time if self.wall_time > 0 else math.inf
+
+    def __getattr__(self, name: str) -> np.ndarray:
+        h = self.__dict__.get("histories", {})
+        if name in h:
+            return h[name]
+        raise AttributeError(name)
+
+    def save_npz(self, path: str | Path) -> None:
+        """Write the histories (and run metadata) to a ``.npz`` file."""
+        meta = {"meta_scenario": np.array(self.scenario.name), "meta_seed": np.array(self.seed),
+                "meta_controller": np.array(self.controller),
+                "meta_duration": np.array(self.duration)}
+        np.savez_compressed(path, **self.histories, **meta)
+
+
+class History:
+    """Collects plant outputs and controller rows."""
+
+    KEYS = ("t", "platform_position", "platform_velocity", "aerostat_position",
+            "aerostat_velocity", "aerostat_euler", "tether_tension_top",
+            "tether_tension_bottom", "leash_tension", "leash_force_platform",
+            "wind_platform", "slack")
+
+    def __init__(self) -> None:
+        self.parts: dict[str, list[np.ndarray]] = {k: [] for k in self.KEYS}
+        self.parts.update(payout=[], payout_rate=[])
+        self.ctrl: dict[str, list[np.ndarray]] = {k: [] for k in (
+            "control_t", "gps_platform", "gps_aerostat", "measured_payout", "commands")}
+
+    def plant(self, out: object, payout: np.ndarray, rate: np.ndarray) -> None:
+        for k in self.KEYS:
+            self.parts[k].append(np.asarray(getattr(out, k)))
+        self.parts["payout"].append(payout)
+        self.parts["payout_rate"].append(rate)
+
+    def histories(self, n: int) -> dict[str, np.ndarray]:
+        h = {k: np.concatenate(v) for k, v in self.parts.items()}
+        for k, v in self.ctrl.items():
+            h[k] = np.array(v) if v else np.zeros((0, n) if k != "control_t" else (0,))
+        return h
+
+
+def measurement(t: float, fix_p: np.ndarray, fix_a: np.ndarray, payout: np.ndarray,
+                payout_rate: np.ndarray, sensors: object) -> Measurement:
+    """The controller's :class:`Measurement` at ``t`` from sensor values."""
+    return Measurement(t=t, platform_position=fix_p, aerostat_position=fix_a, payout=payout,
+                       payout_rate=payout_rate,
+                       tether_tension=sensors.tether_tension,  # type: ignore[attr-defined]
+                       leash_tension=sensors.leash_tension,  # type: ignore[attr-defined]
+                       leash_force=sensors.leash_force)  # type: ignore[attr-defined]
+
+
+def run_in_process(scenario: Scenario, *, duration: float | None = None,
+                   seed: int | None = None, controller: str | None = None,
+                   controller_params: Mapping[str, object] | None = None,
+                   progress: Callable[[float, float], None] | None = None,
+                   gps_latency: float = 0.0) -> RunResult:
+    """Run the multi-rate loop of the rig in this process.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    duration : float, optional  Simulated time [s] (default: the scenario's).
+    seed : int, optional  Run seed (default: the scenario's).
+    controller : str, optional  Controller name (default: the scenario's, else "none").
+    controller_params : mapping, optional  Parameters overriding the scenario's.
+    progress : callable, optional  Called as ``progress(t, duration)`` each period.
+    gps_latency : float  GPS latency [s] (0).
+
+    Returns
+    -------
+    RunResult
+    """
+    from lar_sim_node.plant import Plant
+
+    name = controller or str(scenario.controller.get("name", "none"))
+    seed = scenario.simulation.seed if seed is None else int(seed)
+    tm = loop_timing(scenario, duration)
+    T = tm.n_periods / tm.control_rate_hz
+    ctrl = make_controller(name)
+    ctrl.configure(controller_context(scenario),
+                   _params_for(scenario, name, controller_params))
+    plant = Plant(scenario, seed=seed, duration=T)
+    n = plant.n_tethers
+    bank = WinchBank(n, scenario.winch)
+    gps = GpsEmulator(rng_for(seed, "gps"), sigma=scenario.simulation.gps_sigma,
+                      rate_hz=tm.control_rate_hz, latency=gps_latency)
+    enc_rng = rng_for(seed, "payout")
+    rec = History()
+    events: list[dict[str, object]] = []
+    lag = fix_lag(gps_latency, tm.control_rate_hz)
+    fixes: dict[int, object] = {}
+    u_last, ud_last = np.zeros(n), np.zeros(n)
+    out = None
+    active = False
+    wall0 = time.perf_counter()
+    for m in range(tm.n_periods):
+        t_m = m / tm.control_rate_hz
+        cmd = None
+        if m > 0 and out is not None and t_m - lag < 1.0 / tm.control_rate_hz - 1e-9:
+            cmd = np.zeros(n)  # no fix measured yet (GPS latency): hold the drives at rest
+        elif m > 0 and out is not None:
+            s = sample_sensors(out, len(out.t) - 1)
+            fix = fixes.pop(round((t_m - lag) * tm.control_rate_hz), None)
+            fp = fix.platform if fix is not None else np.full(3, np.nan)  # type: ignore[attr-defined]
+            fa = fix.aerostat if fix is not None else np.full(3, np.nan)  # type: ignore[attr-defined]
+            pay = u_last + enc_rng.normal(0.0, 1.0, n) * scenario.simulation.payout_sigma
+            meas = measurement(t_m, fp, fa, pay, ud_last.copy(), s)
+            if not active:
+                ctrl.activate(meas)
+                active = True
+            cmd = np.asarray(ctrl.update(meas, 1.0 / tm.control_rate_hz), dtype=float)
+            for k, v in (("control_t", t_m), ("gps_platform", fp), ("gps_aerostat", fa),
+                         ("measured_payout", pay), ("commands", cmd)):
+                rec.ctrl[k].append(np.asarray(v))
+        tripped_before = bank.tripped
+        u_new, ud_new = bank.step_many(bank.t, cmd, tm.ticks_per_period)
+        if bank.tripped and not tripped_before:
+            events.append({"t": bank.tripped_at, "level": "WARN", "name": "winch: watchdog",
+                           "message": "no command for 0.5 s: ramping to zero speed"})
+        samples_u = np.vstack([u_last[None, :], u_new[:-1]])
+        samples_ud = np.vstack([ud_last[None, :], ud_new[:-1]])
+        pay_rows, rate_rows = drive_rows(samples_u, samples_ud, tm.steps_per_tick, tm.dt)
+        out = plant.advance(pay_rows, rate_rows)
+        rec.plant(out, pay_rows, rate_rows)
+        _feed_gps(gps, out, tm, fixes)
+        _slack_events(out, events)
+        u_last, ud_last = u_new[-1].copy(), ud_new[-1].copy()
+        if progress is not None:
+            progress((m + 1) / tm.control_rate_hz, T)
+    wall = time.perf_counter() - wall0
+    res = RunResult(scenario, name, seed, T, wall, rec.histories(n), events)
+    res.timing["rtf"] = res.rtf
+    return res
+
+
+def _params_for(scenario: Scenario, name: str,
+                extra: Mapping[str, object] | None) -> dict[str, object]:
+    # gains of lqg / ff_lqg / ff_pid: a path, or designed and cached (gain_design)
+    from lar_sim_node.design.gain_design import resolve_controller_params
+
+    return resolve_controller_params(scenario, name, controller_params(scenario, name, extra))
+
+
+def _feed_gps(gps: GpsEmulator, out: object, tm: LoopTiming, fixes: dict[int, object]) -> None:
+    """Feed the 100 Hz truth samples of a window to the GPS emulator (as the node does)."""
+    t = out.t  # type: ignore[attr-defined]
+    for i in range(tm.truth_every - 1, len(t), tm.truth_every):
+        for f in gps.push(float(t[i]), out.platform_position[i],  # type: ignore[attr-defined]
+                          out.aerostat_position[i]):  # type: ignore[attr-defined]
+            fixes[round(f.t * tm.control_rate_hz)] = f
+
+
+def _slack_events(out: object, events: list[dict[str, object]]) -> None:
+    slack = np.asarray(out.slack)  # type: ignore[attr-defined]
+    if slack.size and slack.max() > 0:
+        i = int(np.argmax(slack > 0))
+        events.append({"t": float(out.t[i]), "level": "WARN",  # type: ignore[attr-defined]
+                       "name": "plant: slack", "message": f"{int(slack.max())} slack elements"})

@@ -1,0 +1,1 @@
+"""Thesis studies and reproductions (chapter 6, replay of flight records)."""

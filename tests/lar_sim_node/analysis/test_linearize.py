@@ -1,0 +1,69 @@
+"""Linear model (section 3.8): shapes, structure, and agreement with the nonlinear plant
+(the zero-input response of Figure 3.8)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from scipy.linalg import expm
+
+from lar_sim_node.analysis.linearize import linearize, modes, tether_only
+from lar_sim_node.plant import Plant, build_scenario_wind
+
+
+@pytest.fixture(scope="module")
+def sym_linear(scenario):
+    return linearize(scenario("symmetric"))
+
+
+def test_tether_only_model_has_the_eq_6_2_layout(sym_linear) -> None:
+    lm = sym_linear
+    assert lm.A.shape == (168, 168)
+    assert lm.B.shape == (168, 3)
+    np.testing.assert_array_equal(lm.platform_rows + 1, [163, 164, 165, 166, 167, 168])
+    # position rows integrate velocities: d(x)/dt = ẋ exactly
+    for r in range(1, 168, 2):
+        row = np.zeros(168)
+        row[r - 1] = 1.0
+        np.testing.assert_allclose(lm.A[r], row, atol=1e-6)
+    # G: only the platform velocity rows, 1/m of the platform node
+    nz = np.nonzero(lm.G)[0]
+    np.testing.assert_array_equal(nz, [162, 164, 166])
+    assert lm.G[162, 0] < 1 / 17.9  # 1/m with 17.9 kg plus half of the adjoining elements
+    # stable: every eigenvalue in the left half-plane (beyond FD noise at the origin)
+    assert np.max(np.linalg.eigvals(lm.A).real) < 1e-6
+
+
+def test_linear_and_nonlinear_zero_input_responses_agree(scenario, sym_linear) -> None:
+    """Figure 3.8: platform displaced by 5 cm in x, y, z, released, u = 0, steady wind."""
+    lm = sym_linear
+    sc = tether_only(scenario("symmetric"))
+    plant = Plant(sc, wind=build_scenario_wind(sc, duration=1.0, steady=True), duration=1.0)
+    x = plant.state
+    dx = np.zeros_like(x)
+    dx[lm.platform_rows[[1, 3, 5]]] = 0.05
+    plant.set_state(x + dx)
+    n = 8000
+    out = plant.advance(np.zeros((n, 3)), np.zeros((n, 3)))
+    nonlin = out.platform_position - lm.C @ lm.x0
+    Phi = expm(lm.A * 0.1)  # exact discretisation of the linear model at 10 Hz
+    xs = dx.copy()
+    lin = []
+    for _ in range(80):
+        xs = Phi @ xs
+        lin.append(lm.C @ xs)
+    lin = np.array(lin)
+    sampled = nonlin[99::100]
+    peak = np.max(np.abs(sampled), axis=0)
+    err = np.max(np.abs(sampled - lin), axis=0)
+    assert np.all(err < 0.05 * np.maximum(peak, 0.01)), (err, peak)
+
+
+def test_modes_are_sorted_and_damped(sym_linear) -> None:
+    ms = modes(sym_linear, fmax=1.0)
+    assert len(ms) > 3
+    f = [m["freq_hz"] for m in ms]
+    assert f == sorted(f)
+    for m in ms:
+        assert 0.0 < m["damping_ratio"] < 1.0
+        assert sum(m["platform_share_xyz"]) == pytest.approx(1.0)

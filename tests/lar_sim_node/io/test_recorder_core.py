@@ -1,0 +1,159 @@
+"""Recorder logic without ROS: topic selection, log-time policy, launcher command line."""
+
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from lar_sim_node.errors import LarConfigError
+from lar_sim_node.io.recorder import (
+    DEFAULT_PATTERNS,
+    Stamper,
+    StampPolicy,
+    TopicFilter,
+    bench_write,
+    recorder_command,
+)
+
+
+def test_default_selection_is_lar_clock_and_diagnostics() -> None:
+    f = TopicFilter.from_args(None)
+    assert f.patterns == DEFAULT_PATTERNS
+    for topic in ("/lar/gps/platform", "/lar/winch/state", "/clock", "/diagnostics"):
+        assert f.matches(topic), topic
+    for topic in ("/rosout", "/parameter_events", "/larx", "/clock2"):
+        assert not f.matches(topic), topic
+    known = dict(f.known_topics())
+    assert known["/lar/gps/platform"] == "geometry_msgs/msg/PointStamped"
+    assert known["/clock"] == "rosgraph_msgs/msg/Clock"
+
+
+def test_topics_argument_patterns_and_types() -> None:
+    f = TopicFilter.from_args(["/lar/gps/*,/clock", "/x/y:std_msgs/msg/String"])
+    assert f.patterns == ("/lar/gps/*", "/clock", "/x/y")
+    assert f.matches("/lar/gps/aerostat") and not f.matches("/lar/load_cells")
+    assert f.matches("/x/y")
+    known = f.known_topics()
+    assert known[0] == ("/x/y", "std_msgs/msg/String")
+    assert ("/lar/gps/platform", "geometry_msgs/msg/PointStamped") in known
+    with pytest.raises(LarConfigError, match=r"names must start with '/'.*got lar/x"):
+        TopicFilter.from_args(["lar/x"])
+    with pytest.raises(LarConfigError, match=r"got /a:String"):
+        TopicFilter.from_args(["/a:String"])
+
+
+def test_auto_stamps_with_latest_sim_time_and_holds_before_clock() -> None:
+    s = Stamper(StampPolicy.AUTO, clock_recorded=True, hold_s=10.0)
+    assert s.undecided and s.stamp(123) is None  # held until /clock is known
+    s.on_clock(5_000)
+    assert not s.undecided and s.mode is StampPolicy.SIM
+    assert s.stamp(999_999) == 5_000
+    s.on_clock(4_000)  # an older clock never moves the log time backwards
+    assert s.stamp(1) == 5_000
+    s.on_clock(6_000)
+    assert s.stamp(1) == 6_000
+
+
+def test_auto_falls_back_to_receive_time_without_clock() -> None:
+    s = Stamper(StampPolicy.AUTO, clock_recorded=True, hold_s=0.01)
+    assert s.stamp(10) is None
+    time.sleep(0.02)
+    assert s.stamp(11) == 11 and s.mode is StampPolicy.RECEIVE
+    assert Stamper(StampPolicy.AUTO, clock_recorded=False).stamp(7) == 7
+    r = Stamper(StampPolicy.RECEIVE)
+    r.on_clock(100)
+    assert r.stamp(42) == 42
+    w = Stamper(StampPolicy.AUTO, clock_recorded=True, hold_s=0.05)
+    assert w.stamp(1) is None
+    for _ in range(4):  # a /clock publisher exists: keep holding past hold_s
+        time.sleep(0.02)
+        w.keep_waiting()
+        assert w.stamp(2) is None
+    w.on_clock(77)
+    assert w.stamp(3) == 77
+    sim = Stamper(StampPolicy.SIM, hold_s=0.0)
+    assert sim.stamp(3) is None  # SIM never falls back
+
+
+def test_header_stamp_read_from_cdr() -> None:
+    from lar_sim_node.io.bagio import default_typestore, serialize
+    from lar_sim_node.io.recorder import has_header, header_stamp_ns
+
+    ts = default_typestore()
+    T = ts.types
+    msg = T["geometry_msgs/msg/Vector3Stamped"](
+        T["std_msgs/msg/Header"](T["builtin_interfaces/msg/Time"](12, 345), "lar_world"),
+        T["geometry_msgs/msg/Vector3"](1.0, 2.0, 3.0),
+    )
+    assert header_stamp_ns(serialize(msg, "geometry_msgs/msg/Vector3Stamped")) == 12_000_000_345
+    big = bytes(ts.serialize_cdr(msg, "geometry_msgs/msg/Vector3Stamped", little_endian=False))
+    assert header_stamp_ns(big) == 12_000_000_345
+    assert has_header("sensor_msgs/msg/JointState") and has_header("geometry_msgs/msg/PoseStamped")
+    assert not has_header("rosgraph_msgs/msg/Clock") and not has_header("std_msgs/msg/String")
+    assert not has_header("no_such/msg/Type")
+
+
+def test_recorder_command_for_the_launcher(tmp_path: Path) -> None:
+    cmd = recorder_command(
+        tmp_path / "bag",
+        topics=["/lar/*", "/clock"],
+        storage="sqlite3",
+        duration_s=2,
+        stats_file=tmp_path / "s.json",
+        flush_period_s=0.5,
+    )
+    assert cmd[:4] == [sys.executable, "-m", "lar_sim_node.nodes.recorder_node",
+                       str(tmp_path / "bag")]
+    joined = " ".join(cmd)
+    assert "--topics /lar/* /clock --storage sqlite3 --stamp auto --duration 2.0" in joined
+    assert f"--stats {tmp_path / 's.json'} --flush-period 0.5 --node-name lar_recorder" in joined
+    from lar_sim_node.nodes.recorder_node import _parse
+
+    args = _parse(cmd[3:])
+    assert args.out == tmp_path / "bag" and args.topics == ["/lar/*", "/clock"]
+    assert args.storage == "sqlite3" and args.duration == 2.0 and args.flush_period == 0.5
+
+
+def test_bench_write_reports_a_rate() -> None:
+    rate = bench_write(2000)
+    assert rate > 1000.0  # msgs/s; the figure itself is measured by `lar bench record`
+
+
+def test_bag_gaps_counts_missing_samples(tmp_path: Path) -> None:
+    import numpy as np
+
+    from lar_sim_node.io.bagio import BagWriter, default_typestore, serialize
+    from lar_sim_node.io.recorder import bag_gaps
+
+    ts = default_typestore()
+    T = ts.types
+
+    def header(t_ns: int) -> object:
+        return T["std_msgs/msg/Header"](T["builtin_interfaces/msg/Time"](*divmod(t_ns, 10**9)), "")
+
+    with BagWriter(tmp_path / "bag") as w:
+        for i in [*range(0, 50), *range(53, 100)]:  # 100 Hz truth, 3 samples lost
+            t = 10_000_000 * i
+            pose = T["geometry_msgs/msg/PoseStamped"](
+                header(t),
+                T["geometry_msgs/msg/Pose"](
+                    T["geometry_msgs/msg/Point"](0.0, 0.0, 0.0),
+                    T["geometry_msgs/msg/Quaternion"](0.0, 0.0, 0.0, 1.0),
+                ),
+            )
+            msgtype = "geometry_msgs/msg/PoseStamped"
+            w.write("/lar/truth/platform", msgtype, t, serialize(pose, msgtype))
+        for k in range(5):  # winch batches of 50 samples at 500 Hz, one batch missing
+            if k == 3:
+                continue
+            t0 = 100_000_000 * k
+            names = ["winch_1", "winch_2", "winch_3"] * 50
+            js = T["sensor_msgs/msg/JointState"](
+                header(t0), names, np.zeros(150), np.zeros(150), np.zeros(0)
+            )
+            msgtype = "sensor_msgs/msg/JointState"
+            w.write("/lar/winch/state", msgtype, t0, serialize(js, msgtype))
+    assert bag_gaps(tmp_path / "bag") == {"/lar/truth/platform": 3, "/lar/winch/state": 50}

@@ -1,0 +1,34 @@
+"""``lar run … --record``: the recorder in a real lockstep graph loses nothing."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from lar_sim_node.io.bagio import bag_info
+from lar_sim_node.io.recorder import bag_gaps
+
+pytestmark = [pytest.mark.ros, pytest.mark.slow]
+
+
+def test_lockstep_run_records_every_sample(tmp_path: Path) -> None:
+    from lar_sim_node.launch.launcher import LaunchOptions, run_graph
+
+    out = run_graph(
+        LaunchOptions(
+            scenario="calm",
+            controller="pid",
+            duration=1.0,
+            run_dir=tmp_path / "run",
+            record=tmp_path / "bag",
+        )
+    )
+    assert out.message is None, out.message
+    info = bag_info(tmp_path / "bag")
+    counts = {t.topic: t.count for t in info.topics}
+    gaps = bag_gaps(tmp_path / "bag")
+    assert gaps and set(gaps.values()) == {0}, gaps
+    assert counts["/lar/truth/platform"] == 100  # 100 Hz truth over 1 s of sim time
+    assert counts["/lar/gps/platform"] == 10 and counts["/lar/load_cells"] == 10
+    assert info.start_ns == 0 and info.end_ns == 1_000_000_000  # log time = sim time
