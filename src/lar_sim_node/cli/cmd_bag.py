@@ -11,8 +11,8 @@ __all__ = ["format_info", "register"]
 
 
 def format_info(info: object) -> str:
-    """Human-readable table of a :class:`~lar_sim_node.bagio.BagInfo`."""
-    from lar_sim_node.io.bagio import BagInfo
+    """Human-readable table of a :class:`~lar_sim_node.io.bag.BagInfo`."""
+    from lar_sim_node.io.bag import BagInfo
 
     assert isinstance(info, BagInfo)
     lines = [
@@ -33,7 +33,7 @@ def format_info(info: object) -> str:
 
 
 def _info(args: argparse.Namespace) -> int:
-    from lar_sim_node.io.bagio import bag_info
+    from lar_sim_node.io.bag import bag_info
 
     info = bag_info(args.bag)
     print(json.dumps(info.to_dict(), indent=2) if args.json else format_info(info))
@@ -41,7 +41,7 @@ def _info(args: argparse.Namespace) -> int:
 
 
 def _repair(args: argparse.Namespace) -> int:
-    from lar_sim_node.io.bagio import repair_bag
+    from lar_sim_node.io.bag import repair_bag
 
     r = repair_bag(args.bag)
     if not (r.rebuilt_summary or r.rebuilt_metadata):

@@ -12,7 +12,7 @@ __all__ = ["register"]
 
 
 def _import(args: argparse.Namespace) -> int:
-    from lar_sim_node.io.bagio import StorageFormat
+    from lar_sim_node.io.bag import StorageFormat
     from lar_sim_node.io.flight_csv import import_flight_csv
 
     n = import_flight_csv(args.csv, args.out, storage=StorageFormat(args.storage))

@@ -56,7 +56,7 @@ from lar_msgs.topics import (
     WORLD_FRAME,
 )
 from lar_sim_node.errors import LarError
-from lar_sim_node.io.bagio import (
+from lar_sim_node.io.bag import (
     BagWriter,
     StorageFormat,
     bag_topics,

@@ -17,7 +17,7 @@ from pathlib import Path
 
 from lar_msgs.topics import CLOCK
 from lar_sim_node.errors import LarConfigError
-from lar_sim_node.io.bagio import (
+from lar_sim_node.io.bag import (
     BagMessage,
     bag_topics,
     default_typestore,

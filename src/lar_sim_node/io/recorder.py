@@ -2,7 +2,7 @@
 
 The recorder node (:mod:`lar_sim_node.nodes.recorder_node`, console script
 ``lar-recorder-node``) is a thin rclpy shell over this module and
-:class:`lar_sim_node.bagio.BagWriter`: raw (CDR) subscriptions, one bag connection per
+:class:`lar_sim_node.io.bag.BagWriter`: raw (CDR) subscriptions, one bag connection per
 topic and type, the publishers' QoS profiles in the metadata.
 
 Time stamps (bag log time)
@@ -36,7 +36,7 @@ from enum import Enum
 from pathlib import Path
 
 from lar_msgs.topics import CLOCK, DIAGNOSTICS, TOPICS
-from lar_sim_node.io.bagio import BagWriter, StorageFormat, default_typestore
+from lar_sim_node.io.bag import BagWriter, StorageFormat, default_typestore
 
 __all__ = [
     "DEFAULT_PATTERNS",
@@ -325,7 +325,7 @@ def bench_record(
     import signal
     import subprocess
 
-    from lar_sim_node.io.bagio import bag_info
+    from lar_sim_node.io.bag import bag_info
 
     env = dict(os.environ)
     env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
@@ -389,7 +389,7 @@ def bag_gaps(path: str | Path) -> dict[str, int]:
         between the first and the last recorded sample of each topic).
     """
     from lar_msgs.topics import TOPIC_BY_NAME, WINCH_STATE
-    from lar_sim_node.io.bagio import bag_topics, read_messages
+    from lar_sim_node.io.bag import bag_topics, read_messages
 
     ts = default_typestore()
     gaps: dict[str, int] = {}
@@ -420,7 +420,7 @@ def bench_record_graph(
     Returns ``recorded`` [msgs], ``dropped`` (sum of :func:`bag_gaps`), ``rtf`` of the run
     and ``record_rate`` (recorded messages per wall second of the run) [msg/s].
     """
-    from lar_sim_node.io.bagio import bag_info
+    from lar_sim_node.io.bag import bag_info
     from lar_sim_node.launch.launcher import LaunchOptions, run_graph
 
     tmp = Path(tempfile.mkdtemp(prefix="lar_bench_graph_record_"))

@@ -32,7 +32,7 @@ from std_msgs.msg import String
 from lar_msgs.ros.qos import to_rclpy
 from lar_msgs.topics import CLOCK, GRAPH_READY
 from lar_sim_node.errors import LarError
-from lar_sim_node.io.bagio import bag_offered_qos, bag_topics
+from lar_sim_node.io.bag import bag_offered_qos, bag_topics
 from lar_sim_node.io.player import PlaybackOptions, clock_cdr, schedule
 
 __all__ = ["PlayerNode", "main"]

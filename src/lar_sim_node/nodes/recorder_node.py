@@ -1,7 +1,7 @@
 """Recorder node: raw subscriptions to the selected topics, written into a rosbag2 bag.
 
 Thin rclpy shell over :mod:`lar_sim_node.io.recorder` (selection, stamping) and
-:class:`lar_sim_node.bagio.BagWriter` (storage). Subscribes at start-up to every selected
+:class:`lar_sim_node.io.bag.BagWriter` (storage). Subscribes at start-up to every selected
 row of the ``lar_msgs`` topic table (so nothing published after the graph's readiness
 handshake is missed), then every ``discovery_period`` to any other matching topic the
 graph shows. Subscriptions are reliable (best effort only if every publisher is best
@@ -38,7 +38,7 @@ from std_msgs.msg import String
 from lar_msgs.ros.qos import to_rclpy
 from lar_msgs.topics import CLOCK, GRAPH_READY, TOPIC_BY_NAME
 from lar_sim_node.errors import LarError
-from lar_sim_node.io.bagio import BagError, BagWriter, StorageFormat
+from lar_sim_node.io.bag import BagError, BagWriter, StorageFormat
 from lar_sim_node.io.recorder import (
     Stamper,
     StampPolicy,

@@ -184,7 +184,7 @@ def load_flight(path: str | Path) -> FlightRecord:
     FlightDataError
         A missing file, a CSV that breaks the schema, a bag without the flight topics.
     LarError
-        A damaged bag (``BagCorruptError`` from :mod:`lar_sim_node.io.bagio`).
+        A damaged bag (``BagCorruptError`` from :mod:`lar_sim_node.io.bag`).
     """
     p = Path(path)
     if not p.exists():

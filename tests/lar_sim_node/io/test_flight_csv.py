@@ -12,7 +12,7 @@ from mcap.reader import make_reader
 from mcap_ros2.decoder import DecoderFactory
 
 from lar_msgs.topics import GPS_PLATFORM, LEASH_FORCE, LOAD_CELLS, WINCH_STATE, WIND_PLATFORM
-from lar_sim_node.io.bagio import bag_info
+from lar_sim_node.io.bag import bag_info
 from lar_sim_node.io.flight_csv import (
     FlightDataError,
     FlightRecord,
@@ -193,7 +193,7 @@ def test_truncated_and_empty_files(tmp_path: Path) -> None:
 
 
 def test_export_of_bag_without_flight_topics(tmp_path: Path) -> None:
-    from lar_sim_node.io.bagio import BagWriter
+    from lar_sim_node.io.bag import BagWriter
 
     with BagWriter(tmp_path / "bag") as w:
         w.add_topic("/lar/other", "std_msgs/msg/String")

@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from lar_sim_node.errors import LarConfigError
-from lar_sim_node.io.bagio import BagWriter, default_typestore, serialize
+from lar_sim_node.io.bag import BagWriter, default_typestore, serialize
 from lar_sim_node.io.player import PlaybackOptions, clock_cdr, player_command, schedule
 
 

@@ -79,7 +79,7 @@ def test_auto_falls_back_to_receive_time_without_clock() -> None:
 
 
 def test_header_stamp_read_from_cdr() -> None:
-    from lar_sim_node.io.bagio import default_typestore, serialize
+    from lar_sim_node.io.bag import default_typestore, serialize
     from lar_sim_node.io.recorder import has_header, header_stamp_ns
 
     ts = default_typestore()
@@ -125,7 +125,7 @@ def test_bench_write_reports_a_rate() -> None:
 def test_bag_gaps_counts_missing_samples(tmp_path: Path) -> None:
     import numpy as np
 
-    from lar_sim_node.io.bagio import BagWriter, default_typestore, serialize
+    from lar_sim_node.io.bag import BagWriter, default_typestore, serialize
     from lar_sim_node.io.recorder import bag_gaps
 
     ts = default_typestore()

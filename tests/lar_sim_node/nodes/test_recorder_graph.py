@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from lar_sim_node.io.bagio import bag_info
+from lar_sim_node.io.bag import bag_info
 from lar_sim_node.io.recorder import bag_gaps
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]

@@ -25,7 +25,7 @@ import pytest
 from mcap.reader import make_reader
 from mcap_ros2.decoder import DecoderFactory
 
-from lar_sim_node.io.bagio import (
+from lar_sim_node.io.bag import (
     BagCorruptError,
     BagWriter,
     bag_info,

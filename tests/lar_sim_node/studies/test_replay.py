@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from lar_sim_node.io.bagio import BagCorruptError
+from lar_sim_node.io.bag import BagCorruptError
 from lar_sim_node.io.flight_csv import FlightDataError, FlightRecord, flight_to_bag, read_flight_csv
 from lar_sim_node.studies.replay import (
     ReplayResult,

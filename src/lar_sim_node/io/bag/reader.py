@@ -1,0 +1,104 @@
+"""Reading a bag: its topics, offered QoS and messages in timestamp order.
+
+Thin over the ``rosbags`` reader: a missing, damaged or unfinished bag becomes a
+:class:`~lar_sim_node.io.bag.errors.BagError` that says what to do
+(``lar bag repair``), and every message comes back as a frozen :class:`BagMessage`
+holding the CDR bytes unchanged (the player republishes them as they are).
+"""
+
+from __future__ import annotations
+
+import struct
+from collections.abc import Iterator, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from lar_sim_node.io.bag.errors import BagCorruptError, BagError, BagPathError
+
+if TYPE_CHECKING:
+    from rosbags.interfaces import Qos
+
+__all__ = ["BagMessage", "bag_offered_qos", "bag_topics", "open_reader", "read_messages"]
+
+
+@dataclass(frozen=True)
+class BagMessage:
+    """One stored message: topic, type, log time [ns] and the CDR bytes."""
+
+    topic: str
+    msgtype: str
+    t_ns: int
+    data: bytes
+
+
+def open_reader(path: str | Path) -> Any:
+    from rosbags.rosbag2 import Reader, ReaderError
+
+    path = Path(path)
+    if not path.exists():
+        raise BagPathError(f"bag {path} does not exist")
+    if not path.is_dir():
+        raise BagCorruptError(f"bag {path} is not a rosbag2 folder")
+    if not (path / "metadata.yaml").is_file():
+        raise BagCorruptError(
+            f"bag {path} has no metadata.yaml (recorder killed?); run `lar bag repair {path}`"
+        )
+    reader = Reader(path)
+    try:
+        reader.open()
+    except (ReaderError, KeyError, ValueError, struct.error) as exc:
+        raise BagCorruptError(
+            f"bag {path} is unreadable: {exc}; try `lar bag repair {path}`"
+        ) from None
+    return reader
+
+
+def bag_topics(path: str | Path) -> dict[str, str]:
+    """Topics of a bag and their types, from its metadata (does not read messages)."""
+    reader = open_reader(path)
+    try:
+        return {c.topic: c.msgtype for c in reader.connections}
+    finally:
+        reader.close()
+
+
+def bag_offered_qos(path: str | Path) -> dict[str, list[Qos]]:
+    """Offered QoS profiles stored per topic (rosbags ``Qos`` records; may be empty)."""
+    reader = open_reader(path)
+    try:
+        out: dict[str, list[Qos]] = {}
+        for c in reader.connections:
+            out.setdefault(c.topic, []).extend(c.ext.offered_qos_profiles)
+        return out
+    finally:
+        reader.close()
+
+
+def read_messages(path: str | Path, topics: Sequence[str] | None = None) -> Iterator[BagMessage]:
+    """Yield the messages of a bag in timestamp order.
+
+    Parameters
+    ----------
+    path : str or Path
+        rosbag2 folder.
+    topics : sequence of str, optional
+        Only these topics (default all).
+    """
+    from rosbags.rosbag2 import ReaderError
+
+    reader = open_reader(path)
+    try:
+        conns = [c for c in reader.connections if topics is None or c.topic in topics]
+        if topics is not None:
+            missing = sorted(set(topics) - {c.topic for c in reader.connections})
+            if missing:
+                raise BagError(f"bag {path}: no topic {', '.join(missing)}")
+        try:
+            for conn, t_ns, data in reader.messages(connections=conns):
+                yield BagMessage(conn.topic, conn.msgtype, int(t_ns), bytes(data))
+        except (ReaderError, struct.error, EOFError, ValueError) as exc:
+            raise BagCorruptError(f"bag {path} is damaged: {exc}") from None
+    finally:
+        reader.close()
+

@@ -1,0 +1,382 @@
+"""Repair of a bag left by a killed recorder or a full disk (``lar bag repair``), in place.
+
+The ``rosbags`` MCAP writer keeps the current chunk in memory and writes the summary and
+``metadata.yaml`` only on close; :class:`~lar_sim_node.io.bag.writer.BagWriter` flushes
+a complete chunk every period, so a recorder killed with SIGKILL leaves a file of whole
+chunks plus a torn tail, without summary, footer or ``metadata.yaml``. The repair
+truncates the storage file after its last complete record, appends a fresh summary
+(schemas, channels, chunk indexes, statistics) and footer, and rebuilds
+``metadata.yaml``; it needs almost no free space, so it also works after a full disk.
+"""
+
+from __future__ import annotations
+
+import io
+import os
+import sqlite3
+import struct
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from lar_sim_node.io.bag.errors import BagCorruptError, BagError, BagPathError
+from lar_sim_node.io.bag.info import bag_info
+from lar_sim_node.io.bag.storage import (
+    check_not_being_written,
+    default_typestore,
+    ensure_type,
+    release_reserve,
+    storage_file,
+)
+
+__all__ = ["RepairReport", "repair_bag"]
+
+_MCAP_MAGIC = b"\x89MCAP0\r\n"
+
+
+@dataclass(frozen=True)
+class RepairReport:
+    """What :func:`repair_bag` did.
+
+    Attributes
+    ----------
+    path : Path
+        The bag folder.
+    messages : int
+        Messages readable after the repair.
+    dropped_bytes : int
+        Bytes cut from the end of the storage file (an incomplete record) [B].
+    rebuilt_summary : bool
+        True if the MCAP summary and footer were rewritten.
+    rebuilt_metadata : bool
+        True if ``metadata.yaml`` was (re)written.
+    """
+
+    path: Path
+    messages: int
+    dropped_bytes: int
+    rebuilt_summary: bool
+    rebuilt_metadata: bool
+
+
+
+def repair_bag(path: str | Path) -> RepairReport:
+    """Make a bag left by a killed recorder (or a full disk) readable again, in place.
+
+    MCAP: every complete record up to the first damaged or truncated one is kept, the
+    rest is cut off, and a summary section (schemas, channels, chunk indexes,
+    statistics) plus footer is appended. sqlite3: committed transactions are kept by
+    sqlite itself. In both cases ``metadata.yaml`` is rebuilt from the readable messages.
+    A healthy bag is left unchanged (``metadata.yaml`` is written only if missing).
+
+    Parameters
+    ----------
+    path : str or Path
+        rosbag2 folder.
+
+    Returns
+    -------
+    RepairReport
+    """
+    path = Path(path)
+    if not path.is_dir():
+        raise BagPathError(f"bag {path} does not exist or is not a folder")
+    sfile = storage_file(path)
+    check_not_being_written(path)
+    release_reserve(path)
+    dropped = 0
+    rebuilt = False
+    if sfile.suffix == ".mcap":
+        dropped, rebuilt = _repair_mcap(sfile)
+    meta = path / "metadata.yaml"
+    wrote_meta = rebuilt or not meta.is_file()
+    if wrote_meta:
+        _write_metadata(path, sfile)
+    info = bag_info(path)
+    return RepairReport(path, info.message_count, dropped, rebuilt, wrote_meta)
+
+
+def _read_record(buf: memoryview, pos: int) -> tuple[int, memoryview, int] | None:
+    """Return (opcode, content, next position) of the record at ``pos``, None if truncated."""
+    if pos + 9 > len(buf):
+        return None
+    opcode = buf[pos]
+    (length,) = struct.unpack_from("<Q", buf, pos + 1)
+    end = pos + 9 + length
+    if end > len(buf):
+        return None
+    return opcode, buf[pos + 9 : end], end
+
+
+@dataclass
+class _ChunkScan:
+    """One complete chunk found by the repair scan, with its message index."""
+
+    start: int  # file offset of the chunk record [B]
+    end: int  # file offset just past it [B]
+    message_start_time: int
+    message_end_time: int
+    compression: str
+    compressed_size: int
+    uncompressed_size: int
+    index: dict[int, list[tuple[int, int]]]  # channel -> [(log_time, offset in chunk)]
+    index_records: list[tuple[int, int, int]] = field(default_factory=list)  # (cid, start, end)
+
+
+def _scan_chunk(content: memoryview, pos: int, end: int, scan: _McapScan) -> _ChunkScan:
+    """Parse one chunk record; registers its schemas/channels/messages in ``scan``."""
+    from mcap.data_stream import ReadDataStream
+    from mcap.records import Channel, Chunk, Schema
+    from mcap.stream_reader import get_chunk_data_stream
+
+    chunk = Chunk.read(ReadDataStream(io.BytesIO(bytes(content))))
+    stream, length = get_chunk_data_stream(chunk, validate_crc=True)
+    inner = memoryview(stream.read(length))
+    index: dict[int, list[tuple[int, int]]] = {}
+    ipos = 0
+    while ipos < len(inner):
+        rec = _read_record(inner, ipos)
+        if rec is None:
+            raise ValueError("truncated record inside chunk")
+        opcode, body, iend = rec
+        if opcode == 0x03:
+            schema = Schema.read(ReadDataStream(io.BytesIO(bytes(body))))
+            scan.schemas[schema.id] = schema
+        elif opcode == 0x04:
+            channel = Channel.read(ReadDataStream(io.BytesIO(bytes(body))))
+            scan.channels[channel.id] = channel
+        elif opcode == 0x05:
+            cid, _, log_time = struct.unpack_from("<HIQ", body, 0)
+            index.setdefault(cid, []).append((log_time, ipos))
+        ipos = iend
+    return _ChunkScan(
+        pos,
+        end,
+        chunk.message_start_time,
+        chunk.message_end_time,
+        chunk.compression,
+        len(chunk.data),
+        chunk.uncompressed_size,
+        index,
+    )
+
+
+@dataclass
+class _McapScan:
+    """Everything the repair scan learnt about an unfinished MCAP file."""
+
+    schemas: dict[int, Any] = field(default_factory=dict)
+    channels: dict[int, Any] = field(default_factory=dict)
+    chunks: list[_ChunkScan] = field(default_factory=list)
+    good_end: int = 8  # end of the last record that is kept [B]
+
+
+def _scan_mcap(buf: memoryview) -> _McapScan:
+    """Walk the records of an MCAP file up to the first truncated or damaged one."""
+    from mcap.data_stream import ReadDataStream
+    from mcap.records import Channel, Schema
+
+    scan = _McapScan()
+    pos = 8
+    while (rec := _read_record(buf, pos)) is not None:
+        opcode, content, end = rec
+        try:
+            if opcode == 0x03:
+                schema = Schema.read(ReadDataStream(io.BytesIO(bytes(content))))
+                scan.schemas[schema.id] = schema
+            elif opcode == 0x04:
+                channel = Channel.read(ReadDataStream(io.BytesIO(bytes(content))))
+                scan.channels[channel.id] = channel
+            elif opcode == 0x05:
+                raise ValueError("unchunked messages are not written by our recorder")
+            elif opcode == 0x06:
+                scan.chunks.append(_scan_chunk(content, pos, end, scan))
+            elif opcode == 0x07:
+                if not scan.chunks:
+                    raise ValueError("message index before any chunk")
+                (cid,) = struct.unpack_from("<H", content, 0)
+                scan.chunks[-1].index_records.append((cid, pos, end))
+            elif opcode in (0x0F, 0x02):  # data end / footer: an old summary follows
+                break
+        except Exception:  # any parse failure marks the start of the damaged tail
+            break
+        pos = end
+        scan.good_end = end
+    return scan
+
+
+def _repair_mcap(sfile: Path) -> tuple[int, bool]:
+    """Repair an MCAP file in place; returns (dropped bytes, summary rewritten).
+
+    Keeps every complete chunk (and the message indexes written after it), cuts the
+    rest, writes the last chunk's message index if it was lost, then appends the data
+    end record, the summary (schemas, channels, chunk indexes, statistics, summary
+    offsets) and the footer.
+    """
+    from mcap.data_stream import RecordBuilder
+    from mcap.records import (
+        ChunkIndex,
+        DataEnd,
+        Footer,
+        Header,
+        MessageIndex,
+        Statistics,
+        SummaryOffset,
+    )
+
+    data = sfile.read_bytes()
+    if len(data) < 8 or data[:8] != _MCAP_MAGIC:
+        raise BagCorruptError(f"{sfile} is not an MCAP file (bad magic)")
+    if len(data) >= 16 and data[-8:] == _MCAP_MAGIC:
+        return 0, False  # complete file with footer
+    scan = _scan_mcap(memoryview(data))
+    cut = scan.good_end
+    builder = RecordBuilder()
+    if cut == 8:  # not even the header record survived
+        Header(profile="ros2", library="lar bag repair").write(builder)
+    if scan.chunks and set(c for c, _, _ in scan.chunks[-1].index_records) != set(
+        scan.chunks[-1].index
+    ):
+        last = scan.chunks[-1]  # its message index is incomplete: write it anew
+        cut = last.end
+        last.index_records = []
+        for cid, entries in sorted(last.index.items()):
+            start = cut + builder.count
+            MessageIndex(channel_id=cid, records=entries).write(builder)
+            last.index_records.append((cid, start, cut + builder.count))
+    dropped = len(data) - cut
+    DataEnd(data_section_crc=0).write(builder)
+    summary_start = cut + builder.count
+    chunk_index = [
+        ChunkIndex(
+            message_start_time=c.message_start_time if c.index else 0,
+            message_end_time=c.message_end_time if c.index else 0,
+            chunk_start_offset=c.start,
+            chunk_length=c.end - c.start,
+            message_index_offsets={cid: s for cid, s, _ in c.index_records},
+            message_index_length=sum(e - s for _, s, e in c.index_records),
+            compression=c.compression,
+            compressed_size=c.compressed_size,
+            uncompressed_size=c.uncompressed_size,
+        )
+        for c in scan.chunks
+    ]
+    groups: list[tuple[int, int, int]] = []
+    records: tuple[tuple[int, list[Any]], ...] = (
+        (0x03, list(scan.schemas.values())),
+        (0x04, list(scan.channels.values())),
+        (0x08, chunk_index),
+    )
+    for opcode, group in records:
+        start = builder.count
+        for record in group:
+            record.write(builder)
+        if builder.count > start:
+            groups.append((opcode, cut + start, builder.count - start))
+    counts: dict[int, int] = {}
+    times = [t for c in scan.chunks for e in c.index.values() for t, _ in e]
+    for c in scan.chunks:
+        for cid, entries in c.index.items():
+            counts[cid] = counts.get(cid, 0) + len(entries)
+    start = builder.count
+    Statistics(
+        message_count=len(times),
+        schema_count=len(scan.schemas),
+        channel_count=len(scan.channels),
+        attachment_count=0,
+        metadata_count=0,
+        chunk_count=len(chunk_index),
+        message_start_time=min(times, default=0),
+        message_end_time=max(times, default=0),
+        channel_message_counts=dict(sorted(counts.items())),
+    ).write(builder)
+    groups.append((0x0B, cut + start, builder.count - start))
+    offsets_start = cut + builder.count
+    for opcode, gstart, glen in groups:
+        SummaryOffset(group_opcode=opcode, group_start=gstart, group_length=glen).write(builder)
+    Footer(summary_start=summary_start, summary_offset_start=offsets_start, summary_crc=0).write(
+        builder
+    )
+    tail = builder.end() + _MCAP_MAGIC
+    with sfile.open("r+b") as fh:
+        fh.truncate(cut)
+        fh.seek(cut)
+        fh.write(tail)
+        fh.flush()
+        os.fsync(fh.fileno())
+    return dropped, True
+
+
+def _type_hash(msgtype: str) -> str:
+    """RIHS01 hash of ``msgtype`` from the typestore ('' if unknown)."""
+    try:
+        ensure_type(default_typestore(), msgtype)
+        return str(default_typestore().hash_rihs01(msgtype))
+    except (BagError, KeyError):
+        return ""
+
+
+def _write_metadata(path: Path, sfile: Path) -> None:
+    """Write ``metadata.yaml`` (rosbag2 version 9) describing the storage file."""
+    from rosbags.rosbag2 import Reader, ReaderError
+    from rosbags.rosbag2.metadata import dump_qos_v9
+
+    try:
+        reader = Reader(sfile)
+        reader.open()
+    except (ReaderError, sqlite3.DatabaseError, struct.error, ValueError) as exc:
+        raise BagCorruptError(
+            f"bag {path}: storage file {sfile.name} is unreadable: {exc}"
+        ) from None
+    try:
+        conns = list(reader.connections)
+        counts = {c.id: 0 for c in conns}
+        t_min, t_max = 2**63 - 1, 0
+        for conn, t_ns, _ in reader.messages():
+            counts[conn.id] += 1
+            t_min, t_max = min(t_min, t_ns), max(t_max, t_ns)
+    except (ReaderError, sqlite3.DatabaseError, struct.error, ValueError) as exc:
+        raise BagCorruptError(f"bag {path}: storage file {sfile.name} is damaged: {exc}") from None
+    finally:
+        reader.close()
+    total = sum(counts.values())
+    start = t_min if total else 0
+    duration = max(0, t_max - t_min) if total else 0
+    info = {
+        "version": 9,
+        "storage_identifier": "mcap" if sfile.suffix == ".mcap" else "sqlite3",
+        "relative_file_paths": [sfile.name],
+        "duration": {"nanoseconds": duration},
+        "starting_time": {"nanoseconds_since_epoch": start},
+        "message_count": total,
+        "topics_with_message_count": [
+            {
+                "topic_metadata": {
+                    "name": c.topic,
+                    "type": c.msgtype,
+                    "serialization_format": c.ext.serialization_format,
+                    "offered_qos_profiles": dump_qos_v9(list(c.ext.offered_qos_profiles)),
+                    "type_description_hash": c.digest or _type_hash(c.msgtype),
+                },
+                "message_count": counts[c.id],
+            }
+            for c in conns
+        ],
+        "compression_format": "",
+        "compression_mode": "",
+        "files": [
+            {
+                "path": sfile.name,
+                "starting_time": {"nanoseconds_since_epoch": start},
+                "duration": {"nanoseconds": duration},
+                "message_count": total,
+            }
+        ],
+        "custom_data": {"repaired_by": "lar bag repair"},
+        "ros_distro": "rosbags",
+    }
+    tmp = path / "metadata.yaml.tmp"
+    tmp.write_text(yaml.safe_dump({"rosbag2_bagfile_information": info}, sort_keys=False), "utf8")
+    tmp.replace(path / "metadata.yaml")
