@@ -147,7 +147,7 @@ def simulate_linear(
     """
     import scipy.linalg
 
-    from lar_controller.design.pipeline import augment_winch
+    from lar_controller.design.augment import augment_winch
 
     A, B, G, C = model
     At, Bt, Gt, Ct = augment_winch(A, B, G, C)

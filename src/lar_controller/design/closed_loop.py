@@ -17,8 +17,10 @@ from collections.abc import Sequence
 import numpy as np
 import scipy.linalg
 
+from lar_controller.design.augment import augment_winch
+from lar_controller.design.checks import check_shape
+from lar_controller.design.discretize import noise_covariance_zoh, zoh_matrices
 from lar_controller.design.gauss_markov import GaussMarkov, shaping_filter
-from lar_controller.design.pipeline import _check_shape, _zoh, augment_winch, noise_covariance_zoh
 from lar_controller.errors import DesignError
 from lar_controller.gains import GainSet
 
@@ -71,7 +73,7 @@ def _lqg_loop(gains: GainSet, A: object, B: object, G: object, C: object,
                f"{gains.n_aug} and {gains.K.shape[0]}")
         raise DesignError(msg)
     BG = np.hstack([model.B, model.G])
-    Ap, BGp = _zoh(model.A, BG, 1.0 / gains.rate_hz)
+    Ap, BGp = zoh_matrices(model.A, BG, 1.0 / gains.rate_hz)
     Bp, Gp = BGp[:, :m], BGp[:, m:]
     n_e = gains.Ad.shape[0]
     Czp = gains.Cz[:, :n]
@@ -185,13 +187,13 @@ def pid_closed_loop(
     """
     model = augment_winch(A, B, G, C, zeta=zeta, omega_n=omega_n)
     m = model.B.shape[1]
-    W = _check_shape("winch_positions", winch_positions, m, 3)
+    W = check_shape("winch_positions", winch_positions, m, 3)
     r = np.asarray(platform_position, dtype=float).reshape(3)
     if model.C.shape[0] != 3:
         msg = f"pid_closed_loop: C must give the platform position (3 rows), got {model.C.shape}"
         raise DesignError(msg)
     Ts = 1.0 / float(rate_hz)
-    Ap, Bp = _zoh(model.A, model.B, Ts)
+    Ap, Bp = zoh_matrices(model.A, model.B, Ts)
     N = (r - W) / np.linalg.norm(r - W, axis=1)[:, None]
     E = -N @ model.C  # e = E x̃
     alpha = derivative_filter_tau / (derivative_filter_tau + Ts)
@@ -223,7 +225,7 @@ def discrete_modes(M: object, rate_hz: float) -> tuple[np.ndarray, np.ndarray, n
     damping : numpy.ndarray
         Damping ratio of each (negative: growing).
     """
-    z = np.linalg.eigvals(_check_shape("M", M, square=True))
+    z = np.linalg.eigvals(check_shape("M", M, square=True))
     z = z[np.argsort(-np.abs(z))]
     with np.errstate(divide="ignore", invalid="ignore"):
         s = np.log(z.astype(complex)) * float(rate_hz)

@@ -34,8 +34,9 @@ from typing import TYPE_CHECKING
 import numpy as np
 import scipy.linalg
 
+from lar_controller.design.augment import augment_winch
 from lar_controller.design.closed_loop import lqg_closed_loop, pid_closed_loop
-from lar_controller.design.pipeline import augment_winch, noise_covariance_zoh
+from lar_controller.design.discretize import noise_covariance_zoh
 from lar_controller.errors import ControllerError
 from lar_controller.interface import ControllerContext, Measurement
 from lar_controller.limits import limit_command

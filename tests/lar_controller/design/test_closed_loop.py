@@ -7,8 +7,10 @@ import pytest
 import scipy.linalg
 from ctrl_toys import LEASH_EQ, PLATFORM_MASS, SETPOINT, WINCHES, make_measurement, toy_tether_model
 
+from lar_controller.design.augment import augment_winch
 from lar_controller.design.closed_loop import discrete_modes, lqg_closed_loop, pid_closed_loop
-from lar_controller.design.pipeline import augment_winch, c2d_zoh, design_gains
+from lar_controller.design.discretize import c2d_zoh
+from lar_controller.design.pipeline import design_gains
 from lar_controller.errors import DesignError
 from lar_controller.interface import ControllerContext
 from lar_controller.registry import make_controller

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 import scipy.linalg
 
+from lar_controller.design.discretize import noise_covariance_zoh
 from lar_controller.design.gauss_markov import (
     TABLE_6_3,
     GaussMarkov,
@@ -14,7 +15,6 @@ from lar_controller.design.gauss_markov import (
     fit_gauss_markov,
     shaping_filter,
 )
-from lar_controller.design.pipeline import noise_covariance_zoh
 from lar_controller.errors import DesignError
 
 
