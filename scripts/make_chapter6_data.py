@@ -58,7 +58,7 @@ def make_may27() -> Path:
 
 def make_mar11() -> Path:
     """The complete model's leash force in the flight-1 wind (passive)."""
-    from lar_sim_node.cli.cmd_simulate import run_passive
+    from lar_sim_node.studies.passive import run_passive
 
     sc = load_scenario("flight_2004_03_11")
     out = run_passive(sc, duration=MAR11_DURATION_S, seed=MAR11_SEED)

@@ -20,6 +20,7 @@ import sys
 import traceback
 from collections.abc import Sequence
 
+from lar_sim_node.cli.common import configure_logging
 from lar_sim_node.errors import LarConfigError, LarError
 
 __all__ = ["build_parser", "main"]
@@ -47,6 +48,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     if not getattr(args, "func", None):
         parser.print_help()
         return 2
+    configure_logging()
     try:
         return int(args.func(args) or 0)
     except LarConfigError as exc:

@@ -12,14 +12,14 @@ from pathlib import Path
 
 import numpy as np
 
-from lar_sim_node.cli.common import Progress, emit, to_jsonable
+from lar_sim_node.cli.common import Progress, emit
 from lar_sim_node.config.loader import add_scenario_arguments, scenario_from_args
 from lar_sim_node.errors import LarConfigError
-from lar_sim_node.model.scenario import Scenario
-from lar_sim_node.plant import Plant, PlantOutputs
+from lar_sim_node.io.jsonable import to_jsonable
 from lar_sim_node.sim.summary import histories_of, summarize
+from lar_sim_node.studies.passive import run_passive
 
-__all__ = ["register", "run_passive", "save_histories"]
+__all__ = ["register", "save_histories"]
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -35,23 +35,6 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("--out", type=Path, help="save the full time histories (.npz)")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=run)
-
-
-def run_passive(sc: Scenario, *, duration: float, seed: int,
-                progress: Progress | None = None, window: int = 500) -> PlantOutputs:
-    """Plant only, winches fixed (u = 0): the passive system of chapter 4."""
-    plant = Plant(sc, seed=seed, duration=duration)
-    n = round(duration / sc.simulation.dt)
-    parts = []
-    zeros = np.zeros((window, plant.n_tethers))
-    done = 0
-    while done < n:
-        k = min(window, n - done)
-        parts.append(plant.advance(zeros[:k], zeros[:k]))
-        done += k
-        if progress is not None:
-            progress(done * sc.simulation.dt)
-    return PlantOutputs.concatenate(parts)
 
 
 def save_histories(path: Path, histories: dict[str, np.ndarray], meta: dict[str, object]) -> None:

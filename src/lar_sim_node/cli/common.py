@@ -1,34 +1,39 @@
-"""Helpers shared by the CLI subcommands: JSON output, progress bar, number formatting."""
+"""Helpers shared by the CLI subcommands: JSON output, progress bar, number formatting, and
+the stderr handler that shows the library's progress log lines to the user."""
 
 from __future__ import annotations
 
 import json
+import logging
 import sys
 import time
 from collections.abc import Mapping
-from enum import Enum
 
-import numpy as np
+from lar_sim_node.io.jsonable import to_jsonable
 
-__all__ = ["Progress", "emit", "to_jsonable"]
+__all__ = ["Progress", "configure_logging", "emit"]
 
 
-def to_jsonable(obj: object) -> object:
-    """NumPy arrays/scalars → lists/floats, recursively; NaN → None."""
-    if isinstance(obj, Mapping):
-        return {str(k): to_jsonable(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [to_jsonable(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return to_jsonable(obj.tolist())
-    if isinstance(obj, (np.floating, float)):
-        f = float(obj)
-        return None if not np.isfinite(f) else f
-    if isinstance(obj, np.integer):
-        return int(obj)
-    if isinstance(obj, Enum):
-        return obj.value
-    return obj
+def configure_logging(level: int = logging.INFO) -> None:
+    """Show the log lines of ``lar_sim_node`` (e.g. "lar: designing lqg gains ...") on stderr.
+
+    The library logs through :mod:`logging` and never prints; the ``lar`` command adds one
+    handler that writes each message as it is, on its own line. Idempotent.
+    """
+    root = logging.getLogger("lar_sim_node")
+    if not any(isinstance(h, _StderrHandler) for h in root.handlers):
+        handler = _StderrHandler()
+        handler.setFormatter(logging.Formatter("%(message)s"))
+        root.addHandler(handler)
+    root.setLevel(level)
+
+
+class _StderrHandler(logging.StreamHandler):  # type: ignore[type-arg]
+    """Writes to whatever ``sys.stderr`` is at the time of the record (it may be swapped)."""
+
+    def emit(self, record: logging.LogRecord) -> None:
+        self.stream = sys.stderr
+        super().emit(record)
 
 
 def _fmt(v: object) -> str:

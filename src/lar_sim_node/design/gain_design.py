@@ -28,9 +28,9 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 import json
+import logging
 import math
 import os
-import sys
 import time
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
@@ -60,6 +60,8 @@ __all__ = [
     "design_model",
     "resolve_controller_params",
 ]
+
+logger = logging.getLogger(__name__)
 
 DESIGN_KINDS = ("lqr", "lqg", "ff_lqg", "ff_pid")
 """Designs ``lar design`` makes (``lqr``: the full-state gain only, for studies)."""
@@ -377,7 +379,8 @@ def cached_gains(sc: Scenario, kind: str, *, rate_hz: float | None = None,
     """Path of the automatic gain set of ``kind`` for ``sc``, designing it if needed.
 
     The file is ``<cache_dir>/<scenario>-<kind>-<rate>hz-<key>.npz`` and is written
-    atomically; a progress line goes to stderr while designing (unless ``quiet``).
+    atomically; while designing, two progress lines go to the ``logging`` logger of this
+    module at INFO level (unless ``quiet``); the ``lar`` command shows them on stderr.
     """
     rate = _rate_of(sc, rate_hz)
     opt = options or DesignOptions()
@@ -385,8 +388,8 @@ def cached_gains(sc: Scenario, kind: str, *, rate_hz: float | None = None,
     if path.exists():
         return path
     if not quiet:
-        print(f"lar: designing {kind} gains for {sc.name} at {rate:g} Hz (cached in "
-              f"{path.parent})", file=sys.stderr, flush=True)
+        logger.info("lar: designing %s gains for %s at %g Hz (cached in %s)", kind, sc.name,
+                    rate, path.parent)
     t0 = time.perf_counter()
     gains, _ = design_for_scenario(sc, kind, rate_hz=rate, options=opt)
     try:
@@ -398,8 +401,7 @@ def cached_gains(sc: Scenario, kind: str, *, rate_hz: float | None = None,
         raise LarError(f"cannot write the gain cache {path}: {exc} (set LAR_GAINS_CACHE "
                        "to a writable directory)") from None
     if not quiet:
-        print(f"lar: {kind} gains designed in {time.perf_counter() - t0:.1f} s",
-              file=sys.stderr, flush=True)
+        logger.info("lar: %s gains designed in %.1f s", kind, time.perf_counter() - t0)
     return path
 
 

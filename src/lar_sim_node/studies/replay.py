@@ -523,7 +523,7 @@ def write_report(res: ReplayResult, out: str | Path) -> dict[str, Path]:
     paths = {k: out / f for k, f in (("json", "report.json"), ("md", "report.md"),
                                       ("positions", "positions.png"), ("psd", "psd.png"),
                                       ("tensions", "tensions.png"))}
-    from lar_sim_node.cli.common import to_jsonable
+    from lar_sim_node.io.jsonable import to_jsonable
 
     doc = {**res.numbers(), "timing": {"wall_s": res.wall_time,
                                        "rtf": float(res.t[-1]) / max(res.wall_time, 1e-9)}}
