@@ -43,7 +43,7 @@ def run(args: argparse.Namespace) -> int:
         from lar_sim_node.bench import design as bench_design
         result = dict(bench_design.run())
     else:
-        from lar_sim_node.io.recorder import bench_record, bench_record_graph, bench_write
+        from lar_sim_node.bench.record import bench_record, bench_record_graph, bench_write
 
         result = {"writer_msgs_per_s": bench_write()}
         result.update({f"flood_{k}": v for k, v in bench_record().items()})

@@ -25,10 +25,7 @@ files (and ``lar bag repair``) handle.
 from __future__ import annotations
 
 import fnmatch
-import math
-import shutil
 import sys
-import tempfile
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -36,7 +33,7 @@ from enum import Enum
 from pathlib import Path
 
 from lar_msgs.topics import CLOCK, DIAGNOSTICS, TOPICS
-from lar_sim_node.io.bag import BagWriter, StorageFormat, default_typestore
+from lar_sim_node.io.bag import StorageFormat, default_typestore
 
 __all__ = [
     "DEFAULT_PATTERNS",
@@ -44,9 +41,6 @@ __all__ = [
     "Stamper",
     "TopicFilter",
     "bag_gaps",
-    "bench_record",
-    "bench_record_graph",
-    "bench_write",
     "has_header",
     "header_stamp_ns",
     "recorder_command",
@@ -271,110 +265,6 @@ def recorder_command(
     return cmd
 
 
-def bench_write(n: int = 100_000, storage: StorageFormat = StorageFormat.MCAP) -> float:
-    """Messages per second :class:`BagWriter` sustains (in-process, no DDS).
-
-    Writes ``n`` serialized ``sensor_msgs/JointState`` load-cell messages (4 efforts,
-    the size of ``/lar/load_cells``) with the default 1 s flush into a temporary bag,
-    closes it and returns n / elapsed wall time [msg/s]. For ``lar bench record``.
-    """
-    ts = default_typestore()
-    T = ts.types
-    import numpy as np
-
-    msg = T["sensor_msgs/msg/JointState"](
-        T["std_msgs/msg/Header"](T["builtin_interfaces/msg/Time"](1, 2), ""),
-        ["tether_1", "tether_2", "tether_3", "leash"],
-        np.zeros(0),
-        np.zeros(0),
-        np.array([1400.0, 1300.0, 1350.0, 3000.0]),
-    )
-    data = bytes(ts.serialize_cdr(msg, "sensor_msgs/msg/JointState"))
-    tmp = Path(tempfile.mkdtemp(prefix="lar_bench_record_"))
-    try:
-        t0 = time.perf_counter()
-        with BagWriter(tmp / "bag", storage=storage) as w:
-            for i in range(n):
-                w.write("/lar/load_cells", "sensor_msgs/msg/JointState", i * 1_000_000, data)
-        return n / (time.perf_counter() - t0)
-    finally:
-        shutil.rmtree(tmp, ignore_errors=True)
-
-
-def bench_record(
-    n: int = 20_000, *, domain_id: int | None = None, timeout_s: float = 90.0
-) -> dict[str, float]:
-    """Recorder throughput over DDS: a flooding publisher process → a recorder process.
-
-    Starts :mod:`lar_sim_node.nodes.recorder_node` and
-    :mod:`lar_sim_node.nodes.bench_publisher_node`
-    as their own processes on loopback (``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST``, a
-    fresh ``ROS_DOMAIN_ID`` unless given), lets the publisher send ``n`` load-cell messages
-    as fast as one rclpy process can, stops the recorder with SIGINT and reads the bag.
-
-    Returns
-    -------
-    dict
-        ``published`` and ``recorded`` [msgs], ``dropped`` = published − recorded,
-        ``publish_rate`` [msg/s] (how fast the publisher sent), ``recorder_rate`` [msg/s]
-        (recorded / span of receive times: what the recorder sustained; a lower bound on
-        its capacity when nothing was dropped).
-    """
-    import os
-    import random
-    import signal
-    import subprocess
-
-    from lar_sim_node.io.bag import bag_info
-
-    env = dict(os.environ)
-    env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
-    env["ROS_DOMAIN_ID"] = str(domain_id if domain_id is not None else random.randint(1, 100))
-    topic = f"/lar/bench_{os.getpid()}"
-    tmp = Path(tempfile.mkdtemp(prefix="lar_bench_record_"))
-    bag = tmp / "bag"
-    rec = subprocess.Popen(
-        recorder_command(
-            bag,
-            topics=[f"{topic}:sensor_msgs/msg/JointState"],
-            stamp="receive",
-            wait_publishers=[topic],
-        ),
-        env=env,
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.DEVNULL,
-    )
-    pub = subprocess.Popen(
-        [sys.executable, "-m", "lar_sim_node.nodes.bench_publisher_node", topic, str(n)],
-        env=env,
-        stdout=subprocess.PIPE,
-        text=True,
-    )
-    try:
-        out, _ = pub.communicate(timeout=timeout_s)
-        lines = out.split()
-        if "done" not in lines:
-            raise RuntimeError(f"bench publisher failed: {out.strip()!r}")
-        elapsed = float(lines[lines.index("done") + 1])
-        rec.send_signal(signal.SIGINT)
-        rec.wait(timeout=30)
-        info = bag_info(bag)
-        recorded = info.message_count
-        return {
-            "published": float(n),
-            "recorded": float(recorded),
-            "dropped": float(n - recorded),
-            "publish_rate": n / elapsed if elapsed > 0 else math.inf,
-            "recorder_rate": recorded / info.duration_s if info.duration_s > 0 else math.inf,
-        }
-    finally:
-        for p in (pub, rec):
-            if p.poll() is None:
-                p.kill()
-                p.wait()
-        shutil.rmtree(tmp, ignore_errors=True)
-
-
 def bag_gaps(path: str | Path) -> dict[str, int]:
     """Samples missing per periodic topic of a bag of the LAR graph.
 
@@ -410,39 +300,3 @@ def bag_gaps(path: str | Path) -> dict[str, int]:
             expected = round((max(stamps) - min(stamps)) / period) + 1
             gaps[topic] = expected - len(stamps)
     return gaps
-
-
-def bench_record_graph(
-    scenario: str = "symmetric", duration_s: float = 10.0, controller: str | None = None
-) -> dict[str, float]:
-    """Recorder in a lockstep run of the graph (``lar run SCENARIO --record``): drops.
-
-    Returns ``recorded`` [msgs], ``dropped`` (sum of :func:`bag_gaps`), ``rtf`` of the run
-    and ``record_rate`` (recorded messages per wall second of the run) [msg/s].
-    """
-    from lar_sim_node.io.bag import bag_info
-    from lar_sim_node.launch.launcher import LaunchOptions, run_graph
-
-    tmp = Path(tempfile.mkdtemp(prefix="lar_bench_graph_record_"))
-    try:
-        out = run_graph(
-            LaunchOptions(
-                scenario=scenario,
-                controller=controller,
-                duration=duration_s,
-                run_dir=tmp / "run",
-                record=tmp / "bag",
-            )
-        )
-        if out.message:
-            raise RuntimeError(f"lar run {scenario}: {out.message}")
-        info = bag_info(tmp / "bag")
-        wall = float(out.summary.get("wall_s", out.summary.get("wall_time_s", math.nan)))  # type: ignore[arg-type]
-        return {
-            "recorded": float(info.message_count),
-            "dropped": float(sum(bag_gaps(tmp / "bag").values())),
-            "rtf": float(out.summary.get("rtf", math.nan)),  # type: ignore[arg-type]
-            "record_rate": info.message_count / wall if wall > 0 else math.nan,
-        }
-    finally:
-        shutil.rmtree(tmp, ignore_errors=True)

@@ -14,7 +14,6 @@ from lar_sim_node.io.recorder import (
     Stamper,
     StampPolicy,
     TopicFilter,
-    bench_write,
     recorder_command,
 )
 
@@ -115,11 +114,6 @@ def test_recorder_command_for_the_launcher(tmp_path: Path) -> None:
     args = _parse(cmd[3:])
     assert args.out == tmp_path / "bag" and args.topics == ["/lar/*", "/clock"]
     assert args.storage == "sqlite3" and args.duration == 2.0 and args.flush_period == 0.5
-
-
-def test_bench_write_reports_a_rate() -> None:
-    rate = bench_write(2000)
-    assert rate > 1000.0  # msgs/s; the figure itself is measured by `lar bench record`
 
 
 def test_bag_gaps_counts_missing_samples(tmp_path: Path) -> None:

@@ -357,7 +357,7 @@ def test_cli_errors_before_ros_starts(
 
 def test_bench_record_floods_without_loss() -> None:
     """The `lar bench record` measurement: a flooding publisher, nothing dropped."""
-    from lar_sim_node.io.recorder import bench_record
+    from lar_sim_node.bench.record import bench_record
 
     result = bench_record(3000)
     assert result["published"] == 3000 and result["dropped"] == 0
