@@ -3,7 +3,7 @@
 
 The thesis' flight logs are not available. Each record here is what the field rig would
 have logged (10 Hz GPS fixes, load cells, anemometer, winch encoders; schema of
-:mod:`lar_sim_node.io.flight_csv`) during a run of our *complete* model: the rigid-body
+:mod:`lar_sim_node.io.flight`) during a run of our *complete* model: the rigid-body
 aerostat BOB, the leash and tethers, the turbulent wind of the flight's scenario, and the
 controller as flown (none in 2004; the field PID in 2005). They exist to exercise
 ``lar replay`` (sections 4.2.1 and 5.2.3); they are not measurements.
@@ -41,7 +41,7 @@ import numpy as np
 from lar_sim_node.model import aerostat as aero_model
 from lar_sim_node.kernels import aerostat as ak
 from lar_sim_node.config.loader import load_scenario
-from lar_sim_node.io.flight_csv import FlightRecord, flight_from_histories, write_flight_csv
+from lar_sim_node.io.flight import FlightRecord, flight_from_histories, write_flight_csv
 from lar_sim_node.sim.loop import run_in_process
 from lar_sim_node.model.scenario import Scenario
 

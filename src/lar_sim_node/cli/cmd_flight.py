@@ -1,6 +1,6 @@
 """``lar import-flight CSV OUT_BAG`` and ``lar export BAG OUT.csv``: flight data ⇄ bags.
 
-The CSV schema is documented in :mod:`lar_sim_node.io.flight_csv` and ``docs/recording.md``.
+The CSV schema is documented in :mod:`lar_sim_node.io.flight` and ``docs/recording.md``.
 """
 
 from __future__ import annotations
@@ -13,7 +13,7 @@ __all__ = ["register"]
 
 def _import(args: argparse.Namespace) -> int:
     from lar_sim_node.io.bag import StorageFormat
-    from lar_sim_node.io.flight_csv import import_flight_csv
+    from lar_sim_node.io.flight import import_flight_csv
 
     n = import_flight_csv(args.csv, args.out, storage=StorageFormat(args.storage))
     print(f"wrote {n} messages to {args.out}")
@@ -21,7 +21,7 @@ def _import(args: argparse.Namespace) -> int:
 
 
 def _export(args: argparse.Namespace) -> int:
-    from lar_sim_node.io.flight_csv import export_bag_csv
+    from lar_sim_node.io.flight import export_bag_csv
 
     if args.out.exists() and not args.force:
         from lar_sim_node.errors import LarConfigError

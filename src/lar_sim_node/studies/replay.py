@@ -42,7 +42,7 @@ from pathlib import Path
 import numpy as np
 
 from lar_sim_node.errors import LarConfigError, LarError
-from lar_sim_node.io.flight_csv import FlightDataError, FlightRecord, bag_to_flight, read_flight_csv
+from lar_sim_node.io.flight import FlightDataError, FlightRecord, bag_to_flight, read_flight_csv
 from lar_sim_node.model.scenario import Scenario
 
 __all__ = [

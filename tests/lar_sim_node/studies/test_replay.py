@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from lar_sim_node.io.bag import BagCorruptError
-from lar_sim_node.io.flight_csv import FlightDataError, FlightRecord, flight_to_bag, read_flight_csv
+from lar_sim_node.io.flight import FlightDataError, FlightRecord, flight_to_bag, read_flight_csv
 from lar_sim_node.studies.replay import (
     ReplayResult,
     load_flight,
