@@ -39,7 +39,7 @@ from lar_controller.design.closed_loop import lqg_closed_loop, pid_closed_loop
 from lar_controller.design.discretize import noise_covariance_zoh
 from lar_controller.errors import ControllerError
 from lar_controller.interface import ControllerContext, Measurement
-from lar_controller.limits import limit_command
+from lar_controller.laws.full_state import FullStateLqr
 from lar_controller.registry import make_controller
 from lar_sim_node.errors import LarConfigError, LarError
 
@@ -443,20 +443,16 @@ def _make_law(controller: str, ctx: ControllerContext, params: Mapping[str, obje
     """A function ``(measurement, true state, w deviation [N]) -> command [m/s]``."""
     dt = 1.0 / ctx.rate_hz
     if controller in FULL_STATE:
-        if gains is None or gains.K.size == 0:
+        if gains is None:
             raise LarConfigError(f"{controller}: needs a gain set with a feedback gain K")
-        if controller == "ff_lqr" and not gains.has_feedforward:
-            raise LarConfigError("ff_lqr: needs a gain set with a feedforward gain (ff_lqg)")
-        K = gains.K[:, : gains.n_aug or None]  # the plant part of an LQG's [K_x K_s]
-        Kff = gains.Kff if controller == "ff_lqr" else np.zeros((K.shape[0], 3))
-        prev = {"u": np.zeros(K.shape[0])}
+        try:
+            fs = FullStateLqr(gains, feedforward=controller == "ff_lqr",
+                              max_speed=ctx.max_speed, max_accel=ctx.max_accel)
+        except ControllerError as exc:
+            raise LarConfigError(str(exc)) from None
 
         def full_state(meas: Measurement, x: np.ndarray, w: np.ndarray) -> np.ndarray:
-            raw = -K @ x - Kff @ (w / gains.platform_mass)
-            u = limit_command(raw, prev["u"], max_speed=ctx.max_speed,
-                              max_accel=ctx.max_accel, dt=dt)
-            prev["u"] = u
-            return u
+            return fs.update(x, w, dt)
 
         return full_state
     p = dict(params or {})
