@@ -66,30 +66,14 @@ def frequency_response(lm: LinearModel, winch: int, freqs_hz: np.ndarray
 
 
 def _plot(path: Path, f: np.ndarray, mag: np.ndarray, ph: np.ndarray, title: str) -> None:
-    import matplotlib
+    from lar_sim_node.studies.figures import bode_figure
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, axes = plt.subplots(2, 3, figsize=(12, 6), sharex=True)
-    for k, name in enumerate("xyz"):
-        axes[0, k].semilogx(f, 20.0 * np.log10(np.maximum(mag[k], 1e-300)))
-        axes[0, k].set_title(f"platform {name}")
-        axes[1, k].semilogx(f, ph[k])
-        axes[1, k].set_xlabel("frequency [Hz]")
-        for ax in axes[:, k]:
-            ax.grid(True, which="both", alpha=0.3)
-    axes[0, 0].set_ylabel("magnitude [dB re 1 m/m]")
-    axes[1, 0].set_ylabel("phase [deg]")
-    fig.suptitle(title)
-    fig.tight_layout()
+    fig = bode_figure(f, mag, ph, title)
     path.parent.mkdir(parents=True, exist_ok=True)
     try:
         fig.savefig(path, dpi=110)
     except OSError as exc:
         raise LarError(f"cannot write {path}: {exc}") from None
-    finally:
-        plt.close(fig)
 
 
 def run(args: argparse.Namespace) -> int:

@@ -149,12 +149,9 @@ def _load_npz(path: str) -> dict[str, np.ndarray]:
 
 
 def _psd(args: argparse.Namespace) -> int:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
     from scipy import signal
 
+    from lar_sim_node.studies.figures import gust_psd_figure, inertial_slope
     from lar_wind.spectra import psd
 
     d = _load_npz(args.file)
@@ -173,39 +170,19 @@ def _psd(args: argparse.Namespace) -> int:
     nper = min(4096, 2 ** int(math.log2(t.size // 4)))
     meta = json.loads(str(d["metadata"])) if "metadata" in d else {}
     f, S = signal.welch(X, fs=fs, nperseg=nper, axis=0, detrend="linear")
-    fig, axes = plt.subplots(3, 1, figsize=(7.0, 9.0), sharex=True)
-    names = ("along-wind u", "lateral v", "vertical w")
     # inertial range: well above the spectral knee U/(2π a L), and below 0.1/dt of the
     # gust records, where the lookup's linear interpolation in time (power response
     # sinc²(f dt)) still passes > 97 % of the power
     dt_rec = float(meta.get("field", {}).get("dt", 0.05))
     f_hi = min(0.4 * fs, 0.1 / dt_rec)
     band = (f >= 10.0 * U / (2.0 * math.pi * 1.339 * float(L.min()))) & (f <= f_hi)
-    slopes = []
-    for c, ax in enumerate(axes):
-        target = psd(f[1:], float(sig[c]), float(L[c]), U, "uvw"[c])
-        ax.loglog(f[1:], S[1:, c], lw=0.8, label="simulated (Welch)")
-        ax.loglog(f[1:], target, "k--", lw=1.2, label="von Kármán target (eq. 3.29)")
-        slope = math.nan
-        if band.sum() > 3:
-            slope = float(np.polyfit(np.log(f[band]), np.log(S[band, c]), 1)[0])
-        slopes.append(slope)
-        if band.sum() > 3:
-            f0 = f[band][0]
-            ax.loglog(f[band], S[band, c][0] * (f[band] / f0) ** (-5.0 / 3.0), ":", color="tab:red",
-                      lw=1.5, label=f"−5/3 (fit {slope:.2f})")
-        ax.set_ylabel(f"S {names[c][-1]} [m²/s²/Hz]")
-        ax.set_title(f"{names[c]}: σ = {np.std(X[:, c]):.3f} m/s (target {sig[c]:.3f})",
-                     fontsize=9)
-        ax.grid(True, which="both", alpha=0.3)
-        ax.legend(fontsize=8, loc="lower left")
-    axes[-1].set_xlabel("frequency [Hz]")
-    fig.suptitle(f"Gust PSD at {heights[k]:g} m — {meta.get('scenario', '')} "
-                 f"(seed {meta.get('seed', '?')}, {t[-1] - t[0]:g} s)", fontsize=10)
-    fig.tight_layout()
+    targets = np.array([psd(f[1:], float(sig[c]), float(L[c]), U, "uvw"[c]) for c in range(3)])
+    slopes = [inertial_slope(f, S[:, c], band) for c in range(3)]
+    fig = gust_psd_figure(f, S, X, targets, sig, band,
+                          f"Gust PSD at {heights[k]:g} m — {meta.get('scenario', '')} "
+                          f"(seed {meta.get('seed', '?')}, {t[-1] - t[0]:g} s)")
     out = Path(args.out) if args.out else Path(args.file).with_suffix(".png")
     fig.savefig(out, dpi=110)
-    plt.close(fig)
     print(f"wrote {out}: height {heights[k]:g} m, inertial-range slopes "
           f"u {slopes[0]:.3f}, v {slopes[1]:.3f}, w {slopes[2]:.3f} (von Kármán -1.667)")
     return 0
