@@ -24,10 +24,9 @@ from lar_sim_node.design.gain_design import (
     DesignOptions,
     cache_path,
     design_for_scenario,
-    shaping_from_record,
 )
 from lar_sim_node.errors import LarConfigError
-from lar_sim_node.studies.chapter6 import closed_loop_spectral_radius
+from lar_sim_node.studies.chapter6 import closed_loop_spectral_radius, shaping_from_record
 
 __all__ = ["register", "run"]
 

@@ -32,13 +32,13 @@ import logging
 import math
 import os
 import time
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from lar_controller.design.gauss_markov import TABLE_6_3, GaussMarkov, fit_disturbance
+from lar_controller.design.gauss_markov import TABLE_6_3, GaussMarkov
 from lar_controller.design.pipeline import DEFAULT_WEIGHTS, design_gains
 from lar_controller.errors import ControllerError
 from lar_controller.gains import GainSet, check_compatible
@@ -154,19 +154,6 @@ class DesignOptions:
                 "shaping": shaping, "shaping_source": "table_6_3" if self.shaping is None
                 else "fitted", "sigma_gps": self.sigma_gps, "sigma_u": self.sigma_u,
                 "disturbance_feedback": self.disturbance_feedback}
-
-
-def shaping_from_record(path: str | Path, platform_mass: float,
-                        orders: Sequence[int] = (1, 2, 1)) -> tuple[GaussMarkov, ...]:
-    """Gauss–Markov models fitted to a leash-force record (``lar fit-gm``, Table 6.3)."""
-    from lar_sim_node.studies.chapter6 import read_force_record
-
-    rec = read_force_record(path).resampled(10.0)
-    w = (rec.w - rec.w.mean(axis=0)) / platform_mass
-    try:
-        return fit_disturbance(w, rec.dt, orders=orders)
-    except ControllerError as exc:
-        raise LarConfigError(f"{path}: {exc}") from None
 
 
 def _rate_of(sc: Scenario, rate_hz: float | None) -> float:

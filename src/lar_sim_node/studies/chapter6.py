@@ -37,6 +37,7 @@ import scipy.linalg
 from lar_controller.design.augment import augment_winch
 from lar_controller.design.closed_loop import lqg_closed_loop, pid_closed_loop
 from lar_controller.design.discretize import noise_covariance_zoh
+from lar_controller.design.gauss_markov import fit_disturbance
 from lar_controller.errors import ControllerError
 from lar_controller.interface import ControllerContext, Measurement
 from lar_controller.laws.full_state import FullStateLqr
@@ -54,6 +55,7 @@ __all__ = [
     "closed_loop_spectral_radius",
     "gauss_markov_record",
     "read_force_record",
+    "shaping_from_record",
     "simulate_linear",
     "write_force_record",
 ]
@@ -158,6 +160,17 @@ def read_force_record(path: str | Path) -> ForceRecord:
         raise LarConfigError(f"{p}: time must increase strictly (sample {k}: t = {t[k]} "
                              f"after {t[k - 1]})")
     return ForceRecord(np.ascontiguousarray(t), np.ascontiguousarray(w))
+
+
+def shaping_from_record(path: str | Path, platform_mass: float,
+                        orders: Sequence[int] = (1, 2, 1)) -> tuple[GaussMarkov, ...]:
+    """Gauss–Markov models fitted to a leash-force record (``lar fit-gm``, Table 6.3)."""
+    rec = read_force_record(path).resampled(10.0)
+    w = (rec.w - rec.w.mean(axis=0)) / platform_mass
+    try:
+        return fit_disturbance(w, rec.dt, orders=orders)
+    except ControllerError as exc:
+        raise LarConfigError(f"{path}: {exc}") from None
 
 
 def _header_rows(p: Path) -> int:

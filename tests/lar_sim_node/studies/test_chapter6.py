@@ -20,10 +20,12 @@ from lar_controller.design.gauss_markov import TABLE_6_3
 from lar_sim_node.analysis.linearize import linearize
 from lar_sim_node.config.loader import load_scenario
 from lar_sim_node.design.gain_design import DesignOptions, design_for_scenario
+from lar_sim_node.errors import LarConfigError
 from lar_sim_node.studies.chapter6 import (
     closed_loop_spectral_radius,
     gauss_markov_record,
     read_force_record,
+    shaping_from_record,
     simulate_linear,
 )
 
@@ -73,6 +75,19 @@ def test_record_is_the_generator_output() -> None:
                                 rng=np.random.default_rng(gen.MAY27_SEED), fade_in_s=20.0)
     np.testing.assert_allclose(rec.w[:600], again.w[:600], atol=1e-3)
     np.testing.assert_allclose(rec.w.mean(axis=0), sc.leash_force.steady, atol=1.0)
+
+
+def test_shaping_fitted_to_the_record_recovers_table_6_3(tmp_path: Path) -> None:
+    # the record was generated from Table 6.3 (3600 s): the fit of `lar design --shaping`
+    # finds the same orders and variances within the sampling error of one hour
+    fitted = shaping_from_record(RECORD, 17.9)
+    assert [m.order for m in fitted] == [m.order for m in TABLE_6_3] == [1, 2, 1]
+    for got, want in zip(fitted, TABLE_6_3, strict=True):
+        assert got.sigma2 == pytest.approx(want.sigma2, rel=0.35)
+    bad = tmp_path / "short.csv"
+    bad.write_text("t_s,wx_N,wy_N,wz_N\n0.0,1,2,3\n")
+    with pytest.raises(LarConfigError, match=r"short.csv: expected \(n, 3\) forces with n >= 2"):
+        shaping_from_record(bad, 17.9)
 
 
 def test_ff_lqg_well_below_lqg_and_lqg_below_none(study: dict) -> None:
