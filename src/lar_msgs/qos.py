@@ -25,6 +25,8 @@ from dataclasses import dataclass
 from enum import Enum
 from types import MappingProxyType
 
+from lar_msgs.errors import UnknownQosProfileError
+
 __all__ = ["PROFILES", "Durability", "History", "QosSpec", "Reliability", "profile"]
 
 
@@ -82,9 +84,11 @@ PROFILES: MappingProxyType[str, QosSpec] = MappingProxyType({
 
 
 def profile(name: str) -> QosSpec:
-    """Return the profile called ``name``; raise ``KeyError`` naming the known ones."""
+    """Return the profile called ``name``; raise
+    ``UnknownQosProfileError`` (a ``KeyError``) naming the known ones."""
     try:
         return PROFILES[name]
     except KeyError:
         known = ", ".join(sorted(PROFILES))
-        raise KeyError(f"unknown QoS profile {name!r}; known: {known}") from None
+        msg = f"unknown QoS profile {name!r}; known: {known}"
+        raise UnknownQosProfileError(msg) from None

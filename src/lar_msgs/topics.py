@@ -21,6 +21,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from types import MappingProxyType
 
+from lar_msgs.errors import UnknownTopicError
 from lar_msgs.qos import PROFILES
 
 __all__ = [
@@ -165,12 +166,14 @@ __all__.append("SHARED_PUBLISHED")
 
 
 def topic(name: str) -> Topic:
-    """Return the row of ``name``; raise ``KeyError`` listing the known topics."""
+    """Return the row of ``name``; raise
+    ``UnknownTopicError`` (a ``KeyError``) listing the known topics."""
     try:
         return TOPIC_BY_NAME[name]
     except KeyError:
         known = ", ".join(TOPIC_BY_NAME)
-        raise KeyError(f"unknown topic {name!r}; known: {known}") from None
+        msg = f"unknown topic {name!r}; known: {known}"
+        raise UnknownTopicError(msg) from None
 
 
 def published_by(role: str) -> tuple[Topic, ...]:

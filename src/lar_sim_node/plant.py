@@ -78,15 +78,10 @@ def build_scenario_wind(sc: Scenario, *, duration: float | None = None,
                         seed: int | None = None, steady: bool = False) -> WindField:
     """The scenario's wind field (turbulent if ``turbulence_intensity > 0`` and not
     ``steady``), seeded from the run's ``wind`` random stream (:mod:`lar_sim_node.seeds`)."""
-    w = sc.wind
+    spec = sc.wind.without_turbulence() if steady else sc.wind
     dur = sc.simulation.duration if duration is None else duration
     s = sc.simulation.seed if seed is None else seed
-    return build_wind_field(
-        speed=w.speed, reference_height=w.reference_height, direction=w.direction,
-        gamma=w.gamma, boundary_layer_height=w.boundary_layer_height,
-        turbulence_intensity=0.0 if steady else w.turbulence_intensity,
-        vertical_ratio=w.vertical_ratio, lateral_ratio=w.lateral_ratio,
-        trend=w.trend, duration=max(dur, 1.0) + 10.0, rng=rng_for(s, "wind"))
+    return build_wind_field(spec, duration=max(dur, 1.0) + 10.0, rng=rng_for(s, "wind"))
 
 
 class Plant:

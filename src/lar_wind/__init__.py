@@ -2,7 +2,10 @@
 ESDU intensities (3.27), scale lengths (3.28), von Kármán spectra (3.29), seeded frozen
 turbulence and the fit of a measured wind record (section 4.2.2).
 
-Core library: no rclpy, no import of ``lar_sim_node``. The plant calls the compiled
+The scenario's wind is one frozen :class:`WindSpec` (SI, validated once);
+:func:`build_wind_field` turns it into a :class:`WindField`.
+
+Core library: no rclpy, imports only ``lar_msgs`` (its error root). The plant calls the compiled
 :func:`lar_wind.kernel.sample_points` with :attr:`WindField.arrays`.
 """
 
@@ -13,6 +16,7 @@ from lar_wind.field import WindField, build_wind_field
 from lar_wind.fit import WindFit, WindRecord, fit_record, read_record
 from lar_wind.kernel import WindArrays, sample_point, sample_points
 from lar_wind.profile import gradient_speed, mean_speed
+from lar_wind.spec import WindSpec
 
 __all__ = [
     "UnknownSpectrumError",
@@ -23,6 +27,7 @@ __all__ = [
     "WindParameterError",
     "WindRecord",
     "WindRecordError",
+    "WindSpec",
     "build_wind_field",
     "fit_record",
     "gradient_speed",

@@ -17,6 +17,7 @@ from numba import njit
 
 from lar_wind.field import WindField, build_wind_field
 from lar_wind.kernel import WindArrays, sample_points
+from lar_wind.spec import WindSpec
 
 __all__ = ["kernel_cost_us", "rig_points"]
 
@@ -66,9 +67,9 @@ def kernel_cost_us(n_points: int = 40, *, n_calls: int = 20000, repeats: int = 5
         Microseconds per call (best repeat).
     """
     if field is None:
-        field = build_wind_field(speed=5.0, reference_height=175.0, direction=np.pi,
-                                 turbulence_intensity=0.14, duration=60.0,
-                                 rng=np.random.default_rng(0))
+        spec = WindSpec(speed=5.0, reference_height=175.0, direction=np.pi,
+                        turbulence_intensity=0.14)
+        field = build_wind_field(spec, duration=60.0, rng=np.random.default_rng(0))
     pts = rig_points(n_points)
     out = np.empty_like(pts)
     _loop(field.arrays, pts, out, 10, 1e-3)  # compile (or load from cache) and warm up

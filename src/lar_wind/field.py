@@ -1,7 +1,7 @@
-"""The wind field object the plant holds, and its builder from scenario parameters.
+"""The wind field object the plant holds, and its builder from a wind specification.
 
-:func:`build_wind_field` turns the scenario's wind record (same keyword names as
-``lar_sim_node.scenario.WindParams``) into a :class:`WindField`: the mean power-law
+:func:`build_wind_field` turns the scenario's :class:`~lar_wind.spec.WindSpec`
+(``scenario.wind``) into a :class:`WindField`: the mean power-law
 profile (eq. 3.26) with a direction and an optional slow trend (section 4.2.2, step 1),
 plus, if ``turbulence_intensity > 0``, seeded frozen von Kármán turbulence on height
 levels (eqs. 3.27–3.29, :mod:`lar_wind.turbulence`). The compiled lookup is
@@ -9,8 +9,7 @@ levels (eqs. 3.27–3.29, :mod:`lar_wind.turbulence`). The compiled lookup is
 
 Typical use inside the plant::
 
-    field = build_wind_field(**dataclasses.asdict(scenario.wind),
-                             duration=scenario.simulation.duration,
+    field = build_wind_field(scenario.wind, duration=scenario.simulation.duration,
                              rng=np.random.default_rng(seed))
     W = field.arrays           # pass W to the njit step loop
     sample_points(W, t, pts, out)
@@ -21,7 +20,6 @@ Typical use inside the plant::
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
 
@@ -30,10 +28,10 @@ from numpy.typing import ArrayLike
 
 from lar_wind.errors import WindParameterError
 from lar_wind.kernel import MEAN_TABLE_SIZE, WindArrays, sample_points, sample_series
-from lar_wind.profile import check_profile_parameters, gradient_speed
-from lar_wind.spectra import spectrum_from_name
+from lar_wind.spec import WindSpec
+from lar_wind.spectra import Spectrum, spectrum_from_name
 
-__all__ = ["WindArrays", "WindField", "build_wind_field", "check_trend"]
+__all__ = ["WindArrays", "WindField", "build_wind_field"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -134,41 +132,29 @@ def _check_finite(name: str, value: float) -> float:
     return value
 
 
-def check_trend(trend: Sequence[Sequence[float]]) -> tuple[np.ndarray, np.ndarray]:
-    """Validate trend knots ``((t [s], factor [-]), ...)``; return (times, factors)."""
-    if len(trend) == 0:
+def _trend_arrays(spec: WindSpec) -> tuple[np.ndarray, np.ndarray]:
+    """Knot times [s] and factors [-] of the spec's (validated) trend, contiguous."""
+    if not spec.trend:
         return np.zeros(0), np.zeros(0)
-    try:
-        knots = np.asarray(trend, dtype=np.float64)
-    except (TypeError, ValueError) as exc:
-        msg = f"wind: trend must be a sequence of (t_s, factor) pairs, got {trend!r}"
-        raise WindParameterError(msg) from exc
-    if knots.ndim != 2 or knots.shape[1] != 2:
-        msg = f"wind: trend must be a sequence of (t_s, factor) pairs, got shape {knots.shape}"
-        raise WindParameterError(msg)
-    if not np.all(np.isfinite(knots)):
-        msg = "wind: trend knots must be finite"
-        raise WindParameterError(msg)
-    if np.any(np.diff(knots[:, 0]) <= 0.0):
-        msg = f"wind: trend knot times must increase strictly, got {knots[:, 0].tolist()}"
-        raise WindParameterError(msg)
-    if np.any(knots[:, 1] < 0.0):
-        msg = f"wind: trend factors must be >= 0, got {knots[:, 1].tolist()}"
-        raise WindParameterError(msg)
+    knots = np.asarray(spec.trend, dtype=np.float64)
     return np.ascontiguousarray(knots[:, 0]), np.ascontiguousarray(knots[:, 1])
 
 
+def _metadata(spec: WindSpec, trend_t: np.ndarray, trend_f: np.ndarray) -> dict[str, object]:
+    return {
+        "speed": spec.speed, "reference_height": spec.reference_height,
+        "direction": spec.direction, "gamma": spec.gamma,
+        "boundary_layer_height": spec.boundary_layer_height,
+        "gradient_speed": spec.gradient_speed,
+        "turbulence_intensity": spec.turbulence_intensity,
+        "vertical_ratio": spec.vertical_ratio, "lateral_ratio": spec.lateral_ratio,
+        "trend": [[float(a), float(b)] for a, b in zip(trend_t, trend_f, strict=True)],
+    }
+
+
 def build_wind_field(
+    spec: WindSpec,
     *,
-    speed: float,
-    reference_height: float,
-    direction: float,
-    gamma: float = 0.30,
-    boundary_layer_height: float = 500.0,
-    turbulence_intensity: float = 0.0,
-    vertical_ratio: float | None = None,
-    trend: Sequence[Sequence[float]] = (),
-    lateral_ratio: float | None = None,
     duration: float = 600.0,
     rng: np.random.Generator | None = None,
     z_max: float | None = None,
@@ -176,38 +162,22 @@ def build_wind_field(
     dt: float = 0.05,
     extent: float = 500.0,
     coherence_decay: float = 10.0,
-    spectrum: str = "von_karman",
+    spectrum: str | Spectrum = "von_karman",
 ) -> WindField:
-    """Build the wind field of a scenario.
+    """Build the wind field of a wind specification.
 
     Parameters
     ----------
-    speed : float
-        Mean wind speed U at ``reference_height`` [m/s], ≥ 0.
-    reference_height : float
-        Height where ``speed`` (and ``turbulence_intensity``) apply [m], > 0.
-    direction : float
-        θ_w, direction the wind blows toward [rad], from +X toward +Y (π blows along −X).
-    gamma : float
-        Power-law exponent of eq. 3.26 [-] (0.30).
-    boundary_layer_height : float
-        h_g of eq. 3.26 [m] (500).
-    turbulence_intensity : float
-        σ_u/U at ``reference_height`` [-]; 0 gives a steady wind. The ESDU profile
-        (eq. 3.27) is scaled by ``turbulence_intensity / TI_ESDU(reference_height)``.
-    vertical_ratio : float or None
-        σ_w/σ_u override at every height [-]; None = eq. 3.27.
-    lateral_ratio : float or None
-        σ_v/σ_u override at every height [-]; None = eq. 3.27 (not a scenario key).
-    trend : sequence of (t [s], factor [-])
-        Knots of a piecewise-linear factor on the mean speed (section 4.2.2 step 1).
+    spec : WindSpec
+        The wind (mean profile, direction, intensity, trend), validated; a spec with
+        ``turbulence_intensity == 0`` gives a steady field (mean profile and trend).
     duration : float
         Simulated time the turbulence must cover without repeating [s].
     rng : numpy.random.Generator or None
         Source of the random phases; None = ``default_rng(0)``.
     z_max : float or None
-        Height of the top gust level [m] (default ``boundary_layer_height``); above it
-        the top record is used.
+        Height of the top gust level [m] (default ``spec.boundary_layer_height``);
+        above it the top record is used.
     dz : float
         Spacing of the gust levels [m] (10).
     dt : float
@@ -217,7 +187,7 @@ def build_wind_field(
         the records are lengthened so that advection over it does not repeat.
     coherence_decay : float
         Decay constant C of the vertical coherence exp(−C f Δz / U_ref) [-] (10).
-    spectrum : str
+    spectrum : str or Spectrum
         Gust spectrum, ``"von_karman"`` (eq. 3.29).
 
     Returns
@@ -227,46 +197,22 @@ def build_wind_field(
     Raises
     ------
     WindParameterError
-        A parameter is out of range or not finite, or the intensity is > 0 with no
-        mean wind.
+        A synthesis setting (``dz``, ``dt``, ``duration``, ...) is out of range.
     UnknownSpectrumError
         ``spectrum`` is not known.
+
+    Notes
+    -----
+    Eq. 3.26 (mean profile) and, if turbulent, eqs. 3.27–3.29 (:mod:`lar_wind.turbulence`).
     """
-    U = _check_finite("speed", speed)
-    h_ref = _check_finite("reference_height", reference_height)
-    theta = _check_finite("direction", direction)
-    TI = _check_finite("turbulence_intensity", turbulence_intensity)
-    if U < 0.0:
-        msg = f"wind: speed must be >= 0 m/s, got {U}"
-        raise WindParameterError(msg)
-    if h_ref <= 0.0:
-        msg = f"wind: reference_height must be > 0 m, got {h_ref}"
-        raise WindParameterError(msg)
-    if TI < 0.0:
-        msg = f"wind: turbulence_intensity must be >= 0, got {TI}"
-        raise WindParameterError(msg)
-    if TI > 0.0 and U == 0.0:
-        msg = (f"wind: turbulence_intensity {TI} needs a mean wind (sigma_u = TI * U), "
-               "but speed is 0 m/s")
-        raise WindParameterError(msg)
-    check_profile_parameters(U, boundary_layer_height, gamma)
-    spectrum_from_name(spectrum)
-    for name, ratio in (("vertical_ratio", vertical_ratio), ("lateral_ratio", lateral_ratio)):
-        if ratio is not None and not (math.isfinite(ratio) and ratio >= 0.0):
-            msg = f"wind: {name} must be finite and >= 0, got {ratio}"
-            raise WindParameterError(msg)
-    U_g = gradient_speed(U, h_ref, boundary_layer_height, gamma)
-    trend_t, trend_f = check_trend(trend)
-    profile = np.array([U_g, boundary_layer_height, gamma, math.cos(theta), math.sin(theta)])
-    metadata: dict[str, object] = {
-        "speed": U, "reference_height": h_ref, "direction": theta, "gamma": float(gamma),
-        "boundary_layer_height": float(boundary_layer_height), "gradient_speed": U_g,
-        "turbulence_intensity": TI, "vertical_ratio": vertical_ratio,
-        "lateral_ratio": lateral_ratio,
-        "trend": [[float(a), float(b)] for a, b in zip(trend_t, trend_f, strict=True)],
-    }
-    table, dh, h_exact = _mean_table(U_g, float(boundary_layer_height), float(gamma))
-    if TI == 0.0:
+    kind = spectrum_from_name(spectrum)
+    U_g, h_g, gamma = spec.gradient_speed, spec.boundary_layer_height, spec.gamma
+    theta = spec.direction
+    trend_t, trend_f = _trend_arrays(spec)
+    profile = np.array([U_g, h_g, gamma, math.cos(theta), math.sin(theta)])
+    metadata = _metadata(spec, trend_t, trend_f)
+    table, dh, h_exact = _mean_table(U_g, h_g, gamma)
+    if spec.steady:
         grid = np.array([_check_finite("dz", dz), _check_finite("dt", dt), dh, h_exact, 0.0])
         arrays = WindArrays(profile, grid, table, np.zeros(0), np.zeros((0, 1, 3)),
                             np.zeros((0, 3)), trend_t, trend_f)
@@ -274,13 +220,9 @@ def build_wind_field(
     from lar_wind.turbulence import generate_gusts  # only when turbulent
 
     gusts = generate_gusts(
-        U_ref=U, h_ref=h_ref, turbulence_intensity=TI, gamma=float(gamma),
-        h_g=float(boundary_layer_height), vertical_ratio=vertical_ratio,
-        lateral_ratio=lateral_ratio, duration=float(duration),
-        rng=rng if rng is not None else np.random.default_rng(0),
-        z_max=float(boundary_layer_height if z_max is None else z_max), dz=float(dz),
-        dt=float(dt), extent=float(extent), coherence_decay=float(coherence_decay),
-        spectrum=spectrum,
+        spec, duration=float(duration), rng=rng if rng is not None else np.random.default_rng(0),
+        z_max=float(h_g if z_max is None else z_max), dz=float(dz), dt=float(dt),
+        extent=float(extent), coherence_decay=float(coherence_decay), spectrum=kind,
     )
     arrays = WindArrays(profile, np.array([gusts.dz, gusts.dt, dh, h_exact, gusts.t_offset]),
                         table,

@@ -38,6 +38,7 @@ from pathlib import Path
 import numpy as np
 
 from lar_wind.errors import WindRecordError
+from lar_wind.spec import WindSpec
 from lar_wind.statistics import intensity_esdu, intensity_ratios, turbulence_sigmas
 
 __all__ = ["WindFit", "WindRecord", "fit_record", "read_record"]
@@ -148,14 +149,14 @@ class WindFit:
     trend_coefficients: tuple[float, ...]
     duration: float
 
-    def build_kwargs(self, *, gamma: float = 0.30,
-                     boundary_layer_height: float = 500.0) -> dict[str, object]:
-        """Keyword arguments of :func:`lar_wind.field.build_wind_field` for this wind."""
-        return {"speed": self.speed, "reference_height": self.reference_height,
-                "direction": self.direction, "gamma": gamma,
-                "boundary_layer_height": boundary_layer_height,
-                "turbulence_intensity": self.turbulence_intensity, "vertical_ratio": None,
-                "trend": self.trend, "duration": self.duration}
+    def wind_spec(self, *, gamma: float = 0.30,
+                  boundary_layer_height: float = 500.0) -> WindSpec:
+        """The :class:`~lar_wind.spec.WindSpec` of this wind (eq. 3.27 σ ratios), for
+        :func:`lar_wind.field.build_wind_field` (``duration`` = :attr:`duration`)."""
+        return WindSpec(speed=self.speed, reference_height=self.reference_height,
+                        direction=self.direction, gamma=gamma,
+                        boundary_layer_height=boundary_layer_height,
+                        turbulence_intensity=self.turbulence_intensity, trend=self.trend)
 
     def profile(self, heights: np.ndarray, *, gamma: float = 0.30,
                 boundary_layer_height: float = 500.0) -> np.ndarray:

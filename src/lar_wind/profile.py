@@ -16,15 +16,30 @@ from numpy.typing import ArrayLike
 
 from lar_wind.errors import WindParameterError
 
-__all__ = ["check_profile_parameters", "gradient_speed", "mean_speed"]
+__all__ = ["check_profile_parameters", "check_reference", "gradient_speed", "mean_speed"]
 
 
 def _finite(name: str, value: float) -> float:
     value = float(value)
     if not math.isfinite(value):
-        msg = f"wind: {name} must be finite, got {value}"
-        raise WindParameterError(msg)
+        raise WindParameterError.of(name, f"must be finite, got {value}")
     return value
+
+
+def check_reference(U_ref: float, h_ref: float) -> None:
+    """Validate a mean speed and the height it applies at; raise :class:`WindParameterError`.
+
+    Parameters
+    ----------
+    U_ref : float
+        Mean speed at the reference height [m/s], ≥ 0 (the scenario's ``speed``).
+    h_ref : float
+        Reference height [m], > 0 (the scenario's ``reference_height``).
+    """
+    if _finite("speed", U_ref) < 0.0:
+        raise WindParameterError.of("speed", f"must be >= 0 m/s, got {U_ref}")
+    if _finite("reference_height", h_ref) <= 0.0:
+        raise WindParameterError.of("reference_height", f"must be > 0 m, got {h_ref}")
 
 
 def check_profile_parameters(U_g: float, h_g: float, gamma: float) -> None:
@@ -43,11 +58,9 @@ def check_profile_parameters(U_g: float, h_g: float, gamma: float) -> None:
         msg = f"wind: gradient speed U_g must be >= 0 m/s, got {U_g}"
         raise WindParameterError(msg)
     if _finite("boundary_layer_height", h_g) <= 0.0:
-        msg = f"wind: boundary_layer_height must be > 0 m, got {h_g}"
-        raise WindParameterError(msg)
+        raise WindParameterError.of("boundary_layer_height", f"must be > 0 m, got {h_g}")
     if not 0.0 <= _finite("gamma", gamma) <= 1.0:
-        msg = f"wind: gamma (power-law exponent) must be in [0, 1], got {gamma}"
-        raise WindParameterError(msg)
+        raise WindParameterError.of("gamma", f"(power-law exponent) must be in [0, 1], got {gamma}")
 
 
 def mean_speed(h: ArrayLike, U_g: float, h_g: float = 500.0,
@@ -115,11 +128,6 @@ def gradient_speed(U_ref: float, h_ref: float, h_g: float = 500.0,
         Gradient wind speed [m/s] (eq. 3.26 inverted; ``U_ref`` itself if
         ``h_ref >= h_g``).
     """
-    if _finite("speed", U_ref) < 0.0:
-        msg = f"wind: speed must be >= 0 m/s, got {U_ref}"
-        raise WindParameterError(msg)
-    if _finite("reference_height", h_ref) <= 0.0:
-        msg = f"wind: reference_height must be > 0 m, got {h_ref}"
-        raise WindParameterError(msg)
+    check_reference(U_ref, h_ref)
     check_profile_parameters(U_ref, h_g, gamma)
     return float(U_ref / (min(h_ref, h_g) / h_g) ** gamma)

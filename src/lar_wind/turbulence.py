@@ -53,9 +53,9 @@ import numpy as np
 from scipy import fft as sfft
 
 from lar_wind.errors import WindParameterError
-from lar_wind.profile import gradient_speed, mean_speed
-from lar_wind.spectra import Component, psd, spectrum_from_name
-from lar_wind.statistics import H_MIN, scale_lengths, turbulence_sigmas
+from lar_wind.spec import WindSpec
+from lar_wind.spectra import Component, Spectrum, psd, spectrum_from_name
+from lar_wind.statistics import H_MIN, scale_lengths
 
 __all__ = [
     "MAX_RECORD_BYTES",
@@ -165,41 +165,29 @@ def _coherent_phasors(rng: np.random.Generator, K: int, f: np.ndarray, dz: float
 
 
 def generate_gusts(
+    spec: WindSpec,
     *,
-    U_ref: float,
-    h_ref: float,
-    turbulence_intensity: float,
     rng: np.random.Generator,
     duration: float,
-    gamma: float = 0.30,
-    h_g: float = 500.0,
-    vertical_ratio: float | None = None,
-    lateral_ratio: float | None = None,
     z_max: float = 500.0,
     dz: float = 10.0,
     dt: float = 0.05,
     extent: float = 500.0,
     coherence_decay: float = 10.0,
-    spectrum: str = "von_karman",
+    spectrum: str | Spectrum = "von_karman",
 ) -> GustRecords:
     """Generate seeded von Kármán gust records on height levels.
 
     Parameters
     ----------
-    U_ref : float
-        Mean speed at ``h_ref`` [m/s], > 0.
-    h_ref : float
-        Reference (measurement) height [m], > 0.
-    turbulence_intensity : float
-        σ_u/U at ``h_ref`` [-], > 0.
+    spec : WindSpec
+        The wind, with ``turbulence_intensity`` > 0: mean speed U_ref at the reference
+        (measurement) height h_ref, intensity σ_u/U there, power law (γ, h_g) and the
+        σ_v/σ_u, σ_w/σ_u overrides.
     rng : numpy.random.Generator
         Source of the random phases.
     duration : float
         Time to cover without repetition [s], > 0.
-    gamma, h_g : float
-        Power-law exponent [-] and boundary-layer height [m] (eq. 3.26).
-    vertical_ratio, lateral_ratio : float or None
-        σ_w/σ_u and σ_v/σ_u overrides [-]; None = eq. 3.27.
     z_max : float
         Height of the top level [m] (rounded up to a multiple of ``dz``).
     dz : float
@@ -210,21 +198,27 @@ def generate_gusts(
         Along-wind half-width of the queried region [m].
     coherence_decay : float
         Davenport decay constant C [-].
-    spectrum : str
+    spectrum : str or Spectrum
         ``"von_karman"`` (eq. 3.29).
 
     Returns
     -------
     GustRecords
 
+    Raises
+    ------
+    WindParameterError
+        ``spec`` is steady, or a synthesis setting is out of range.
+
     Notes
     -----
     Eqs. 3.27–3.29; method in the module docstring.
     """
     kind = spectrum_from_name(spectrum)
-    U_ref = _positive("speed", U_ref, "m/s")
-    h_ref = _positive("reference_height", h_ref, "m")
-    _positive("turbulence_intensity", turbulence_intensity, "")
+    if spec.steady:
+        msg = "wind: gusts need turbulence_intensity > 0, got 0.0 (a steady wind)"
+        raise WindParameterError(msg)
+    U_ref, h_ref = spec.speed, spec.reference_height
     duration = _positive("duration", duration, "s")
     dz = _positive("dz", dz, "m")
     dt = _positive("dt", dt, "s")
@@ -238,15 +232,12 @@ def generate_gusts(
     dz = level_spacing(dz, h_ref)
     K = max(math.ceil(z_max / dz - 1e-9) + 1, 2)
     heights = np.arange(K) * dz
-    U_g = gradient_speed(U_ref, h_ref, h_g, gamma)
-    U = np.asarray(mean_speed(heights, U_g, h_g, gamma))
-    U_floor = float(mean_speed(H_MIN, U_g, h_g, gamma))
+    U = np.asarray(spec.mean_speed(heights))
+    U_floor = float(spec.mean_speed(H_MIN))
     adv = np.maximum(U, U_floor)  # level 0 (ground) has no gusts; keep 1/U finite
-    sig = turbulence_sigmas(heights, U, turbulence_intensity=turbulence_intensity,
-                            reference_height=h_ref, h_g=h_g, vertical_ratio=vertical_ratio,
-                            lateral_ratio=lateral_ratio)
+    sig = spec.sigmas(heights, U)
     sig[0] = 0.0
-    L = np.column_stack(scale_lengths(heights, h_g))
+    L = np.column_stack(scale_lengths(heights, spec.boundary_layer_height))
     N = record_length(duration, extent, U_floor, dt)
     nbytes = 8 * 3 * K * N
     if nbytes > MAX_RECORD_BYTES:

@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from lar_wind import WindRecordError, build_wind_field
+from lar_wind import WindRecordError, WindSpec, build_wind_field
 from lar_wind.fit import WindRecord, fit_record, read_record
 
 U, H, TI, THETA = 5.0, 175.0, 0.14, math.radians(185.0)
@@ -16,8 +16,9 @@ U, H, TI, THETA = 5.0, 175.0, 0.14, math.radians(185.0)
 
 def _record(seed: int, trend: tuple[tuple[float, float], ...] = ()) -> WindRecord:
     """A 'measured' record: the simulated wind at the platform, sampled at 2 Hz."""
-    f = build_wind_field(speed=U, reference_height=H, direction=THETA, turbulence_intensity=TI,
-                         duration=3000.0, trend=trend, rng=np.random.default_rng(seed),
+    spec = WindSpec(speed=U, reference_height=H, direction=THETA, turbulence_intensity=TI,
+                    trend=trend)
+    f = build_wind_field(spec, duration=3000.0, rng=np.random.default_rng(seed),
                          z_max=200.0, dz=25.0, dt=0.1, extent=0.0)  # small and quick
     t = np.arange(0.0, 3000.0, 0.5)
     w = f.series(t, [0.0, 0.0, H])[:, 0]
@@ -37,7 +38,7 @@ def test_fit_recovers_speed_direction_intensity() -> None:
         assert f.sigma_v_estimate / f.sigma_u == pytest.approx(2.55, rel=0.15)
 
 
-def test_fit_recovers_trend_and_round_trips_to_build_kwargs() -> None:
+def test_fit_recovers_trend_and_round_trips_to_a_wind_spec() -> None:
     rec = _record(2, trend=((0.0, 1.0), (3000.0, 1.3)))
     fit = fit_record(rec, reference_height=H, trend_degree=1, trend_knots=5)
     assert fit.speed == pytest.approx(U * 1.15, rel=0.03)  # mean of the 1 → 1.3 ramp
@@ -47,9 +48,10 @@ def test_fit_recovers_trend_and_round_trips_to_build_kwargs() -> None:
     np.testing.assert_allclose(speed_knots, U * (1.0 + 0.3 * t_knots / 3000.0), rtol=0.05)
     # σ_u is TI·U of the base wind; relative to the record mean it is TI/1.15
     assert fit.turbulence_intensity == pytest.approx(TI / 1.15, rel=0.15)
-    kw = fit.build_kwargs()
-    assert kw["reference_height"] == H and kw["trend"] == fit.trend
-    field = build_wind_field(**{**kw, "duration": 10.0})  # type: ignore[arg-type]
+    spec = fit.wind_spec()
+    assert spec.reference_height == H and spec.trend == fit.trend
+    assert spec.speed == fit.speed and spec.turbulence_intensity == fit.turbulence_intensity
+    field = build_wind_field(spec, duration=10.0)
     assert field.mean_velocity([0.0, 0.0, H], t=0.0)[0] == pytest.approx(
         speed_knots[0] * np.array([math.cos(fit.direction), math.sin(fit.direction), 0.0]),
         rel=1e-6, abs=1e-9)

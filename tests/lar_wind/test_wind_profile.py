@@ -11,6 +11,7 @@ from numba import njit
 from lar_wind import (
     WindError,
     WindParameterError,
+    WindSpec,
     build_wind_field,
     gradient_speed,
     mean_speed,
@@ -70,7 +71,8 @@ def test_mean_speed_rejects_non_finite_height() -> None:
 
 
 def _steady(direction: float = math.pi, trend: tuple[tuple[float, float], ...] = ()):
-    return build_wind_field(speed=8.0, reference_height=175.0, direction=direction, trend=trend)
+    return build_wind_field(WindSpec(speed=8.0, reference_height=175.0, direction=direction,
+                                     trend=trend))
 
 
 def test_steady_field_matches_profile_and_direction() -> None:
@@ -119,7 +121,7 @@ def test_kernel_callable_from_njit() -> None:
     [
         ({"reference_height": -10.0}, r"reference_height must be > 0 m, got -10.0"),
         ({"speed": 0.0, "turbulence_intensity": 0.1},
-         r"turbulence_intensity 0.1 needs a mean wind .* speed is 0 m/s"),
+         r"turbulence_intensity must be 0 in still air \(speed 0 m/s.*got 0.1"),
         ({"turbulence_intensity": -0.1}, r"turbulence_intensity must be >= 0, got -0.1"),
         ({"direction": math.nan}, r"direction must be finite, got nan"),
         ({"speed": math.inf}, r"speed must be finite, got inf"),
@@ -134,8 +136,9 @@ def test_kernel_callable_from_njit() -> None:
 def test_build_bad_parameters(kwargs: dict[str, object], match: str) -> None:
     base: dict[str, object] = {"speed": 8.0, "reference_height": 175.0, "direction": 0.0}
     base.update(kwargs)
+    spectrum = base.pop("spectrum", "von_karman")
     with pytest.raises(WindError, match=match):
-        build_wind_field(**base)  # type: ignore[arg-type]
+        build_wind_field(WindSpec(**base), spectrum=spectrum)  # type: ignore[arg-type]
 
 
 def test_lar_wind_imports_neither_rclpy_nor_lar_sim_node() -> None:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -12,6 +13,7 @@ from scipy import signal
 from lar_wind import (
     UnknownSpectrumError,
     WindParameterError,
+    WindSpec,
     build_wind_field,
     gradient_speed,
     mean_speed,
@@ -33,8 +35,8 @@ def _gusts(seed: int, **kw: float) -> GustRecords:
     args: dict[str, float] = {"duration": 3000.0, "z_max": 350.0, "dz": 25.0, "dt": 0.1,
                               "extent": 0.0}
     args.update(kw)
-    return generate_gusts(U_ref=U_REF, h_ref=H_REF, turbulence_intensity=TI,
-                          rng=np.random.default_rng(seed), **args)
+    spec = WindSpec(speed=U_REF, reference_height=H_REF, turbulence_intensity=TI)
+    return generate_gusts(spec, rng=np.random.default_rng(seed), **args)
 
 
 @pytest.fixture(scope="module")
@@ -62,9 +64,9 @@ def test_sigma_ratios_by_height(ensemble: list[GustRecords], h: float) -> None:
 
 def test_reference_height_is_a_level_and_kernel_keeps_variance_between_levels() -> None:
     assert level_spacing(10.0, 175.4) == pytest.approx(175.4 / 18)
-    fields = [build_wind_field(speed=U_REF, reference_height=H_REF, direction=0.3,
-                               turbulence_intensity=TI, duration=3000.0, z_max=350.0, dz=25.0,
-                               dt=0.1, extent=0.0, rng=np.random.default_rng(s)) for s in SEEDS]
+    spec = WindSpec(speed=U_REF, reference_height=H_REF, direction=0.3, turbulence_intensity=TI)
+    fields = [build_wind_field(spec, duration=3000.0, z_max=350.0, dz=25.0, dt=0.1, extent=0.0,
+                               rng=np.random.default_rng(s)) for s in SEEDS]
     t = np.arange(0.0, 3000.0, 0.5)
     c, s = math.cos(0.3), math.sin(0.3)
     for h in (175.0, 187.5, 262.5):  # on a level, and half-way between levels
@@ -113,9 +115,8 @@ def test_vertical_coherence_is_davenport(ensemble: list[GustRecords]) -> None:
 
 def test_frozen_turbulence_structure() -> None:
     theta = math.radians(185.0)
-    f = build_wind_field(speed=U_REF, reference_height=H_REF, direction=theta,
-                         turbulence_intensity=TI, duration=120.0, dz=25.0,
-                         rng=np.random.default_rng(3))
+    spec = WindSpec(speed=U_REF, reference_height=H_REF, direction=theta, turbulence_intensity=TI)
+    f = build_wind_field(spec, duration=120.0, dz=25.0, rng=np.random.default_rng(3))
     e_u = np.array([math.cos(theta), math.sin(theta), 0.0])
     e_v = np.array([-math.sin(theta), math.cos(theta), 0.0])
     h = 175.0
@@ -137,11 +138,10 @@ def test_frozen_turbulence_structure() -> None:
 
 
 def test_same_seed_same_wind_different_seed_different() -> None:
-    kw = {"speed": 5.0, "reference_height": 175.0, "direction": 1.0,
-          "turbulence_intensity": 0.14, "duration": 60.0}
-    a = build_wind_field(**kw, rng=np.random.default_rng(42))
-    b = build_wind_field(**kw, rng=np.random.default_rng(42))
-    c = build_wind_field(**kw, rng=np.random.default_rng(43))
+    spec = WindSpec(speed=5.0, reference_height=175.0, direction=1.0, turbulence_intensity=0.14)
+    a = build_wind_field(spec, duration=60.0, rng=np.random.default_rng(42))
+    b = build_wind_field(spec, duration=60.0, rng=np.random.default_rng(42))
+    c = build_wind_field(spec, duration=60.0, rng=np.random.default_rng(43))
     for x, y in zip(a.arrays, b.arrays, strict=True):
         np.testing.assert_array_equal(x, y)
     assert not np.array_equal(a.arrays.gusts, c.arrays.gusts)
@@ -160,8 +160,9 @@ def test_sample_point_equals_sample_points() -> None:
             one[i, 0], one[i, 1], one[i, 2] = sample_point(W, t, pts[i, 0], pts[i, 1], pts[i, 2])
         return out, one
 
-    f = build_wind_field(speed=6.0, reference_height=175.0, direction=2.0, duration=60.0,
-                         turbulence_intensity=0.1, trend=((0.0, 1.0), (60.0, 1.3)))
+    spec = WindSpec(speed=6.0, reference_height=175.0, direction=2.0, turbulence_intensity=0.1,
+                    trend=((0.0, 1.0), (60.0, 1.3)))
+    f = build_wind_field(spec, duration=60.0)
     rng = np.random.default_rng(0)
     pts = np.column_stack([rng.uniform(-300, 300, 200), rng.uniform(-300, 300, 200),
                            rng.uniform(-5, 600, 200)])
@@ -185,16 +186,18 @@ def test_sample_point_equals_sample_points() -> None:
 )
 def test_bad_turbulence_parameters(kwargs: dict[str, object], exc: type[Exception],
                                    match: str) -> None:
-    base: dict[str, object] = {"speed": 8.0, "reference_height": 175.0, "direction": 0.0,
-                               "turbulence_intensity": 0.1, "duration": 60.0}
-    base.update(kwargs)
+    spec: dict[str, object] = {"speed": 8.0, "reference_height": 175.0, "direction": 0.0,
+                               "turbulence_intensity": 0.1}
+    settings: dict[str, object] = {"duration": 60.0}
+    for key, value in kwargs.items():
+        (spec if key in {f.name for f in dataclasses.fields(WindSpec)} else settings)[key] = value
     with pytest.raises(exc, match=match):
-        build_wind_field(**base)  # type: ignore[arg-type]
+        build_wind_field(WindSpec(**spec), **settings)  # type: ignore[arg-type]
 
 
 def test_non_finite_queries_give_nan_not_a_crash() -> None:
-    f = build_wind_field(speed=6.0, reference_height=175.0, direction=2.0, duration=30.0,
-                         turbulence_intensity=0.1)
+    f = build_wind_field(WindSpec(speed=6.0, reference_height=175.0, direction=2.0,
+                                  turbulence_intensity=0.1), duration=30.0)
     pts = np.array([[0.0, 0.0, math.nan], [math.inf, 0.0, 100.0], [0.0, -math.inf, 50.0],
                     [1e13, 0.0, 10.0], [0.0, 0.0, 100.0]])
     w = f.sample(3.0, pts)

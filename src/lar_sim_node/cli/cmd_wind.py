@@ -84,7 +84,7 @@ def _heights(text: str | None, h_ref: float) -> np.ndarray:
 def _generate(args: argparse.Namespace) -> int:
     from lar_sim_node.config.loader import scenario_from_args
     from lar_sim_node.plant import build_scenario_wind
-    from lar_wind.statistics import scale_lengths, turbulence_sigmas
+    from lar_wind.statistics import scale_lengths
 
     if not (math.isfinite(args.duration) and args.duration > 0.0):
         raise LarConfigError(f"--duration must be > 0 s, got {args.duration}")
@@ -103,11 +103,8 @@ def _generate(args: argparse.Namespace) -> int:
     comps = np.stack([wind[..., 0] * c + wind[..., 1] * s, -wind[..., 0] * s + wind[..., 1] * c,
                       wind[..., 2]], axis=-1)
     U = np.linalg.norm(field.mean_velocity(pts), axis=1)
-    if w.turbulence_intensity > 0.0:
-        sig = turbulence_sigmas(heights, U, turbulence_intensity=w.turbulence_intensity,
-                                reference_height=w.reference_height,
-                                h_g=w.boundary_layer_height, vertical_ratio=w.vertical_ratio,
-                                lateral_ratio=w.lateral_ratio)
+    if not w.steady:
+        sig = w.sigmas(heights, U)
     else:
         sig = np.zeros((heights.size, 3))
     L = np.column_stack(scale_lengths(heights, w.boundary_layer_height))

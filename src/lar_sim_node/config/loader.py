@@ -82,8 +82,9 @@ from lar_sim_node.model.scenario import (
     Scenario,
     SimulationParams,
     WinchParams,
-    WindParams,
 )
+from lar_wind.errors import WindParameterError
+from lar_wind.spec import WindSpec
 
 if TYPE_CHECKING:
     import argparse
@@ -257,22 +258,36 @@ def _geometry(raw: object, where: Where) -> Geometry:
                     first_winch_bearing=g.rad("first_winch_bearing_deg"))
 
 
-def _wind(raw: object, geometry: Geometry, where: Where) -> WindParams:
-    """Wind record; ``reference_height_m`` defaults to the platform's target height."""
+#: WindSpec field -> its YAML key under ``wind:`` (the unit-spelling boundary names)
+_WIND_KEYS = {"speed": "speed_mps", "reference_height": "reference_height_m",
+              "direction": "direction_deg", "boundary_layer_height": "boundary_layer_height_m"}
+
+
+def _wind(raw: object, geometry: Geometry, where: Where) -> WindSpec:
+    """Wind record; ``reference_height_m`` defaults to the platform's target height.
+
+    The YAML ranges are checked by the schema (:data:`WIND`), the physics (e.g. no
+    turbulence in still air) by :class:`~lar_wind.spec.WindSpec` itself; its error is
+    reported under the YAML key of the field at fault.
+    """
     w = check_section(raw, WIND, where)
-    speed, ti = w.num("speed_mps"), w.num("turbulence_intensity")
-    if speed == 0.0 and ti > 0.0:
-        raise where.child("turbulence_intensity").error(
-            f"must be 0 in still air (speed_mps = 0), got {ti:g}")
     ref = w.opt_num("reference_height_m")
     if ref is None:
         ref = geometry.focal_length * math.cos(geometry.zenith)
     trend = w["trend"]
     assert isinstance(trend, tuple)
-    return WindParams(speed=speed, reference_height=ref, direction=w.rad("direction_deg"),
-                      gamma=w.num("gamma"), boundary_layer_height=w.num("boundary_layer_height_m"),
-                      turbulence_intensity=ti, vertical_ratio=w.opt_num("vertical_ratio"),
-                      lateral_ratio=w.opt_num("lateral_ratio"), trend=trend)
+    try:
+        return WindSpec(speed=w.num("speed_mps"), reference_height=ref,
+                        direction=w.rad("direction_deg"), gamma=w.num("gamma"),
+                        boundary_layer_height=w.num("boundary_layer_height_m"),
+                        turbulence_intensity=w.num("turbulence_intensity"),
+                        vertical_ratio=w.opt_num("vertical_ratio"),
+                        lateral_ratio=w.opt_num("lateral_ratio"), trend=trend)
+    except WindParameterError as exc:
+        if exc.parameter is None:
+            raise where.error(str(exc)) from exc
+        key = _WIND_KEYS.get(exc.parameter, exc.parameter)
+        raise where.child(key).error(exc.reason) from exc
 
 
 def _leash_force(raw: object, model: AerostatModel, source: Path, where: Where) -> LeashForceSpec:

@@ -17,7 +17,7 @@ column                      unit     meaning
 ``wind_speed_mps``          m/s      horizontal wind speed (2-axis anemometer)
 ``wind_dir_deg``            deg      direction the wind blows *toward*, from +X
                                      (north) toward +Y (west): the thesis' θ_w,
-                                     180° = wind from the north (as ``WindParams``)
+                                     180° = wind from the north (as ``WindSpec``)
 ``payout_{i}_m``            m        winch payout u_i (> 0 pays out), i = 1..n
 ``wind_up_mps`` (optional)  m/s      vertical wind, 0 if absent
 ==========================  =======  ===============================================

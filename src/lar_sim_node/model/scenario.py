@@ -18,6 +18,7 @@ from enum import Enum
 import numpy as np
 
 from lar_sim_node.model.environment import Environment
+from lar_wind.spec import WindSpec
 
 __all__ = [
     "AerostatModel",
@@ -31,7 +32,6 @@ __all__ = [
     "Scenario",
     "SimulationParams",
     "WinchParams",
-    "WindParams",
 ]
 
 
@@ -198,44 +198,6 @@ class Discretization:
     leash_elements: int = 2
 
 
-@dataclass(frozen=True)
-class WindParams:
-    """Wind of the scenario (section 3.6, 4.2.2).
-
-    Attributes
-    ----------
-    speed : float  Mean wind speed U at ``reference_height`` [m/s].
-    reference_height : float  Height where ``speed`` applies [m] (the platform
-        anemometer's height for the flights).
-    direction : float  Direction the wind blows toward [rad], from +X toward +Y
-        (the thesis' θ_w: 180° blows along −X, section 4.3.3).
-    gamma : float  Power-law exponent of eq. 3.26 [-] (0.30).
-    boundary_layer_height : float  h_g of eq. 3.26 [m] (500).
-    turbulence_intensity : float  σ_u/U at ``reference_height`` [-]; 0 = steady wind.
-        The ESDU height profile (eq. 3.27) is scaled to pass through it.
-    vertical_ratio : float | None  σ_w/σ_u override; None = eq. 3.27.
-    lateral_ratio : float | None  σ_v/σ_u override; None = eq. 3.27 (which, as printed,
-        grows to ≈ 4 at the aerostat; see docs/wind.md and docs/validation.md).
-    trend : tuple[tuple[float, float], ...]  Optional slow trend: (t [s], factor [-])
-        knots multiplying the mean speed (section 4.2.2 step 1); empty = none.
-    """
-
-    speed: float = 0.0
-    reference_height: float = 175.0
-    direction: float = math.pi
-    gamma: float = 0.30
-    boundary_layer_height: float = 500.0
-    turbulence_intensity: float = 0.0
-    vertical_ratio: float | None = None
-    lateral_ratio: float | None = None
-    trend: tuple[tuple[float, float], ...] = ()
-
-    @property
-    def gradient_speed(self) -> float:
-        """U_g of eq. 3.26 [m/s], from ``speed`` at ``reference_height``."""
-        return self.speed / (self.reference_height / self.boundary_layer_height) ** self.gamma
-
-
 class LeashForceMode(Enum):
     """Where a prescribed leash force is applied (section 4.2.1 vs. section 6.2)."""
 
@@ -297,7 +259,7 @@ class Scenario:
     winch: WinchParams
     geometry: Geometry
     discretization: Discretization
-    wind: WindParams
+    wind: WindSpec  # lar_wind.spec: SI, validated on construction
     simulation: SimulationParams
     controller: dict[str, object] = field(default_factory=dict)  # name + gains, see lar_controller
     source_path: str | None = None  # file the scenario was loaded from

@@ -477,7 +477,7 @@ def test_bad_keys_and_types(override: str, match: str) -> None:
     ("winch.max_speed_mps=0", r"winch.max_speed_mps: must be in \(0, 10\] m/s, got 0"),
     ("aerostat.net_lift_N=-5", r"aerostat.net_lift_N: must be in \(0, 1e\+06\] N, got -5"),
     ("tether.core_diameter_m=0.01", r"tether.core_diameter_m: must be <= diameter_m = 0.005 m"),
-    ("wind.speed_mps=0", r"wind.turbulence_intensity: must be 0 in still air \(speed_mps = 0\)"),
+    ("wind.speed_mps=0", r"wind.turbulence_intensity: must be 0 in still air \(speed 0 m/s"),
     ("leash_force.mode=platform",
      r"leash_force.mode: 'platform' needs aerostat.model 'prescribed'.*got 'streamlined'"),
     ("aerostat.fin_area_m2=null",
@@ -622,3 +622,18 @@ def test_every_key_is_documented_in_config_readme() -> None:
     missing = sorted(k for k in keys if f"`{k}`" not in readme
                      and not (k.startswith(accessory) and "`<line>_length_m`" in readme))
     assert missing == []
+
+
+def test_wind_section_becomes_one_wind_spec() -> None:
+    """The loader builds the lar_wind record itself; the physics errors of the record come
+    back under the YAML key of the field at fault."""
+    from lar_wind.spec import WindSpec
+
+    sc = load_scenario("symmetric", ["wind.direction_deg=90", "wind.trend=[[0, 1], [10, 2]]"])
+    assert type(sc.wind) is WindSpec
+    assert sc.wind.direction == pytest.approx(math.pi / 2) and sc.wind.trend == ((0.0, 1.0),
+                                                                                 (10.0, 2.0))
+    with pytest.raises(LarConfigError,
+                       match=r"symmetric.yaml: wind.turbulence_intensity: must be 0 in still "
+                             r"air \(speed 0 m/s; sigma_u = TI \* U\), got 0.14$"):
+        load_scenario("symmetric", ["wind.speed_mps=0"])

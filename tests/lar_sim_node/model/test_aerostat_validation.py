@@ -233,15 +233,9 @@ def wind_with_ratios(sc: Scenario, duration: float, lateral: float,
                      vertical: float) -> WindField:
     """The scenario's wind (same seed stream) with σ_v/σ_u and σ_w/σ_u fixed at every
     height instead of eq. 3.27 as printed (σ_v/σ_u = 0.8 + h/100 is 4.2 at the aerostat)."""
-    w = sc.wind
-    steady = build_wind_field(speed=w.speed, reference_height=w.reference_height,
-                              direction=w.direction, gamma=w.gamma,
-                              boundary_layer_height=w.boundary_layer_height, trend=w.trend)
-    g = generate_gusts(U_ref=w.speed, h_ref=w.reference_height,
-                       turbulence_intensity=w.turbulence_intensity, gamma=w.gamma,
-                       h_g=w.boundary_layer_height, vertical_ratio=vertical,
-                       lateral_ratio=lateral, duration=duration + 10.0,
-                       rng=rng_for(sc.simulation.seed, "wind"),
+    w = replace(sc.wind, vertical_ratio=vertical, lateral_ratio=lateral)
+    steady = build_wind_field(w.without_turbulence())
+    g = generate_gusts(w, duration=duration + 10.0, rng=rng_for(sc.simulation.seed, "wind"),
                        z_max=w.boundary_layer_height)
     a = steady.arrays
     arrays = WindArrays(a.profile, np.array([g.dz, g.dt, a.grid[2], a.grid[3], g.t_offset]),
