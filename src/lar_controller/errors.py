@@ -2,11 +2,15 @@
 
 Messages name the object and both values involved, e.g.
 ``"pid: parameter 'kp' must be >= 0 [1/s], got -0.3"``. This package must not import
-:mod:`lar_sim_node`, so these classes do not derive from its ``LarError``; the CLI maps
-them by their builtin base (``ValueError`` -> configuration error).
+:mod:`lar_sim_node`, so these classes do not derive from its ``LarError``. A
+:class:`ControllerConfigError` (bad parameter, unknown controller name, gain set for
+another geometry) is a :class:`lar_msgs.errors.UserError`, which the CLI reports in one
+line with exit status 2; a :class:`DesignError` is not (the design itself failed).
 """
 
 from __future__ import annotations
+
+from lar_msgs.errors import UserError
 
 __all__ = [
     "ControllerConfigError",
@@ -21,7 +25,7 @@ class ControllerError(Exception):
     """Base class of every error this package raises on purpose."""
 
 
-class ControllerConfigError(ControllerError, ValueError):
+class ControllerConfigError(ControllerError, UserError, ValueError):
     """A controller parameter or context is invalid (wrong type, out of range, missing)."""
 
 

@@ -2,11 +2,14 @@
 
 Messages name the object and the values involved, e.g.
 ``"tether 2: unstretched length must be > 0 m, got -3.0"``. The CLI turns every
-:class:`LarError` into one line on stderr and a non-zero exit status
-(2 for configuration errors, 1 for the others).
+:class:`LarError` into one line on stderr and a non-zero exit status: 2 for user errors
+(:class:`lar_msgs.errors.UserError`: :class:`LarConfigError` and the user errors of
+``lar_controller``, ``lar_wind`` and ``lar_msgs``), 1 for the others.
 """
 
 from __future__ import annotations
+
+from lar_msgs.errors import UserError
 
 __all__ = [
     "LarConfigError",
@@ -22,7 +25,7 @@ class LarError(Exception):
     """Base class of every error this project raises on purpose."""
 
 
-class LarConfigError(LarError, ValueError):
+class LarConfigError(LarError, UserError, ValueError):
     """A scenario or part file is invalid: unknown key, wrong type, missing field, bad range."""
 
 

@@ -2,12 +2,15 @@
 
 Each ``lar_sim_node/cli/cmd_<name>.py`` module defines ``register(subparsers)`` which adds
 its subparser(s) and sets ``func`` (a callable taking the parsed ``argparse.Namespace`` and
-returning an exit status). New subcommands need no edit here.
+returning an exit status). New subcommands need no edit here; option values are checked
+while parsing by the types of :mod:`lar_sim_node.cli.args`.
 
-Every :class:`~lar_sim_node.errors.LarError` becomes one line on stderr: exit status 2
-for configuration errors (bad YAML, unknown key, out-of-range value), 1 otherwise; any
-other exception is a bug, reported in one line with exit status 3 (``LAR_DEBUG=1``
-prints the traceback).
+Every error is one line on stderr. Exit status 2 for a user error: a bad command line
+(``usage error``, from the parser) or any :class:`lar_msgs.errors.UserError` (a bad
+scenario, part file, ``--set`` override, controller name or parameter, wind or topic
+name: ``configuration error``); 1 for the other :class:`~lar_sim_node.errors.LarError` (the
+physics or a node failed); any other exception is a bug, reported with exit status 3
+(``LAR_DEBUG=1`` prints the traceback).
 """
 
 from __future__ import annotations
@@ -19,15 +22,48 @@ import pkgutil
 import sys
 import traceback
 from collections.abc import Sequence
+from typing import Any, NoReturn
 
-from lar_sim_node.errors import LarConfigError, LarError
+from lar_msgs.errors import UserError
+from lar_sim_node.errors import LarError
 
-__all__ = ["build_parser", "main"]
+__all__ = ["LarArgumentParser", "build_parser", "main"]
+
+
+class LarArgumentParser(argparse.ArgumentParser):
+    """An ``ArgumentParser`` whose errors are one line and exit status 2.
+
+    A value refused by an argument type of :mod:`lar_sim_node.cli.args` is a
+    ``configuration error`` naming the option (``--seed must be >= 0, got -1``); any
+    other parse failure (unknown option, missing argument, bad choice) is a
+    ``usage error`` pointing at ``--help`` instead of argparse's usage block.
+    Subparsers inherit the class.
+    """
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        kwargs["exit_on_error"] = False  # ArgumentError reaches parse_known_args below
+        super().__init__(*args, **kwargs)
+
+    def parse_known_args(  # type: ignore[override]
+        self, args: Sequence[str] | None = None, namespace: argparse.Namespace | None = None,
+    ) -> tuple[argparse.Namespace, list[str]]:
+        """Parse as argparse does; report an :class:`argparse.ArgumentError` in one line."""
+        try:
+            return super().parse_known_args(args, namespace)
+        except argparse.ArgumentError as err:
+            if isinstance(err.__context__, argparse.ArgumentTypeError):  # an args.py type
+                self.exit(2, f"{self.prog}: configuration error: {err.argument_name} "
+                             f"{err.__context__}\n")
+            self.error(str(err))
+
+    def error(self, message: str) -> NoReturn:
+        """Print ``"<prog>: usage error: <message> (see '<prog> --help')"``, exit 2."""
+        self.exit(2, f"{self.prog}: usage error: {message} (see '{self.prog} --help')\n")
 
 
 def build_parser() -> argparse.ArgumentParser:
     """Build the top-level parser with every discovered subcommand."""
-    parser = argparse.ArgumentParser(
+    parser = LarArgumentParser(
         prog="lar",
         description="Simulator of the LAR multi-tethered aerostat positioning system.",
     )
@@ -40,17 +76,25 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _one_line(exc: BaseException) -> str:
+    """The exception's message on one line (a multi-line message is joined with '; ')."""
+    return "; ".join(line.strip() for line in str(exc).splitlines() if line.strip())
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the ``lar`` command line; returns the process exit status."""
     parser = build_parser()
-    args = parser.parse_args(argv)
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as exc:  # --help (0) or a parse error, already printed (2)
+        return exc.code if isinstance(exc.code, int) else 2
     if not getattr(args, "func", None):
         parser.print_help()
         return 2
     try:
         return int(args.func(args) or 0)
-    except LarConfigError as exc:
-        print(f"lar {args.command}: configuration error: {exc}", file=sys.stderr)
+    except UserError as exc:
+        print(f"lar {args.command}: configuration error: {_one_line(exc)}", file=sys.stderr)
         return 2
     except LarError as exc:
         print(f"lar {args.command}: error: {exc}", file=sys.stderr)

@@ -7,6 +7,7 @@ import argparse
 from pathlib import Path
 
 from lar_sim_node.analysis.linearize import linearize, modes
+from lar_sim_node.cli.args import positive_float
 from lar_sim_node.cli.common import emit
 from lar_sim_node.config.loader import add_scenario_arguments, scenario_from_args
 
@@ -22,7 +23,8 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     add_scenario_arguments(p)
     p.add_argument("--full", action="store_true", help="complete model with the aerostat")
     p.add_argument("--out", type=Path, help="save A, B, G, C, x0 to this .npz")
-    p.add_argument("--fmax", type=float, default=2.0, help="list modes up to this frequency [Hz]")
+    p.add_argument("--fmax", type=positive_float, default=2.0,
+                   help="list modes up to this frequency [Hz]")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=run)
 

@@ -12,6 +12,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from lar_sim_node.cli.args import nonnegative_float, replay_controller, run_seed
 from lar_sim_node.cli.common import emit
 
 __all__ = ["register"]
@@ -60,7 +61,7 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     p.add_argument("--set", dest="overrides", metavar="KEY=VALUE", action="append",
                    default=[], help="override a scenario key after the replay's own "
                                     "settings (repeatable)")
-    p.add_argument("--controller", default="as-flown",
+    p.add_argument("--controller", type=replay_controller, default="as-flown",
                    help="as-flown (default: the record's 'controller' metadata, else the "
                         "scenario's), opposite (none <-> the scenario's PID), or a "
                         "controller name")
@@ -68,8 +69,8 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
                    help="direction of the measured leash tension: chord = eq. 4.2 (the GPS "
                         "baseline, default); sag = the tangent at the aerostat, eq. 4.2 "
                         "plus half the leash weight and mean-wind drag")
-    p.add_argument("--seed", type=int, default=0, help="seed of the run and its GPS noise")
-    p.add_argument("--skip", type=float, default=0.0,
+    p.add_argument("--seed", type=run_seed, default=0, help="seed of the run and its GPS noise")
+    p.add_argument("--skip", type=nonnegative_float, default=0.0,
                    help="seconds at the start left out of the statistics")
     p.add_argument("--detrend-z", action="store_true",
                    help="remove a linear trend from z before sigma_z (tether creep, "

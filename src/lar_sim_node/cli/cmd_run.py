@@ -7,9 +7,16 @@ import argparse
 import sys
 from pathlib import Path
 
+from lar_sim_node.cli.args import (
+    controller_name,
+    domain_id,
+    nonnegative_float,
+    nonnegative_int,
+    positive_seconds,
+    run_seed,
+)
 from lar_sim_node.cli.common import Progress, emit
 from lar_sim_node.config.loader import add_scenario_arguments
-from lar_sim_node.errors import LarConfigError
 
 __all__ = ["register", "run"]
 
@@ -24,26 +31,27 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("--clock", choices=["lockstep", "realtime"], default="lockstep",
                    help="lockstep: deterministic, as fast as the graph goes (default); "
                         "realtime: wall-clock paced")
-    p.add_argument("--controller", default=None, help="controller name (default: scenario's)")
-    p.add_argument("--duration", type=float, default=None, help="simulated time [s]")
-    p.add_argument("--seed", type=int, default=None, help="run seed (default: scenario's)")
+    p.add_argument("--controller", type=controller_name, default=None,
+                   help="controller name (default: scenario's)")
+    p.add_argument("--duration", type=positive_seconds, default=None, help="simulated time [s]")
+    p.add_argument("--seed", type=run_seed, default=None, help="run seed (default: scenario's)")
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
     p.add_argument("--run-dir", type=Path, default=None,
                    help="folder for the node logs and histories (default runs/<name>-<time>)")
     p.add_argument("--record", type=Path, default=None, metavar="OUT",
                    help="also record every /lar topic into the bag folder OUT")
-    p.add_argument("--domain-id", type=int, default=None,
+    p.add_argument("--domain-id", type=domain_id, default=None,
                    help="ROS_DOMAIN_ID (default: a fresh one; DDS stays on loopback)")
     p.add_argument("--network", action="store_true",
                    help="do not force LOCALHOST discovery (a real network setup)")
-    p.add_argument("--grace", type=float, default=3.0,
+    p.add_argument("--grace", type=nonnegative_float, default=3.0,
                    help="wall seconds the graph keeps running after a node died (3)")
-    p.add_argument("--rt-priority", type=int, default=0, metavar="N",
+    p.add_argument("--rt-priority", type=nonnegative_int, default=0, metavar="N",
                    help="realtime: run plant and drives under SCHED_FIFO priority N (0 = off)")
-    p.add_argument("--respawn", type=int, default=0, metavar="N",
+    p.add_argument("--respawn", type=nonnegative_int, default=0, metavar="N",
                    help="restart a dead node other than the plant up to N times (0: a dead "
                         "node ends the run)")
-    p.add_argument("--gps-latency", type=float, default=0.0, metavar="S",
+    p.add_argument("--gps-latency", type=nonnegative_float, default=0.0, metavar="S",
                    help="GPS latency [s], a multiple of 0.01 (default 0)")
     p.add_argument("--dry-run", action="store_true",
                    help="validate, write RUN_DIR/params.yaml for nodes started by hand and "
@@ -61,8 +69,6 @@ def run(args: argparse.Namespace) -> int:
         run_graph,
     )
 
-    if args.duration is not None and not args.duration > 0:
-        raise LarConfigError(f"--duration must be > 0 s, got {args.duration}")
     progress = Progress(1.0, "lar run")
     opts = LaunchOptions(
         scenario=args.scenario, overrides=tuple(args.overrides or ()),

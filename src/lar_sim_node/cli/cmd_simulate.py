@@ -12,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
+from lar_sim_node.cli.args import controller_name, nonnegative_float, positive_seconds, run_seed
 from lar_sim_node.cli.common import Progress, emit, to_jsonable
 from lar_sim_node.config.loader import add_scenario_arguments, scenario_from_args
 from lar_sim_node.errors import LarConfigError
@@ -27,10 +28,12 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
                        description="Run the scenario in one process from its static "
                                    "equilibrium and print summary statistics.")
     add_scenario_arguments(p)
-    p.add_argument("--duration", type=float, help="simulated time [s] (default: scenario)")
-    p.add_argument("--seed", type=int, help="random seed (default: scenario)")
-    p.add_argument("--controller", help="controller name (default: the scenario's)")
-    p.add_argument("--skip", type=float, default=0.0,
+    p.add_argument("--duration", type=positive_seconds,
+                   help="simulated time [s] (default: scenario)")
+    p.add_argument("--seed", type=run_seed, help="random seed (default: scenario)")
+    p.add_argument("--controller", type=controller_name,
+                   help="controller name (default: the scenario's)")
+    p.add_argument("--skip", type=nonnegative_float, default=0.0,
                    help="seconds at the start left out of the statistics")
     p.add_argument("--out", type=Path, help="save the full time histories (.npz)")
     p.add_argument("--json", action="store_true", help="print JSON")
@@ -64,8 +67,6 @@ def save_histories(path: Path, histories: dict[str, np.ndarray], meta: dict[str,
 def run(args: argparse.Namespace) -> int:
     sc = scenario_from_args(args)
     duration = sc.simulation.duration if args.duration is None else args.duration
-    if duration <= 0:
-        raise LarConfigError(f"--duration must be > 0 s, got {duration}")
     seed = sc.simulation.seed if args.seed is None else args.seed
     controller = args.controller or str(sc.controller.get("name", "none"))
     progress = Progress(duration, f"lar simulate {sc.name}")

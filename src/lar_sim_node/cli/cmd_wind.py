@@ -41,6 +41,7 @@ from pathlib import Path
 
 import numpy as np
 
+from lar_sim_node.cli.args import positive_seconds, run_seed
 from lar_sim_node.errors import LarConfigError, LarError
 
 __all__ = ["register"]
@@ -86,10 +87,6 @@ def _generate(args: argparse.Namespace) -> int:
     from lar_sim_node.plant import build_scenario_wind
     from lar_wind.statistics import scale_lengths
 
-    if not (math.isfinite(args.duration) and args.duration > 0.0):
-        raise LarConfigError(f"--duration must be > 0 s, got {args.duration}")
-    if not (math.isfinite(args.dt) and args.dt > 0.0):
-        raise LarConfigError(f"--dt must be > 0 s, got {args.dt}")
     sc = scenario_from_args(args)
     seed = sc.simulation.seed if args.seed is None else args.seed
     field = build_scenario_wind(sc, duration=args.duration, seed=seed)
@@ -243,10 +240,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
                        description="Build the scenario's wind as 'lar simulate' does and write "
                                    "it on a vertical line through the platform to .npz.")
     add_scenario_arguments(g)
-    g.add_argument("--duration", type=float, required=True, help="length [s]")
-    g.add_argument("--seed", type=int, default=None, help="run seed (default: the scenario's)")
+    g.add_argument("--duration", type=positive_seconds, required=True, help="length [s]")
+    g.add_argument("--seed", type=run_seed, default=None, help="run seed (default: the scenario's)")
     g.add_argument("--out", default=None, help="output .npz (default wind_<scenario>_seed<K>.npz)")
-    g.add_argument("--dt", type=float, default=0.1, help="output sample interval [s] (0.1)")
+    g.add_argument("--dt", type=positive_seconds, default=0.1,
+                   help="output sample interval [s] (0.1)")
     g.add_argument("--heights", default=None,
                    help="comma-separated heights [m] (default 25,50,...,350 and the "
                         "reference height)")
