@@ -5,7 +5,7 @@ the rig context and its parameters, *activated* from the current measurement (bu
 start), *updated* once per control tick and *deactivated*. The records below are the
 in-process form of what the controller node receives over the wire (see :mod:`lar_msgs`).
 
-Sign convention (fixed by the lead): a payout ``u_i > 0`` pays tether *out* (the tether
+Sign convention (one for every package): a payout ``u_i > 0`` pays tether *out* (the tether
 gets longer); a commanded velocity ``u̇_c`` [m/s] has the same sign.
 """
 

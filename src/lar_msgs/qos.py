@@ -8,7 +8,7 @@ Profiles
 --------
 ``lockstep``
     Reliable, volatile, keep-last 1000: every data topic of the rig. The lockstep plant
-    waits on these messages, so none may be dropped (the probe of issue 5 lost the first
+    waits on these messages, so none may be dropped (a loopback measurement lost the first
     ~100 messages with best-effort delivery while matching).
 ``clock``
     Reliable, volatile, keep-last 100: ``/clock``.

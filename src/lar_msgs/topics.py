@@ -10,7 +10,7 @@ Frames: ``lar_world`` is the thesis' inertial frame (origin at the winch-circle 
 X north, Y west, Z up, right-handed); ``lar_aerostat`` is the aerostat body frame
 (X forward, Y port, Z up). SI units everywhere on the wire.
 
-Batching (issue 5 probe: a lockstep round trip costs ≈ 1.2 ms): ``/lar/winch/state``
+Batching (measured on loopback: a lockstep round trip costs ≈ 1.2 ms): ``/lar/winch/state``
 carries a *batch* of consecutive 500 Hz drive samples in one ``JointState``. The drive
 model (eq. 6.3) does not depend on the load, so the drive node integrates a whole
 controller period ahead and sends it at once; see :func:`lar_msgs.convert.winch_state_to_msg`.

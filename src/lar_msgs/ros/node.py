@@ -4,7 +4,7 @@ This is the only :mod:`lar_msgs` module that imports rclpy; only node processes 
 it (``lar_msgs`` core — topics, qos, convert — stays rclpy-free), so that the controller
 package can build its node on it without depending on :mod:`lar_sim_node`.
 
-Readiness (issue 5 probe: discovery takes 0.1–3 s and the first messages are lost when
+Readiness (measured on loopback: discovery takes 0.1–3 s, the first messages are lost when
 one side matches first): every node knows from :mod:`lar_msgs.topics` which roles publish
 and subscribe each topic and, from its ``graph_roles`` parameter, which roles are present.
 It publishes its role on ``/lar/graph/ready`` (latched) only once each of its publishers

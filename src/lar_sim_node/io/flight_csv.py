@@ -608,7 +608,7 @@ def flight_from_histories(
 
     Notes
     -----
-    For the synthetic reference flights of issue 7 (the thesis' records are not available);
+    For the synthetic reference flights in data/flights/ (the thesis' records are not available);
     replaying them uses w(t) of eq. 4.2 built from these same columns.
     """
     h = histories

@@ -327,7 +327,7 @@ def run(args: argparse.Namespace, ros_args: Sequence[str] | None = None) -> int:
         if args.duration is not None:
             node.create_timer(args.duration, lambda: done.set_result(True))
         # spin_until_future_complete keeps one wait set; spin_once per message costs
-        # several times more per callback (issue 5 probe)
+        # several times more per callback (measured: Fast DDS on loopback)
         executor.spin_until_future_complete(done)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass

@@ -72,7 +72,7 @@ def list_topics(node: Any, wait_s: float = 5.0,
                 settle_s: float = 3.0) -> list[tuple[str, list[str]]]:
     """Topic names and types seen on the graph.
 
-    Discovery can take seconds (issue 5 probe: up to 3.2 s), so this waits until the
+    Discovery can take seconds (up to 3.2 s measured on loopback), so this waits until the
     list, with something beyond our own node's topics, has not changed for
     ``settle_s``, or until ``wait_s`` has passed.
     """
