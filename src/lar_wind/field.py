@@ -53,7 +53,7 @@ class WindField:
     @property
     def steady(self) -> bool:
         """True if the field has no turbulence (mean profile and trend only)."""
-        return self.arrays.gusts.shape[0] == 0
+        return int(self.arrays.gusts.shape[0]) == 0
 
     @property
     def level_heights(self) -> np.ndarray:

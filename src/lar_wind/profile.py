@@ -101,7 +101,7 @@ def mean_speed(h: ArrayLike, U_g: float, h_g: float = 500.0,
         msg = "wind: heights must be finite, got NaN or inf"
         raise WindParameterError(msg)
     hc = np.clip(harr, 0.0, h_g)
-    U = U_g * (hc / h_g) ** gamma
+    U: np.ndarray = U_g * (hc / h_g) ** gamma
     if np.ndim(U) == 0:
         return float(U)
     return U

@@ -52,7 +52,8 @@ def _heights(h: ArrayLike, h_g: float) -> np.ndarray:
     if not (math.isfinite(h_g) and h_g > H_MIN):
         msg = f"wind: boundary_layer_height must be > {H_MIN} m, got {h_g}"
         raise WindParameterError(msg)
-    return np.clip(harr, H_MIN, h_g)
+    clipped: np.ndarray = np.clip(harr, H_MIN, h_g)
+    return clipped
 
 
 def intensity_esdu(h: ArrayLike, h_g: float = 500.0) -> np.ndarray:

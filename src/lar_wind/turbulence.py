@@ -157,7 +157,7 @@ def _coherent_phasors(rng: np.random.Generator, K: int, f: np.ndarray, dz: float
     e = np.exp(1j * phases)
     rho = np.exp(-decay * f * dz / U_c)
     innov = np.sqrt(1.0 - rho**2)
-    X = np.empty_like(e)
+    X: np.ndarray = np.empty_like(e)
     X[:, 0] = e[:, 0]
     for k in range(1, K):
         X[:, k] = rho * X[:, k - 1] + innov * e[:, k]
