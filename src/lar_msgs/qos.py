@@ -8,7 +8,7 @@ Profiles
 --------
 ``lockstep``
     Reliable, volatile, keep-last 1000: every data topic of the rig. The lockstep plant
-    waits on these messages, so none may be dropped (the probe of issue 5 lost the first
+    waits on these messages, so none may be dropped (a loopback measurement lost the first
     ~100 messages with best-effort delivery while matching).
 ``clock``
     Reliable, volatile, keep-last 100: ``/clock``.
@@ -24,6 +24,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from enum import Enum
 from types import MappingProxyType
+
+from lar_msgs.errors import UnknownQosProfileError
 
 __all__ = ["PROFILES", "Durability", "History", "QosSpec", "Reliability", "profile"]
 
@@ -82,9 +84,11 @@ PROFILES: MappingProxyType[str, QosSpec] = MappingProxyType({
 
 
 def profile(name: str) -> QosSpec:
-    """Return the profile called ``name``; raise ``KeyError`` naming the known ones."""
+    """Return the profile called ``name``; raise
+    ``UnknownQosProfileError`` (a ``KeyError``) naming the known ones."""
     try:
         return PROFILES[name]
     except KeyError:
         known = ", ".join(sorted(PROFILES))
-        raise KeyError(f"unknown QoS profile {name!r}; known: {known}") from None
+        msg = f"unknown QoS profile {name!r}; known: {known}"
+        raise UnknownQosProfileError(msg) from None

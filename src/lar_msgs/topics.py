@@ -10,7 +10,7 @@ Frames: ``lar_world`` is the thesis' inertial frame (origin at the winch-circle 
 X north, Y west, Z up, right-handed); ``lar_aerostat`` is the aerostat body frame
 (X forward, Y port, Z up). SI units everywhere on the wire.
 
-Batching (issue 5 probe: a lockstep round trip costs ≈ 1.2 ms): ``/lar/winch/state``
+Batching (measured on loopback: a lockstep round trip costs ≈ 1.2 ms): ``/lar/winch/state``
 carries a *batch* of consecutive 500 Hz drive samples in one ``JointState``. The drive
 model (eq. 6.3) does not depend on the load, so the drive node integrates a whole
 controller period ahead and sends it at once; see :func:`lar_msgs.convert.winch_state_to_msg`.
@@ -21,6 +21,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from types import MappingProxyType
 
+from lar_msgs.errors import UnknownTopicError
 from lar_msgs.qos import PROFILES
 
 __all__ = [
@@ -165,12 +166,14 @@ __all__.append("SHARED_PUBLISHED")
 
 
 def topic(name: str) -> Topic:
-    """Return the row of ``name``; raise ``KeyError`` listing the known topics."""
+    """Return the row of ``name``; raise
+    ``UnknownTopicError`` (a ``KeyError``) listing the known topics."""
     try:
         return TOPIC_BY_NAME[name]
     except KeyError:
         known = ", ".join(TOPIC_BY_NAME)
-        raise KeyError(f"unknown topic {name!r}; known: {known}") from None
+        msg = f"unknown topic {name!r}; known: {known}"
+        raise UnknownTopicError(msg) from None
 
 
 def published_by(role: str) -> tuple[Topic, ...]:
