@@ -1,32 +1,19 @@
 """Controller node: the role of LARCon on PC #2 — 10 Hz winch commands from measurements.
 
-Thin shell over a :class:`~lar_controller.interface.Controller` from
-:func:`~lar_controller.registry.make_controller` (``none``, ``pid``, …). The gains
-(the controller's parameter schema, :mod:`lar_controller.params`) and the set point
-(``setpoint`` = [x, y, z] m) are ROS 2 parameters, validated in the
-``add_on_set_parameters_callback`` with the schema's own message as the ``reason`` and
-applied from the next tick (the role of Visual Motion on PC #3).
+Thin shell over :class:`~lar_controller.manager.ControllerManager` (activation, bumpless
+switching, measurement assembly, control log) and its lockstep inbox
+:class:`~lar_controller.manager.TickInputs`. ``clock`` = ``lockstep``: tick m runs when
+every input stamped for it has arrived (reproduces
+:func:`lar_sim_node.sim.loop.run_in_process`); ``realtime``: a wall timer at ``rate_hz``
+uses the newest inputs. Encoder noise: ``payout_sigma_m`` · N(0, 1) from
+``SeedSequence(noise_seed, spawn_key=(noise_stream,))`` (the run's ``payout`` stream).
 
-``lockstep``
-    Tick m (t_m = m / rate_hz, m ≥ 1) runs when every input stamped for it has arrived:
-    both GPS fixes (stamp ``t_m - gps_lag_s``), the load cells and the leash force
-    (stamp t_m) and the drive sample at t_m (``/lar/winch/state``). This reproduces
-    :func:`lar_sim_node.loop.run_in_process`.
-``realtime``
-    A wall timer at ``rate_hz`` uses the newest value of each input.
-
-Encoder noise (section 6.3.5): the measured payout is the drive sample plus
-``payout_sigma_m`` · N(0, 1), drawn from ``SeedSequence(noise_seed,
-spawn_key=(noise_stream,))`` — the launcher passes the run's ``payout`` stream.
-
-Switching controllers at run time (in the spirit of ros2_control's switch_controller):
-set the ``controller`` parameter — ``lar param set controller controller ff_pid``, i.e. a
-call of the node's standard ``rcl_interfaces/srv/SetParameters`` service (for a
-model-based controller, set ``gains`` to the path of its gain set first or in the same
-call; ``controller.npz`` records the active controller at every tick). The name is
-validated at once (an unknown name is refused with the list of known ones); the switch
-happens at the next tick, bumplessly: the outgoing controller is deactivated and the
-incoming one configured from its parameters and activated from the current measurement.
+The gains (the controller's schema, :mod:`lar_controller.params`), the set point
+(``setpoint`` [m]) and the controller itself (``lar param set controller controller
+ff_pid``; a model-based one needs ``gains``, its gain set's path, first or in the same
+call) are ROS 2 parameters, validated in the set-parameters callback (the schema's
+message is the ``reason``) and applied from the next tick; ``controller.npz`` records
+the active controller at every tick.
 """
 
 from __future__ import annotations
@@ -38,18 +25,18 @@ import numpy as np
 from rcl_interfaces.msg import SetParametersResult
 
 from lar_controller.errors import ControllerConfigError
-from lar_controller.interface import Controller, ControllerContext, Measurement
-from lar_controller.params import validate_param
-from lar_controller.registry import make_controller
+from lar_controller.interface import Controller, ControllerContext
+from lar_controller.manager import ControllerManager, TickInputs, params_from_ros, ros_defaults
 from lar_msgs import convert as cv
 from lar_msgs import topics as tp
+from lar_msgs.inbox import ClockMode
 from lar_msgs.ros.node import LarNode, run_node
 
 __all__ = ["ControllerNode", "main"]
 
-READ_ONLY = ("rate_hz", "drive_rate_hz", "winch_positions", "max_speed",
-             "max_accel", "clock", "noise_seed", "noise_stream", "payout_sigma_m",
-             "gps_lag_s", "run_dir")
+READ_ONLY = ("rate_hz", "drive_rate_hz", "winch_positions", "max_speed", "max_accel",
+             "clock", "noise_seed", "noise_stream", "payout_sigma_m", "gps_lag_s", "run_dir",
+             "graph_roles", "autostart")
 
 
 class ControllerNode(LarNode):
@@ -58,143 +45,76 @@ class ControllerNode(LarNode):
     def __init__(self) -> None:
         super().__init__("controller")
         p = self.declare_parameter
-        self.name = str(p("controller", "none").value)
-        self.rate = float(p("rate_hz", 10.0).value)
-        self.drive_rate = float(p("drive_rate_hz", 500.0).value)
+        name = str(p("controller", "none").value)
+        rate = float(p("rate_hz", 10.0).value)
         W = np.asarray(p("winch_positions", [0.0] * 9).value, dtype=float).reshape(-1, 3)
-        setpoint = np.asarray(p("setpoint", [0.0, 0.0, 175.0]).value, dtype=float)
-        self.ctx = ControllerContext(W, setpoint, self.rate, float(p("max_speed", 0.23).value),
-                                     float(p("max_accel", 5.0).value))
-        self.mode = str(p("clock", "lockstep").value)
-        self.sigma = float(p("payout_sigma_m", 0.0).value)
+        ctx = ControllerContext(W, np.asarray(p("setpoint", [0.0, 0.0, 175.0]).value, float),
+                                rate, float(p("max_speed", 0.23).value),
+                                float(p("max_accel", 5.0).value))
+        self.clock = self.declare_clock()
         ss = np.random.SeedSequence(int(p("noise_seed", 0).value),
                                     spawn_key=(int(p("noise_stream", 2).value),))
-        self.rng = np.random.default_rng(ss)
-        self.lag = float(p("gps_lag_s", 0.0).value)
+        self.inputs = TickInputs(rate, float(p("drive_rate_hz", 500.0).value),
+                                 float(p("gps_lag_s", 0.0).value))
         self.run_dir = str(p("run_dir", "").value)
-        # the gain set (path of its .npz) of a model-based controller; settable with a switch
-        p("gains", "")
-        self.ctrl = self._make(self.name)
-        self.n = self.ctx.n_tethers
-        self.m = 1
-        self.active = False
-        self._switch: str | None = None
-        self.fix_p: dict[int, np.ndarray] = {}
-        self.fix_a: dict[int, np.ndarray] = {}
-        self.cells: dict[int, tuple[np.ndarray, float]] = {}
-        self.leash: dict[int, np.ndarray] = {}
-        self.drive: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+        p("gains", "")  # a model-based controller's gain set (.npz path); settable with a switch
+        self._configuring = False
+        self.manager = ControllerManager(ctx, name, self._declare_schema,
+                                         rng=np.random.default_rng(ss),
+                                         payout_sigma=float(p("payout_sigma_m", 0.0).value),
+                                         log=self.get_logger().error)
         self.clock_t = 0.0
-        self.rows: dict[str, list[Any]] = {k: [] for k in (
-            "control_t", "gps_platform", "gps_aerostat", "measured_payout", "commands",
-            "active_controller")}
         self.pub(tp.COMMANDS)
-        self.sub(tp.GPS_PLATFORM, lambda m: self._store(self.fix_p, *cv.point_from_msg(m)))
-        self.sub(tp.GPS_AEROSTAT, lambda m: self._store(self.fix_a, *cv.point_from_msg(m)))
-        self.sub(tp.LOAD_CELLS, self._on_cells)
-        self.sub(tp.LEASH_FORCE, lambda m: self._store(self.leash, *cv.vector3_from_msg(m)))
+        for topic, which in ((tp.GPS_PLATFORM, "platform"), (tp.GPS_AEROSTAT, "aerostat")):
+            self.sub(topic, lambda m, w=which: self._put(self.inputs.fix, w, *cv.point_from_msg(m)))
+        self.sub(tp.LOAD_CELLS, lambda m: self._put(self.inputs.cells,
+                                                    *cv.load_cells_from_msg(m)))
+        self.sub(tp.LEASH_FORCE, lambda m: self._put(self.inputs.leash,
+                                                     *cv.vector3_from_msg(m)))
         self.sub(tp.WINCH_STATE, self._on_drive)
         self.sub(tp.CLOCK, self._on_clock)
         self.add_on_set_parameters_callback(self._on_set_parameters)
-        if self.mode == "realtime":
-            self.create_timer(1.0 / self.rate, self._on_timer)
+        if self.clock is ClockMode.REALTIME:
+            self.create_timer(1.0 / rate, self._on_timer)
 
-    # ------------------------------------------------------------ controller
+    # ------------------------------------------------------------ parameters
     def _declare_schema(self, ctrl: Controller) -> dict[str, object]:
-        params: dict[str, object] = {}
-        for spec in getattr(ctrl, "schema", ()):
-            name = spec.name
-            if spec.type is object:  # the gain set arrives as the path of its .npz
-                path = (self.get_parameter(name).value if self.has_parameter(name)
-                        else self.declare_parameter(name, "").value)
-                if path:
-                    params[name] = str(path)
-                continue
-            value = (self.get_parameter(name).value if self.has_parameter(name)
-                     else self.declare_parameter(name, spec.default).value)
-            if value != spec.default:
-                params[name] = value
-        return params
-
-    def _make(self, name: str) -> Controller:
-        ctrl = make_controller(name)
-        # declaring the incoming controller's parameters runs the set-parameters callback,
-        # which must not check them against the outgoing controller's schema
-        self._configuring = True
+        """Declare ``ctrl``'s schema as ROS parameters (once); its configure parameters."""
+        self._configuring = True  # declaring runs the set-parameters callback
         try:
-            ctrl.configure(self.ctx, self._declare_schema(ctrl))
+            values = {name: (self.get_parameter(name).value if self.has_parameter(name)
+                             else self.declare_parameter(name, default).value)
+                      for name, default in ros_defaults(ctrl)}
         finally:
             self._configuring = False
-        return ctrl
-
-    def request_switch(self, name: str) -> None:
-        """Switch to controller ``name`` at the next tick (raises on an unknown name)."""
-        make_controller(name)  # fail now on an unknown name
-        self._switch = name
+        return params_from_ros(ctrl, values)
 
     def _on_set_parameters(self, params: list[Any]) -> SetParametersResult:
-        if getattr(self, "_configuring", False):
+        if self._configuring:
             return SetParametersResult(successful=True)  # validated by configure()
-        checked: dict[str, object] = {}
-        setpoint = None
-        schema = getattr(self.ctrl, "schema", ())
-        names = {s.name for s in schema}
+        old = self.manager.name
         try:
-            for prm in params:
-                if prm.name in READ_ONLY or prm.name in ("graph_roles", "autostart"):
-                    if self.started:
-                        raise ControllerConfigError(f"{prm.name} is read-only while running")
-                    continue
-                if prm.name == "gains":  # read by the next controller configured
-                    if not isinstance(prm.value, str):
-                        raise ControllerConfigError("gains must be the path of a gain set "
-                                                    f".npz, got {prm.value!r}")
-                    continue
-                if prm.name == "controller":
-                    if str(prm.value) != self.name:
-                        self.request_switch(str(prm.value))
-                        self.get_logger().info(f"switching {self.name} -> {prm.value} at "
-                                               "the next tick")
-                    continue
-                if prm.name == "setpoint":
-                    sp = np.asarray(prm.value, dtype=float).reshape(-1)
-                    if sp.shape != (3,) or not np.all(np.isfinite(sp)):
-                        raise ControllerConfigError(
-                            f"setpoint must be 3 finite numbers [m], got {list(prm.value)}")
-                    setpoint = sp
-                elif prm.name in names:
-                    checked[prm.name] = validate_param(schema, prm.name, prm.value,
-                                                       owner=self.ctrl.name)
-                elif prm.name != "use_sim_time":
-                    raise ControllerConfigError(f"{self.ctrl.name}: unknown parameter "
-                                                f"{prm.name!r}")
-            if checked and hasattr(self.ctrl, "set_params"):
-                self.ctrl.set_params(checked)
+            change = self.manager.apply_parameters(
+                [(prm.name, prm.value) for prm in params], fixed=READ_ONLY,
+                running=self.started, ignored=("use_sim_time",))
         except (ControllerConfigError, ValueError, TypeError, KeyError) as exc:
             return SetParametersResult(successful=False, reason=str(exc))
-        if setpoint is not None and hasattr(self.ctrl, "set_setpoint"):
-            self.ctrl.set_setpoint(setpoint)
-        if checked or setpoint is not None:
-            self.get_logger().info(f"parameters changed: {sorted(checked)}"
-                                   f"{' setpoint' if setpoint is not None else ''}")
+        log = self.get_logger().info
+        if change.switch_to is not None:
+            log(f"switching {old} -> {change.switch_to} at the next tick")
+        if change.changed or change.setpoint is not None:
+            log(f"parameters changed: {list(change.changed)}"
+                f"{' setpoint' if change.setpoint is not None else ''}")
         return SetParametersResult(successful=True)
 
     # ------------------------------------------------------------ inputs
-    def _store(self, store: dict[int, Any], t: float, value: Any) -> None:
-        store[cv.time_to_ns(t)] = value
-        self._try_tick()
-
-    def _on_cells(self, msg: Any) -> None:
-        t, T, TL = cv.load_cells_from_msg(msg)
-        self.cells[cv.time_to_ns(t)] = (T, TL)
+    def _put(self, file: Any, *values: Any) -> None:
+        file(*values)
         self._try_tick()
 
     def _on_drive(self, msg: Any) -> None:
         b = cv.winch_state_from_msg(msg)
-        j0 = round(b.t0 * self.drive_rate)
-        for i in range(b.n_samples):
-            self.drive[j0 + i] = (b.payout[i], b.payout_rate[i])
-        self._try_tick()
+        self._put(self.inputs.drive, b.t0, b.payout, b.payout_rate)
 
     def _on_clock(self, msg: Any) -> None:
         self.clock_t = cv.clock_from_msg(msg)
@@ -202,86 +122,23 @@ class ControllerNode(LarNode):
 
     # ------------------------------------------------------------ ticks
     def _try_tick(self) -> None:
-        if self.mode != "lockstep" or not self.started:
+        if self.clock is not ClockMode.LOCKSTEP or not self.started:
             return
-        while True:
-            t_m = self.m / self.rate
-            ns, ns_fix = cv.time_to_ns(t_m), cv.time_to_ns(t_m - self.lag)
-            j = round(t_m * self.drive_rate)
-            if t_m - self.lag < 1.0 / self.rate - 1e-9 and ns in self.cells:
-                # no fix measured yet (GPS latency): hold the drives, as the in-process loop
-                self._pubs[tp.COMMANDS].publish(cv.commands_to_msg(np.zeros(self.n)))
-                self.cells.pop(ns)
-                self.leash.pop(ns, None)
-                self.m += 1
-                continue
-            if not (ns in self.cells and ns in self.leash and j in self.drive
-                    and ns_fix in self.fix_p and ns_fix in self.fix_a):
-                newer = [k for k in self.cells if k > ns]
-                if newer:  # (re)started late: the plant ran on without us, join its tick
-                    self.m = round(cv.ns_to_time(max(newer)) * self.rate)
-                    continue
-                return
-            nan = np.full(3, np.nan)
-            fp, fa = self.fix_p.pop(ns_fix, nan), self.fix_a.pop(ns_fix, nan)
-            T, TL = self.cells.pop(ns)
-            u, ud = self.drive[j]
-            for old in [k for k in self.drive if k < j]:
-                del self.drive[old]
-            self._tick(t_m, fp, fa, u, ud, T, TL, self.leash.pop(ns))
-            self.m += 1
+        for t_m, args in self.inputs.due():
+            cmd = np.zeros(self.manager.context.n_tethers) if args is None \
+                else self.manager.tick(t_m, *args)  # None: no fix yet, the drives hold
+            self._pubs[tp.COMMANDS].publish(cv.commands_to_msg(cmd))
 
     def _on_timer(self) -> None:
-        if not self.started or not (self.cells and self.drive and self.fix_p):
-            return
-        latest = max(self.fix_p)
-        fp = self.fix_p[latest]
-        fa = self.fix_a.get(latest, np.full(3, np.nan))
-        T, TL = self.cells[max(self.cells)]
-        u, ud = self.drive[max(self.drive)]
-        w = self.leash[max(self.leash)] if self.leash else np.full(3, np.nan)
-        self._tick(self.clock_t, fp, fa, u, ud, T, TL, w)
-        for store in (self.fix_p, self.fix_a, self.cells, self.leash, self.drive):
-            for k in sorted(store)[:-1]:
-                del store[k]
-
-    def _tick(self, t: float, fp: np.ndarray, fa: np.ndarray, u: np.ndarray, ud: np.ndarray,
-              T: np.ndarray, TL: float, w: np.ndarray) -> None:
-        pay = u + self.rng.normal(0.0, 1.0, self.n) * self.sigma
-        meas = Measurement(t=t, platform_position=fp, aerostat_position=fa, payout=pay,
-                           payout_rate=ud.copy(), tether_tension=T, leash_tension=TL,
-                           leash_force=w)
-        if self._switch is not None:
-            target, self._switch = self._switch, None
-            try:
-                incoming = self._make(target)
-            except Exception as exc:  # any refusal keeps the running controller
-                self.get_logger().error(f"switch to {target!r} refused, keeping "
-                                        f"{self.name!r}: {exc}")
-            else:
-                self.ctrl.deactivate()
-                self.name, self.ctrl = target, incoming
-                self.active = False  # activated below from this tick's measurement
-        if not self.active:
-            self.ctrl.activate(meas)
-            self.active = True
-        cmd = np.asarray(self.ctrl.update(meas, 1.0 / self.rate), dtype=float)
-        self._pubs[tp.COMMANDS].publish(cv.commands_to_msg(cmd))
-        for k, v in (("control_t", t), ("gps_platform", fp), ("gps_aerostat", fa),
-                     ("measured_payout", pay), ("commands", cmd),
-                     ("active_controller", self.name)):
-            self.rows[k].append(np.asarray(v))
+        args = self.inputs.latest() if self.started else None
+        if args is not None:
+            cmd = self.manager.tick(self.clock_t, *args)
+            self._pubs[tp.COMMANDS].publish(cv.commands_to_msg(cmd))
 
     def close(self) -> None:
-        """Write the controller rows (``controller.npz``) into ``run_dir``."""
-        if not self.run_dir:
-            return
-        d = Path(self.run_dir)
-        d.mkdir(parents=True, exist_ok=True)
-        np.savez(d / "controller.npz", **{
-            k: (np.array(v) if v else np.zeros((0,) if k in ("control_t", "active_controller")
-                                               else (0, self.n)))
-            for k, v in self.rows.items()})
+        """Write the control log (``controller.npz``) into ``run_dir``."""
+        if self.run_dir:
+            self.manager.log.save(Path(self.run_dir) / "controller.npz")
 
 
 def main(args: list[str] | None = None) -> int:

@@ -1,15 +1,18 @@
-"""rclpy side of the contract: the base class of every LAR node and its ``main()`` runner.
+"""rclpy side of the contract: the base classes of every LAR node and its ``main()`` runner.
 
 This is the only :mod:`lar_msgs` module that imports rclpy; only node processes import
-it (``lar_msgs`` core — topics, qos, convert — stays rclpy-free), so that the controller
-package can build its node on it without depending on :mod:`lar_sim_node`.
+it (``lar_msgs`` core — topics, qos, convert, inbox — stays rclpy-free), so that the
+controller package can build its node on it without depending on :mod:`lar_sim_node`.
 
-Readiness (issue 5 probe: discovery takes 0.1–3 s and the first messages are lost when
-one side matches first): every node knows from :mod:`lar_msgs.topics` which roles publish
-and subscribe each topic and, from its ``graph_roles`` parameter, which roles are present.
-It publishes its role on ``/lar/graph/ready`` (latched) only once each of its publishers
-sees all expected subscribers and each of its subscriptions sees its publisher. The
-launcher waits for every role's "ready", then publishes ``/lar/graph/start``.
+Readiness (discovery takes 0.1–3 s on loopback, and the first messages are lost when one
+side matches before the other): every node knows from :mod:`lar_msgs.topics` which roles
+publish and subscribe each topic and, from its ``graph_roles`` parameter, which roles
+are present. It publishes its role on ``/lar/graph/ready`` (latched) only once each of
+its publishers sees all expected subscribers and each of its subscriptions sees its
+publisher. The launcher waits for every role's "ready", then publishes
+``/lar/graph/start``. :class:`GraphNode` is that announcement and the list of peers
+ready, for nodes outside the topic table (recorder, player); :class:`LarNode` adds the
+table's endpoints, the start signal and ``/diagnostics``.
 
 Shutdown: on SIGINT/SIGTERM rclpy raises ``ExternalShutdownException`` (or
 ``KeyboardInterrupt``) from spin; :func:`run_node` ends quietly, calls the node's
@@ -29,15 +32,61 @@ from rclpy.publisher import Publisher
 from rclpy.subscription import Subscription
 
 from lar_msgs import convert as cv
+from lar_msgs.inbox import ClockMode
 from lar_msgs.ros.qos import to_rclpy
 from lar_msgs.topics import DIAGNOSTICS, GRAPH_READY, GRAPH_START, TOPIC_BY_NAME
 
-__all__ = ["DEFAULT_ROLES", "LarNode", "apply_realtime_priority", "run_node"]
+__all__ = ["DEFAULT_ROLES", "GraphNode", "LarNode", "apply_realtime_priority", "run_node"]
 
 DEFAULT_ROLES = ("plant", "gps", "winch", "controller")
 
 
-class LarNode(Node):
+class GraphNode(Node):
+    """A process of the graph with a role it announces on ``/lar/graph/ready``.
+
+    Parameters
+    ----------
+    role : str
+        Role announced (``"plant"``, ``"recorder"``, …).
+    node_name : str, optional
+        ROS node name (default ``lar_<role>``).
+    **kwargs
+        Passed to ``rclpy.node.Node``.
+    """
+
+    def __init__(self, role: str, node_name: str | None = None, **kwargs: Any) -> None:
+        super().__init__(node_name or f"lar_{role}", **kwargs)
+        self.role = role
+        self._ready = False
+        self.peers_ready: set[str] = set()
+        ready = TOPIC_BY_NAME[GRAPH_READY]
+        self._ready_pub = self.create_publisher(cv.msg_class(ready.msg_type), GRAPH_READY,
+                                                to_rclpy(ready.qos))
+        self.create_subscription(cv.msg_class(ready.msg_type), GRAPH_READY, self._on_ready,
+                                 to_rclpy(ready.qos))
+
+    @property
+    def ready(self) -> bool:
+        """True once this node announced its role."""
+        return self._ready
+
+    def announce_ready(self, what: str = "all endpoints matched") -> None:
+        """Publish the role on ``/lar/graph/ready`` (once)."""
+        if self._ready:
+            return
+        self._ready = True
+        self._ready_pub.publish(cv.string_to_msg(self.role))
+        self.get_logger().info(f"ready: {what}")
+
+    def _on_ready(self, msg: Any) -> None:
+        self.peers_ready.add(cv.string_from_msg(msg))
+
+    def declare_clock(self) -> ClockMode:
+        """Declare the ``clock`` parameter (``lockstep`` | ``realtime``) and return it."""
+        return ClockMode(str(self.declare_parameter("clock", ClockMode.LOCKSTEP.value).value))
+
+
+class LarNode(GraphNode):
     """A node of the rig with one role (``plant``, ``gps``, ``winch``, ``controller``).
 
     Subclasses create endpoints with :meth:`pub` and :meth:`sub` (names from the topic
@@ -46,27 +95,19 @@ class LarNode(Node):
     """
 
     def __init__(self, role: str, **kwargs: Any) -> None:
-        super().__init__(f"lar_{role}", **kwargs)
-        self.role = role
+        super().__init__(role, **kwargs)
         self.graph_roles: tuple[str, ...] = tuple(
             self.declare_parameter("graph_roles", list(DEFAULT_ROLES)).value)
         self.autostart = bool(self.declare_parameter("autostart", True).value)
         self._pubs: dict[str, Publisher] = {}
         self._subs: dict[str, Subscription] = {}
-        self._ready = False
         self.started = False
         self._diag_pub = self.create_publisher(
             cv.msg_class(TOPIC_BY_NAME[DIAGNOSTICS].msg_type), DIAGNOSTICS,
             to_rclpy(TOPIC_BY_NAME[DIAGNOSTICS].qos))
-        ready = TOPIC_BY_NAME[GRAPH_READY]
-        self._ready_pub = self.create_publisher(cv.msg_class(ready.msg_type), GRAPH_READY,
-                                                to_rclpy(ready.qos))
         start = TOPIC_BY_NAME[GRAPH_START]
         self.create_subscription(cv.msg_class(start.msg_type), GRAPH_START, self._on_start,
                                  to_rclpy(start.qos))
-        self.peers_ready: set[str] = set()
-        self.create_subscription(cv.msg_class(ready.msg_type), GRAPH_READY, self._on_ready,
-                                 to_rclpy(ready.qos))
         self._ready_timer = self.create_timer(0.05, self._check_ready)
 
     # ------------------------------------------------------------ endpoints
@@ -109,13 +150,11 @@ class LarNode(Node):
     def _check_ready(self) -> None:
         if self._ready or not self.matched():
             return
-        self._ready = True
-        self._ready_pub.publish(cv.string_to_msg(self.role))
-        self.get_logger().info("ready: all endpoints matched")
+        self.announce_ready()
         self._maybe_autostart()
 
     def _on_ready(self, msg: Any) -> None:
-        self.peers_ready.add(cv.string_from_msg(msg))
+        super()._on_ready(msg)
         self._maybe_autostart()
 
     def _maybe_autostart(self) -> None:
@@ -162,30 +201,39 @@ def apply_realtime_priority(node: Node, priority: int) -> bool:
 def run_node(factory: Callable[[], Node], args: Sequence[str] | None = None) -> int:
     """Create the node with ``factory`` inside ``rclpy.init``, spin it, shut down.
 
-    The node may define ``done`` (bool, ends the spin when True), ``close()`` (called on
-    every exit path) and ``exit_code`` (int, returned). Returns the exit status.
+    The node may define ``spin(executor)`` (its own loop), ``done`` (bool, ends the
+    default spin when True), ``close()`` (called on every exit path, after the spin) and
+    ``exit_code`` (int, read after ``close``). A ``SystemExit`` raised in a callback ends
+    the spin; its nonzero code is returned, else ``exit_code`` (0 when absent).
     """
     argv = list(sys.argv if args is None else args)
     code = 0
     node: Node | None = None
     try:
         with rclpy.init(args=argv):
-            node = factory()
-            executor = SingleThreadedExecutor()
-            executor.add_node(node)
-            spin = getattr(node, "spin", None)
-            if callable(spin):
-                spin(executor)
-            else:
-                while rclpy.ok() and not getattr(node, "done", False):
-                    executor.spin_once(timeout_sec=0.1)
-            code = int(getattr(node, "exit_code", 0))
+            try:
+                node = factory()
+                executor = SingleThreadedExecutor()
+                executor.add_node(node)
+                spin = getattr(node, "spin", None)
+                if callable(spin):
+                    spin(executor)
+                else:
+                    while rclpy.ok() and not getattr(node, "done", False):
+                        executor.spin_once(timeout_sec=0.1)
+            except (KeyboardInterrupt, ExternalShutdownException):
+                pass
+            except SystemExit as exc:
+                code = int(exc.code or 0)
+            except Exception:  # a signal during start-up invalidates the context mid-call
+                if rclpy.ok():
+                    raise
     except (KeyboardInterrupt, ExternalShutdownException):
-        code = int(getattr(node, "exit_code", 0)) if node is not None else 0
+        pass
     finally:
         if node is not None:
             close = getattr(node, "close", None)
             if callable(close):
                 close()
         rclpy.try_shutdown()
-    return code
+    return code or int(getattr(node, "exit_code", 0))

@@ -14,16 +14,10 @@ __all__ = ["register"]
 
 
 def _play(args: argparse.Namespace) -> int:
-    from lar_sim_node.io.player import PlaybackOptions, schedule
+    from lar_sim_node.io.player import playback_options, schedule
 
-    options = PlaybackOptions(
-        rate=args.rate,
-        start_offset=args.start_offset,
-        topics=tuple(args.topics) if args.topics else None,
-        clock=args.clock,
-        clock_hz=args.clock_hz,
-    )
-    next(iter(schedule(args.bag, options)), None)  # bag and topic errors before ROS starts
+    # bag and topic errors before ROS starts
+    next(iter(schedule(args.bag, playback_options(args))), None)
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     if args.domain_id is not None:
         os.environ["ROS_DOMAIN_ID"] = str(args.domain_id)

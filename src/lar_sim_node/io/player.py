@@ -10,6 +10,7 @@ the bag's first log time plus ``start_offset``. With ``clock=True`` the player i
 
 from __future__ import annotations
 
+import argparse
 import sys
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
@@ -25,7 +26,8 @@ from lar_sim_node.io.bagio import (
     serialize,
 )
 
-__all__ = ["PlaybackOptions", "ScheduledMessage", "clock_cdr", "player_command", "schedule"]
+__all__ = ["PlaybackOptions", "ScheduledMessage", "clock_cdr", "parse_player_args",
+           "playback_options", "player_command", "schedule"]
 
 
 @dataclass(frozen=True)
@@ -132,3 +134,27 @@ def player_command(
     if wait_for_ready:
         cmd += ["--wait-for-ready", *wait_for_ready]
     return cmd
+
+
+def playback_options(args: argparse.Namespace) -> PlaybackOptions:
+    """The options of a parsed ``lar play`` / ``lar-player-node`` command line."""
+    return PlaybackOptions(rate=args.rate, start_offset=args.start_offset,
+                           topics=tuple(args.topics) if args.topics else None,
+                           clock=args.clock, clock_hz=args.clock_hz)
+
+
+def parse_player_args(argv: Sequence[str]) -> argparse.Namespace:
+    """The command line of ``lar-player-node`` (as built by :func:`player_command`), ROS
+    arguments removed."""
+    p = argparse.ArgumentParser(prog="lar-player-node",
+                                description="Republish a bag with the recorded timing.")
+    p.add_argument("bag", type=Path)
+    p.add_argument("--rate", type=float, default=1.0)
+    p.add_argument("--start-offset", type=float, default=0.0)
+    p.add_argument("--topics", nargs="+", default=None)
+    p.add_argument("--clock", action="store_true")
+    p.add_argument("--clock-hz", type=float, default=1000.0)
+    p.add_argument("--wait-for-subscribers", type=float, default=0.0, metavar="S")
+    p.add_argument("--wait-for-ready", nargs="+", default=[], metavar="ROLE")
+    p.add_argument("--node-name", default="lar_player")
+    return p.parse_args(argv)

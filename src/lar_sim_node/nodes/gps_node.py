@@ -14,10 +14,9 @@ import numpy as np
 
 from lar_msgs import convert as cv
 from lar_msgs import topics as tp
+from lar_msgs.ros.node import LarNode, run_node
 from lar_sim_node.config.loader import load_scenario
 from lar_sim_node.devices.gps import GpsEmulator
-from lar_sim_node.ros.node import LarNode
-from lar_sim_node.ros.run import run_node
 from lar_sim_node.seeds import rng_for
 from lar_sim_node.sim.loop import loop_timing
 

@@ -1,10 +1,10 @@
 """Player node: republish a bag's serialized messages with the recorded timing.
 
 Thin rclpy shell over :mod:`lar_sim_node.io.player` (selection, schedule, clock). One
-publisher per topic with the recorded type; reliable, keep-last 1000, transient-local
-only if every recorded publisher offered it. ``--clock`` makes the player the ``/clock``
-master (bag time). At the end it waits (≤ 5 s) until reliable subscribers acknowledged
-every message, so a recorder listening to the player loses nothing.
+publisher per topic with the recorded type (:func:`lar_sim_node.ros.qos.replay_qos`:
+transient-local only if every recorded publisher offered it). ``--clock`` makes the
+player the ``/clock`` master (bag time). At the end it waits (≤ 5 s) until reliable
+subscribers acknowledged every message, so a recorder listening loses nothing.
 
 Run: ``lar-player-node BAG [--rate R] [--start-offset S] [--topics T ...] [--clock]
 [--wait-for-subscribers S] [--wait-for-ready ROLE ...]`` (or ``lar play``).
@@ -15,7 +15,6 @@ player's publishers), so not even the first message needs a reliability repair.
 from __future__ import annotations
 
 import argparse
-import importlib
 import sys
 import time
 from collections.abc import Sequence
@@ -24,86 +23,74 @@ from typing import Any
 
 import rclpy
 from rclpy.duration import Duration
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
-from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
-from std_msgs.msg import String
+from rclpy.qos import QoSProfile
 
-from lar_msgs.ros.qos import to_rclpy
-from lar_msgs.topics import CLOCK, GRAPH_READY
-from lar_sim_node.errors import LarError
+from lar_msgs import convert as cv
+from lar_msgs.ros.node import GraphNode, run_node
+from lar_msgs.topics import CLOCK
 from lar_sim_node.io.bagio import bag_offered_qos, bag_topics
-from lar_sim_node.io.player import PlaybackOptions, clock_cdr, schedule
+from lar_sim_node.io.player import (
+    PlaybackOptions,
+    clock_cdr,
+    parse_player_args,
+    playback_options,
+    schedule,
+)
+from lar_sim_node.ros.qos import replay_qos
+from lar_sim_node.ros.run import run_cli
 
-__all__ = ["PlayerNode", "main"]
+__all__ = ["PlayerNode", "main", "run"]
 
 
-def _msg_class(msgtype: str) -> Any:
-    pkg, kind, name = msgtype.split("/")
-    return getattr(importlib.import_module(f"{pkg}.{kind}"), name)
+class PlayerNode(GraphNode):
+    """Publishers for the bag's topics; :meth:`spin` waits for the subscribers (up to
+    ``wait_s`` [s] of wall time, and for the ready message of every role in ``roles``),
+    then sends the schedule."""
 
-
-class PlayerNode(Node):
-    """Publishers for the bag's topics; :meth:`play` sends the schedule."""
-
-    def __init__(self, bag: Path, options: PlaybackOptions, node_name: str = "lar_player") -> None:
-        super().__init__(node_name)
-        self.bag = bag
-        self.options = options
-        types = bag_topics(bag)
-        offered = bag_offered_qos(bag)
-        wanted = options.topics if options.topics is not None else tuple(types)
+    def __init__(self, bag: Path, options: PlaybackOptions, node_name: str = "lar_player", *,
+                 wait_s: float = 0.0, roles: Sequence[str] = ()) -> None:
+        super().__init__("player", node_name)
+        self.bag, self.options = bag, options
+        self.wait_s, self.roles = wait_s, tuple(roles)
+        types, offered = bag_topics(bag), bag_offered_qos(bag)
         self.pubs: dict[str, Any] = {}
-        for topic in wanted:
+        for topic in options.topics if options.topics is not None else tuple(types):
             if options.clock and topic == CLOCK:
                 continue
             latched = bool(offered.get(topic)) and all(
-                q.durability.name == "TRANSIENT_LOCAL" for q in offered[topic]
-            )
-            qos = QoSProfile(
-                history=HistoryPolicy.KEEP_LAST,
-                depth=1000,
-                reliability=ReliabilityPolicy.RELIABLE,
-                durability=DurabilityPolicy.TRANSIENT_LOCAL
-                if latched
-                else DurabilityPolicy.VOLATILE,
-            )
+                q.durability.name == "TRANSIENT_LOCAL" for q in offered[topic])
             try:
-                cls = _msg_class(types[topic])
+                cls = cv.msg_class(types[topic])
             except (ImportError, AttributeError, ValueError):
                 self.get_logger().warning(f"skipping {topic}: type {types[topic]} not installed")
                 continue
-            self.pubs[topic] = self.create_publisher(cls, topic, qos)
-        self.clock_pub = None
-        if options.clock:
-            from rosgraph_msgs.msg import Clock
-
-            self.clock_pub = self.create_publisher(Clock, CLOCK, QoSProfile(depth=100))
+            self.pubs[topic] = self.create_publisher(cls, topic, replay_qos(latched))
+        self.clock_pub = (self.create_publisher(cv.msg_class("rosgraph_msgs/msg/Clock"), CLOCK,
+                                                QoSProfile(depth=100)) if options.clock else None)
         self.published = 0
         self.elapsed = 0.0
+        self.done = False
 
-    def wait_for_subscribers(
-        self, timeout_s: float, executor: SingleThreadedExecutor, roles: Sequence[str] = ()
-    ) -> bool:
+    def _all_pubs(self) -> list[Any]:
+        return [*self.pubs.values(), *([self.clock_pub] if self.clock_pub else [])]
+
+    def spin(self, executor: Any) -> None:
+        """Wait for the subscribers (if asked), then :meth:`play`."""
+        timeout = self.wait_s or (20.0 if self.roles else 0.0)
+        if timeout > 0 and not self.wait_for_subscribers(timeout, executor):
+            self.get_logger().warning("not every topic has a subscriber; playing anyway")
+        self.play()
+
+    def wait_for_subscribers(self, timeout_s: float, executor: Any) -> bool:
         """Spin until every publisher has a matched subscription and every role in
         ``roles`` announced itself on ``/lar/graph/ready`` (or the timeout)."""
-        ready: set[str] = set()
-        sub = None
-        if roles:
-            sub = self.create_subscription(
-                String, GRAPH_READY, lambda m: ready.add(m.data), to_rclpy("latched")
-            )
         deadline = time.monotonic() + timeout_s
-        pubs = [*self.pubs.values(), *([self.clock_pub] if self.clock_pub else [])]
-        ok = False
         while time.monotonic() < deadline and rclpy.ok():
-            if all(p.get_subscription_count() > 0 for p in pubs) and set(roles) <= ready:
-                ok = True
-                break
+            if all(p.get_subscription_count() > 0 for p in self._all_pubs()) and \
+                    set(self.roles) <= self.peers_ready:
+                return True
             executor.spin_once(timeout_sec=0.01)
-        if sub is not None:
-            self.destroy_subscription(sub)
-        return ok
+        return False
 
     def play(self) -> int:
         """Publish every scheduled message at its time; returns the number published.
@@ -127,71 +114,36 @@ class PlayerNode(Node):
                 pub.publish(item.message.data)
                 self.published += 1
             self.elapsed = time.perf_counter() - start
-        for pub in [*self.pubs.values(), *([self.clock_pub] if self.clock_pub else [])]:
+        for pub in self._all_pubs():
             if rclpy.ok():
                 pub.wait_for_all_acked(Duration(seconds=5.0))
+        self.done = True
         return self.published
 
 
-def _parse(argv: Sequence[str]) -> argparse.Namespace:
-    p = argparse.ArgumentParser(prog="lar-player-node", description=__doc__.splitlines()[0])
-    p.add_argument("bag", type=Path)
-    p.add_argument("--rate", type=float, default=1.0)
-    p.add_argument("--start-offset", type=float, default=0.0)
-    p.add_argument("--topics", nargs="+", default=None)
-    p.add_argument("--clock", action="store_true")
-    p.add_argument("--clock-hz", type=float, default=1000.0)
-    p.add_argument("--wait-for-subscribers", type=float, default=0.0, metavar="S")
-    p.add_argument("--wait-for-ready", nargs="+", default=[], metavar="ROLE")
-    p.add_argument("--node-name", default="lar_player")
-    return p.parse_args(argv)
-
-
 def run(args: argparse.Namespace, ros_args: Sequence[str] | None = None) -> int:
-    """Play the bag once; returns the exit status."""
-    options = PlaybackOptions(
-        rate=args.rate,
-        start_offset=args.start_offset,
-        topics=tuple(args.topics) if args.topics else None,
-        clock=args.clock,
-        clock_hz=args.clock_hz,
-    )
+    """Play the bag once; print what was published; returns the exit status."""
+    options = playback_options(args)
     next(iter(schedule(args.bag, options)), None)  # validate bag and topics before ROS starts
-    rclpy.init(args=list(ros_args) if ros_args else None)
-    node: PlayerNode | None = None
-    try:
-        node = PlayerNode(args.bag, options, args.node_name)
-        executor = SingleThreadedExecutor()
-        executor.add_node(node)
-        roles = getattr(args, "wait_for_ready", None) or ()
-        timeout = args.wait_for_subscribers or (20.0 if roles else 0.0)
-        if timeout > 0 and not node.wait_for_subscribers(timeout, executor, roles):
-            node.get_logger().warning("not every topic has a subscriber; playing anyway")
-        n = node.play()
-        print(f"published {n} messages from {args.bag} in {node.elapsed:.3f} s", flush=True)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except Exception:  # a signal during start-up invalidates the context mid-call
-        if rclpy.ok():
-            raise
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
+    made: list[PlayerNode] = []
+
+    def make() -> PlayerNode:
+        made.append(PlayerNode(args.bag, options, args.node_name,
+                               wait_s=args.wait_for_subscribers,
+                               roles=getattr(args, "wait_for_ready", None) or ()))
+        return made[-1]
+
+    run_node(make, list(ros_args) if ros_args else None)
+    if made and made[0].done:  # the result line of ``lar play`` (stdout)
+        print(f"published {made[0].published} messages from {args.bag} in "
+              f"{made[0].elapsed:.3f} s", flush=True)
     return 0
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Console script ``lar-player-node``."""
-    from rclpy.utilities import remove_ros_args
-
-    raw = list(sys.argv[1:] if argv is None else argv)
-    args = _parse(remove_ros_args(["prog", *raw])[1:])
-    try:
-        return run(args, ["prog", *raw])
-    except LarError as exc:
-        print(f"lar-player-node: error: {exc}", file=sys.stderr)
-        return 2 if isinstance(exc, ValueError) else 1
+    return run_cli("lar-player-node", argv, parse_player_args, run,
+                   status=lambda exc: 2 if isinstance(exc, ValueError) else 1)
 
 
 if __name__ == "__main__":

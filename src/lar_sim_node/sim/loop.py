@@ -34,20 +34,24 @@ from pathlib import Path
 
 import numpy as np
 
-from lar_controller.interface import ControllerContext, Measurement
-from lar_controller.registry import make_controller
+from lar_controller.interface import ControllerContext
+from lar_controller.manager import ControllerManager, ControlLog
 from lar_sim_node.devices.gps import GpsEmulator, fix_lag
 from lar_sim_node.devices.sensors import sample_sensors
 from lar_sim_node.devices.winch import WinchBank, drive_rows
 from lar_sim_node.errors import LarConfigError
 from lar_sim_node.model.scenario import Scenario
 from lar_sim_node.seeds import rng_for
+from lar_sim_node.sim.summary import Event
 
 __all__ = ["History", "LoopTiming", "RunResult", "controller_context", "controller_params",
            "loop_timing", "run_in_process"]
 
 #: Controller keys of a scenario that are settings of the loop, not controller parameters.
 LOOP_KEYS = ("name", "rate_hz")
+
+#: Controller rows of a run's histories (the log's ``active_controller`` is the graph's).
+CONTROL_KEYS = tuple(k for k in ControlLog.KEYS if k != "active_controller")
 
 
 @dataclass(frozen=True)
@@ -134,8 +138,8 @@ class RunResult:
         applied drive rows ``payout``, ``payout_rate`` (at the start of each step);
         10 Hz controller rows ``control_t``, ``gps_platform``, ``gps_aerostat``,
         ``measured_payout``, ``commands``.
-    events : list[dict]  Warnings (``{"t", "level", "name", "message"}``): slack tether,
-        tripped watchdog, late steps (graph).
+    events : list[Event]  Warnings (:class:`~lar_sim_node.sim.summary.Event`): slack
+        tether, tripped watchdog, late steps (graph).
     timing : dict[str, float]  Timing keys (``rtf``; graph runs add
         ``late_steps_fraction``, ``step_lateness_p99_ms``).
     """
@@ -146,7 +150,7 @@ class RunResult:
     duration: float
     wall_time: float
     histories: dict[str, np.ndarray]
-    events: list[dict[str, object]] = field(default_factory=list)
+    events: list[Event] = field(default_factory=list)
     timing: dict[str, float] = field(default_factory=dict)
 
     @property
@@ -169,7 +173,7 @@ class RunResult:
 
 
 class History:
-    """Collects plant outputs and controller rows."""
+    """Collects the plant rows of a run (the controller rows are the manager's log)."""
 
     KEYS = ("t", "platform_position", "platform_velocity", "aerostat_position",
             "aerostat_velocity", "aerostat_euler", "tether_tension_top",
@@ -179,8 +183,6 @@ class History:
     def __init__(self) -> None:
         self.parts: dict[str, list[np.ndarray]] = {k: [] for k in self.KEYS}
         self.parts.update(payout=[], payout_rate=[])
-        self.ctrl: dict[str, list[np.ndarray]] = {k: [] for k in (
-            "control_t", "gps_platform", "gps_aerostat", "measured_payout", "commands")}
 
     def plant(self, out: object, payout: np.ndarray, rate: np.ndarray) -> None:
         for k in self.KEYS:
@@ -188,21 +190,9 @@ class History:
         self.parts["payout"].append(payout)
         self.parts["payout_rate"].append(rate)
 
-    def histories(self, n: int) -> dict[str, np.ndarray]:
-        h = {k: np.concatenate(v) for k, v in self.parts.items()}
-        for k, v in self.ctrl.items():
-            h[k] = np.array(v) if v else np.zeros((0, n) if k != "control_t" else (0,))
-        return h
-
-
-def measurement(t: float, fix_p: np.ndarray, fix_a: np.ndarray, payout: np.ndarray,
-                payout_rate: np.ndarray, sensors: object) -> Measurement:
-    """The controller's :class:`Measurement` at ``t`` from sensor values."""
-    return Measurement(t=t, platform_position=fix_p, aerostat_position=fix_a, payout=payout,
-                       payout_rate=payout_rate,
-                       tether_tension=sensors.tether_tension,  # type: ignore[attr-defined]
-                       leash_tension=sensors.leash_tension,  # type: ignore[attr-defined]
-                       leash_force=sensors.leash_force)  # type: ignore[attr-defined]
+    def histories(self) -> dict[str, np.ndarray]:
+        """The rows as arrays, one per key."""
+        return {k: np.concatenate(v) for k, v in self.parts.items()}
 
 
 def run_in_process(scenario: Scenario, *, duration: float | None = None,
@@ -232,22 +222,21 @@ def run_in_process(scenario: Scenario, *, duration: float | None = None,
     seed = scenario.simulation.seed if seed is None else int(seed)
     tm = loop_timing(scenario, duration)
     T = tm.n_periods / tm.control_rate_hz
-    ctrl = make_controller(name)
-    ctrl.configure(controller_context(scenario),
-                   _params_for(scenario, name, controller_params))
+    params = _params_for(scenario, name, controller_params)
+    manager = ControllerManager(controller_context(scenario), name, lambda _c: params,
+                                rng=rng_for(seed, "payout"),
+                                payout_sigma=scenario.simulation.payout_sigma)
     plant = Plant(scenario, seed=seed, duration=T)
     n = plant.n_tethers
     bank = WinchBank(n, scenario.winch)
     gps = GpsEmulator(rng_for(seed, "gps"), sigma=scenario.simulation.gps_sigma,
                       rate_hz=tm.control_rate_hz, latency=gps_latency)
-    enc_rng = rng_for(seed, "payout")
     rec = History()
-    events: list[dict[str, object]] = []
+    events: list[Event] = []
     lag = fix_lag(gps_latency, tm.control_rate_hz)
     fixes: dict[int, object] = {}
     u_last, ud_last = np.zeros(n), np.zeros(n)
     out = None
-    active = False
     wall0 = time.perf_counter()
     for m in range(tm.n_periods):
         t_m = m / tm.control_rate_hz
@@ -259,20 +248,13 @@ def run_in_process(scenario: Scenario, *, duration: float | None = None,
             fix = fixes.pop(round((t_m - lag) * tm.control_rate_hz), None)
             fp = fix.platform if fix is not None else np.full(3, np.nan)  # type: ignore[attr-defined]
             fa = fix.aerostat if fix is not None else np.full(3, np.nan)  # type: ignore[attr-defined]
-            pay = u_last + enc_rng.normal(0.0, 1.0, n) * scenario.simulation.payout_sigma
-            meas = measurement(t_m, fp, fa, pay, ud_last.copy(), s)
-            if not active:
-                ctrl.activate(meas)
-                active = True
-            cmd = np.asarray(ctrl.update(meas, 1.0 / tm.control_rate_hz), dtype=float)
-            for k, v in (("control_t", t_m), ("gps_platform", fp), ("gps_aerostat", fa),
-                         ("measured_payout", pay), ("commands", cmd)):
-                rec.ctrl[k].append(np.asarray(v))
+            cmd = manager.tick(t_m, fp, fa, u_last, ud_last, s.tether_tension, s.leash_tension,
+                               s.leash_force)
         tripped_before = bank.tripped
         u_new, ud_new = bank.step_many(bank.t, cmd, tm.ticks_per_period)
         if bank.tripped and not tripped_before:
-            events.append({"t": bank.tripped_at, "level": "WARN", "name": "winch: watchdog",
-                           "message": "no command for 0.5 s: ramping to zero speed"})
+            events.append(Event(float(bank.tripped_at), "WARN", "winch: watchdog",  # type: ignore[arg-type]
+                                "no command for 0.5 s: ramping to zero speed"))
         samples_u = np.vstack([u_last[None, :], u_new[:-1]])
         samples_ud = np.vstack([ud_last[None, :], ud_new[:-1]])
         pay_rows, rate_rows = drive_rows(samples_u, samples_ud, tm.steps_per_tick, tm.dt)
@@ -284,7 +266,8 @@ def run_in_process(scenario: Scenario, *, duration: float | None = None,
         if progress is not None:
             progress((m + 1) / tm.control_rate_hz, T)
     wall = time.perf_counter() - wall0
-    res = RunResult(scenario, name, seed, T, wall, rec.histories(n), events)
+    hist = rec.histories() | manager.log.arrays(CONTROL_KEYS)
+    res = RunResult(scenario, name, seed, T, wall, hist, events)
     res.timing["rtf"] = res.rtf
     return res
 
@@ -306,9 +289,9 @@ def _feed_gps(gps: GpsEmulator, out: object, tm: LoopTiming, fixes: dict[int, ob
             fixes[round(f.t * tm.control_rate_hz)] = f
 
 
-def _slack_events(out: object, events: list[dict[str, object]]) -> None:
+def _slack_events(out: object, events: list[Event]) -> None:
     slack = np.asarray(out.slack)  # type: ignore[attr-defined]
     if slack.size and slack.max() > 0:
         i = int(np.argmax(slack > 0))
-        events.append({"t": float(out.t[i]), "level": "WARN",  # type: ignore[attr-defined]
-                       "name": "plant: slack", "message": f"{int(slack.max())} slack elements"})
+        events.append(Event(float(out.t[i]), "WARN", "plant: slack",  # type: ignore[attr-defined]
+                            f"{int(slack.max())} slack elements"))

@@ -1,13 +1,51 @@
 """Summary statistics of a run, shared by ``lar simulate`` and ``lar run`` so both print
-the same keys (means and standard deviations as in Tables 4.2, 4.4, 5.1–5.3)."""
+the same keys (means and standard deviations as in Tables 4.2, 4.4, 5.1–5.3), and the
+run's event record."""
 
 from __future__ import annotations
 
 from collections.abc import Mapping
+from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["histories_of", "summarize"]
+__all__ = ["Event", "histories_of", "summarize"]
+
+
+@dataclass(frozen=True)
+class Event:
+    """Something a run reports: a slack tether, a tripped watchdog, late steps, a respawn.
+
+    The in-process loop records these; a graph run gets them from ``/diagnostics``.
+
+    Attributes
+    ----------
+    t : float  Sim time [s].
+    level : str  ``"OK"``, ``"WARN"``, ``"ERROR"`` or ``"STALE"``.
+    name : str  ``"<role>: <check>"``, e.g. ``"winch: watchdog"`` (a node's own events
+        name the check only; it prefixes its role when it publishes them).
+    message : str  What happened.
+    values : tuple[tuple[str, str], ...]  Key-value details (diagnostics ``values``).
+    """
+
+    t: float
+    level: str
+    name: str
+    message: str
+    values: tuple[tuple[str, str], ...] = ()
+
+    @property
+    def is_warning(self) -> bool:
+        """True unless the level is ``OK``."""
+        return self.level != "OK"
+
+    def as_dict(self) -> dict[str, object]:
+        """``{"t", "level", "name", "message"}`` (the JSON form)."""
+        return {"t": self.t, "level": self.level, "name": self.name, "message": self.message}
+
+    def line(self) -> str:
+        """One line for a summary: ``"t=1.234 s winch: watchdog: no command ..."``."""
+        return f"t={self.t:.3f} s {self.name}: {self.message}"
 
 
 def histories_of(obj: object) -> dict[str, np.ndarray]:

@@ -1,0 +1,142 @@
+"""What the recorder node does with each message, without rclpy: stamp, hold, write.
+
+:class:`Recording` is the recorder's core (the node, :mod:`lar_sim_node.nodes.recorder_node`,
+only subscribes and hands the serialized bytes over): log times from the
+:class:`~lar_sim_node.io.recorder.Stamper` (or the message header), messages held until
+the first ``/clock`` decides their stamp, periodic flushes of the
+:class:`~lar_sim_node.io.bagio.BagWriter`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from collections.abc import Collection, Sequence
+from pathlib import Path
+
+from lar_msgs.topics import CLOCK, TOPIC_BY_NAME
+from lar_sim_node.io.bagio import BagWriter, StorageFormat
+from lar_sim_node.io.recorder import Stamper, StampPolicy, TopicFilter, has_header, header_stamp_ns
+
+__all__ = ["Recording", "clock_cdr_ns", "parse_recorder_args", "ready_topics"]
+
+
+def clock_cdr_ns(data: bytes) -> int:
+    """Sim time [ns] of a serialized ``rosgraph_msgs/Clock`` (little-endian CDR: 4-byte
+    encapsulation header, int32 sec, uint32 nanosec)."""
+    sec = int.from_bytes(data[4:8], "little", signed=True)
+    return sec * 1_000_000_000 + int.from_bytes(data[8:12], "little")
+
+
+class Recording:
+    """Messages of the selected topics into an open bag ``writer``.
+
+    Parameters
+    ----------
+    writer : BagWriter  Open writer.
+    selection : TopicFilter  Topics recorded (``/clock`` among them enables sim stamps).
+    stamp : StampPolicy  Log-time policy (see :mod:`lar_sim_node.io.recorder`).
+
+    Raises
+    ------
+    BagError
+        From the writer (every method that writes).
+    """
+
+    def __init__(self, writer: BagWriter, selection: TopicFilter,
+                 stamp: StampPolicy = StampPolicy.AUTO) -> None:
+        self.writer = writer
+        self.selection = selection
+        self.stamper = Stamper(stamp, clock_recorded=selection.matches(CLOCK))
+        self._use_header = stamp is StampPolicy.HEADER
+        self._header_types: set[str] = set()
+        self._held: list[tuple[str, str, int, bytes]] = []
+
+    @classmethod
+    def open(cls, args: argparse.Namespace) -> Recording:
+        """The recording of a parsed command line (:func:`parse_recorder_args`); opens the
+        bag (raises ``LarConfigError`` for a bad topic selection, ``BagError``)."""
+        selection = TopicFilter.from_args(args.topics)
+        writer = BagWriter(args.out, storage=StorageFormat(args.storage),
+                           flush_period_s=getattr(args, "flush_period", 1.0)).open()
+        return cls(writer, selection, StampPolicy(args.stamp))
+
+    def write_stats(self, path: Path, bag: Path) -> None:
+        """Write the message counts as JSON (``--stats``)."""
+        path.write_text(json.dumps({"bag": str(bag), "messages": self.writer.counts,
+                                    "total": self.writer.message_count}))
+
+    def add_topic(self, topic: str, msgtype: str, offered: Sequence[object]) -> None:
+        """Open the bag connection of ``topic`` with the publishers' ``offered`` QoS."""
+        self.writer.add_topic(topic, msgtype, list(offered))
+        if has_header(msgtype):
+            self._header_types.add(msgtype)
+
+    @property
+    def held(self) -> int:
+        """Messages waiting for their stamp."""
+        return len(self._held)
+
+    def on_message(self, topic: str, msgtype: str, data: bytes, receive_ns: int) -> None:
+        """Stamp and write (or hold) one serialized message received at ``receive_ns``."""
+        if topic == CLOCK:
+            self.stamper.on_clock(clock_cdr_ns(data))
+        if self._use_header and msgtype in self._header_types:
+            self.writer.write(topic, msgtype, header_stamp_ns(data), data)
+            return
+        t_ns = self.stamper.stamp(receive_ns)
+        if t_ns is None:
+            self._held.append((topic, msgtype, receive_ns, data))
+            return
+        if self._held:
+            self.release_held()
+        self.writer.write(topic, msgtype, t_ns, data)
+
+    def release_held(self) -> None:
+        """Write the held messages (with their receive time if still undecided)."""
+        held, self._held = self._held, []
+        for topic, msgtype, receive_ns, data in held:
+            t_ns = self.stamper.stamp(receive_ns)
+            self.writer.write(topic, msgtype, receive_ns if t_ns is None else t_ns, data)
+
+    def housekeeping(self, now_ns: int) -> None:
+        """Periodic: release held messages once a stamp is decided, flush when due."""
+        if self._held and self.stamper.stamp(now_ns) is not None:
+            self.release_held()
+        if self.writer.is_open:
+            self.writer.flush_if_due()
+
+    def finish(self, *, flush_held: bool = True) -> None:
+        """Write held messages (unless ``flush_held`` is false) and close the bag."""
+        if self._held and flush_held:
+            self.release_held()
+        self.writer.close()
+
+
+def ready_topics(selection: TopicFilter, roles: Collection[str],
+                 wait_publishers: Sequence[str] = ()) -> set[str]:
+    """Topics that need a matched publisher before the recorder is ready: the selected
+    table topics whose publisher role is among ``roles``, plus ``wait_publishers``."""
+    return set(wait_publishers) | {
+        name for name, _ in selection.known_topics()
+        if name in TOPIC_BY_NAME and TOPIC_BY_NAME[name].publisher in roles}
+
+
+def parse_recorder_args(argv: Sequence[str]) -> argparse.Namespace:
+    """The command line of ``lar-recorder-node`` (as built by
+    :func:`~lar_sim_node.io.recorder.recorder_command`), ROS arguments removed."""
+    p = argparse.ArgumentParser(prog="lar-recorder-node",
+                                description="Record the selected topics into a rosbag2 bag.")
+    p.add_argument("out", type=Path, help="new bag folder")
+    p.add_argument("--topics", nargs="+",
+                   help="names or patterns (default /lar/* /clock /diagnostics)")
+    p.add_argument("--storage", choices=[s.value for s in StorageFormat], default="mcap")
+    p.add_argument("--duration", type=float, default=None, help="stop after S seconds (wall)")
+    p.add_argument("--stamp", choices=[s.value for s in StampPolicy], default="auto")
+    p.add_argument("--stats", type=Path, default=None, help="write JSON counts here on exit")
+    p.add_argument("--flush-period", type=float, default=1.0, metavar="S",
+                   help="flush to disk at least every S s (a killed recorder loses at most S s)")
+    p.add_argument("--wait-publishers", nargs="+", default=[], metavar="T",
+                   help="announce readiness only once these topics have a matched publisher")
+    p.add_argument("--node-name", default="lar_recorder")
+    return p.parse_args(argv)

@@ -1,0 +1,139 @@
+"""The winch drives' side of a graph run, without rclpy: which batch to send, and when.
+
+The winch node (:mod:`lar_sim_node.nodes.winch_node`) publishes what
+:class:`DriveStepper` computes with the :class:`~lar_sim_node.devices.winch.WinchBank`
+(eq. 6.3; the drive model does not depend on the load, so a whole control period is
+integrated at once):
+
+``lockstep``
+    Batch 0 (the freewheel before the controller's first tick) is due at t = 0; batch
+    m ≥ 1 once the plant reached ``t_m`` and the command of tick m is in (commands are
+    filed in order in an :class:`~lar_msgs.inbox.Inbox`). If no command arrives within
+    ``timeout_s`` of wall time after the plant reached ``t_m`` (the controller died or
+    never started), the drives run on without commands — the watchdog trips after 0.5 s
+    of sim time — until a command arrives again. With ``expect_controller`` false they
+    freewheel until the first command.
+``realtime``
+    :meth:`DriveStepper.realtime` steps the bank up to the current sim time; a command
+    applies from the next tick after it arrives.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Iterator
+from dataclasses import dataclass
+
+import numpy as np
+
+from lar_msgs.inbox import Inbox
+from lar_sim_node.devices.winch import WinchBank
+from lar_sim_node.model.scenario import Scenario
+from lar_sim_node.sim.loop import loop_timing
+from lar_sim_node.sim.summary import Event
+
+__all__ = ["DriveBatch", "DriveStepper"]
+
+
+@dataclass(frozen=True)
+class DriveBatch:
+    """Drive samples to publish, and what happened while computing them.
+
+    Attributes
+    ----------
+    t0 : float  Time of the first sample [s].
+    payout : numpy.ndarray, shape (k, n)  Payout ``u`` [m].
+    payout_rate : numpy.ndarray, shape (k, n)  Payout rate ``u̇`` [m/s].
+    events : tuple[Event, ...]  Watchdog tripped / cleared, controller lost.
+    """
+
+    t0: float
+    payout: np.ndarray
+    payout_rate: np.ndarray
+    events: tuple[Event, ...] = ()
+
+
+class DriveStepper:
+    """The drive bank of a graph run.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    expect_controller : bool  Wait for commands (False: freewheel until the first).
+    timeout_s : float  Lockstep: wall time a batch waits for its command [s].
+    """
+
+    def __init__(self, scenario: Scenario, *, expect_controller: bool = True,
+                 timeout_s: float = 2.0) -> None:
+        self.tm = loop_timing(scenario)
+        self.bank = WinchBank(scenario.geometry.n_tethers, scenario.winch)
+        self.timeout = float(timeout_s)
+        self.inbox = Inbox(lambda m: {} if m == 0 else {"command": m})
+        self.clock_t = -1.0  # newest plant time [s] (-1: none yet)
+        self.clock_wall = 0.0  # wall time it arrived [s]
+        self.wait_since: float | None = None  # wall time the plant reached t_m
+        self.controller_lost = not expect_controller
+
+    def on_clock(self, t: float, wall: float | None = None) -> None:
+        """The plant reached ``t`` [s] (at wall time ``wall``, default now)."""
+        self.clock_t, self.clock_wall = t, time.perf_counter() if wall is None else wall
+
+    def on_command(self, command: np.ndarray) -> bool:
+        """File the command of the next tick; True if it ends a lost-controller spell
+        (stale commands are dropped: they would be paired with the wrong tick)."""
+        back = self.controller_lost
+        if back:
+            self.controller_lost = False
+            self.inbox.clear("command")
+        self.inbox.append("command", command)
+        return back
+
+    def _plant_at(self, m: int) -> bool:
+        return self.clock_t >= m / self.tm.control_rate_hz - 1e-9
+
+    def lockstep(self, now: float | None = None) -> Iterator[DriveBatch]:
+        """Every batch now due (``now``: wall time [s], default the current one)."""
+        box = self.inbox
+        while self._plant_at(m := box.window):
+            events: list[Event] = []
+            if box.ready():
+                cmd = box.take().get("command")
+                self.wait_since = None
+            elif self.controller_lost:
+                cmd, _ = None, box.skip_to(m + 1)
+            else:
+                now = time.perf_counter() if now is None else now
+                if self.wait_since is None:
+                    self.wait_since = now
+                if now - self.wait_since < self.timeout:
+                    return
+                self.controller_lost, self.wait_since = True, None
+                events.append(Event(self.bank.t, "ERROR", "controller",
+                                    f"no command for tick t = {self.bank.t:.3f} s within "
+                                    f"{self.timeout} s of wall time: running on without "
+                                    "commands"))
+                cmd, _ = None, box.skip_to(m + 1)
+            yield self.step(cmd, self.tm.ticks_per_period, events)
+
+    def realtime(self, now: float | None = None) -> DriveBatch | None:
+        """The samples from the last batch up to the current sim time (None: none due)."""
+        if self.clock_t < 0.0:
+            return None
+        wall = time.perf_counter() if now is None else now
+        n = int((self.clock_t + wall - self.clock_wall) / self.bank.period + 1e-9) - self.bank.j
+        return self.step(None, n) if n > 0 else None
+
+    def step(self, cmd: np.ndarray | None, n: int,
+             events: list[Event] | None = None) -> DriveBatch:
+        """Step the bank ``n`` drive ticks under ``cmd`` (None: the last command)."""
+        events = events if events is not None else []
+        t0, was = self.bank.t, self.bank.tripped
+        u, ud = self.bank.step_many(t0, cmd, n)
+        if self.bank.tripped and not was:
+            t = float(self.bank.tripped_at or t0)
+            events.append(Event(t, "WARN", "watchdog",
+                                f"no command for {self.bank.params.watchdog_s} s: drives ramp "
+                                "to zero speed", (("tripped_at_s", f"{t:.3f}"),)))
+        elif was and not self.bank.tripped:
+            events.append(Event(t0, "OK", "watchdog", "commands again: watchdog cleared"))
+        return DriveBatch(t0 + self.bank.period, u, ud, tuple(events))

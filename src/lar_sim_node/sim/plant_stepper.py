@@ -1,0 +1,217 @@
+"""The plant's side of a graph run, without rclpy: windows, realtime rows, lateness, outputs.
+
+The plant node (:mod:`lar_sim_node.nodes.plant_node`) receives drive batches and
+publishes what :class:`PlantStepper` computes:
+
+``lockstep``
+    Window ``m`` (one control period, 100 plant steps) needs the 50 drive samples
+    ``j = 50 m … 50 m + 49`` (sample 0 is the rest state, the winch's batch ``m`` starts
+    at ``j = 50 m + 1``): an :class:`~lar_msgs.inbox.Inbox` tells when they are in;
+    :meth:`PlantStepper.windows` then advances the plant exactly as
+    :func:`lar_sim_node.sim.loop.run_in_process` does.
+``realtime``
+    :meth:`PlantStepper.realtime_rows` builds the rows of wall-paced windows from the
+    newest samples received (extrapolated at their speed when late) and
+    :class:`Lateness` measures each step's lateness (the wall time its output was ready
+    minus its deadline ``t0_wall + t_{k+1}``).
+"""
+
+from __future__ import annotations
+
+import gc
+import json
+import math
+import time
+from collections.abc import Callable, Iterator
+from pathlib import Path
+
+import numpy as np
+
+from lar_msgs.inbox import Inbox
+from lar_sim_node.devices.winch import drive_rows
+from lar_sim_node.model.scenario import Scenario
+from lar_sim_node.plant import Plant, PlantOutputs
+from lar_sim_node.sim.loop import History, loop_timing
+
+__all__ = ["Lateness", "PlantStepper"]
+
+
+class Lateness:
+    """Lateness of realtime plant steps [s], overall and since the last report."""
+
+    def __init__(self) -> None:
+        self.parts: list[np.ndarray] = []
+        self._window: list[np.ndarray] = []
+
+    def add(self, finished: float, deadlines: np.ndarray) -> None:
+        """Steps with these wall ``deadlines`` [s] were ready at wall time ``finished``."""
+        late = np.maximum(0.0, finished - deadlines)
+        self.parts.append(late)
+        self._window.append(late)
+
+    def report(self) -> tuple[float, float] | None:
+        """``(fraction late, worst [s])`` since the last report, None if nothing was late."""
+        lat = np.concatenate(self._window) if self._window else np.zeros(0)
+        self._window = []
+        if lat.size and lat.max() > 0.0:
+            return float(np.mean(lat > 0.0)), float(lat.max())
+        return None
+
+    def stats(self) -> dict[str, float]:
+        """``late_steps_fraction``, ``step_lateness_p99_ms`` (and ``_max_ms`` if measured)."""
+        if not self.parts:
+            return {"late_steps_fraction": 0.0, "step_lateness_p99_ms": 0.0}
+        lat = np.concatenate(self.parts)
+        return {"late_steps_fraction": float(np.mean(lat > 0.0)),
+                "step_lateness_p99_ms": float(np.percentile(lat, 99) * 1e3),
+                "step_lateness_max_ms": float(lat.max() * 1e3)}
+
+
+class PlantStepper:
+    """The plant of a graph run and the drive samples it steps with.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    seed : int  Run seed.
+    duration : float | None  Simulated time [s] (default: the scenario's).
+    """
+
+    def __init__(self, scenario: Scenario, seed: int, duration: float | None = None) -> None:
+        self.tm = loop_timing(scenario, duration)
+        self.T = self.tm.n_periods / self.tm.control_rate_hz
+        self.plant = Plant(scenario, seed=seed, duration=self.T)
+        self.n = self.plant.n_tethers
+        # a zero-step advance compiles (or loads) the kernel before the node reports ready,
+        # so a cold numba cache does not count against rtf or realtime lateness
+        self.plant.advance(np.zeros((0, self.n)), np.zeros((0, self.n)))
+        self.h = 1.0 / scenario.winch.rate_hz
+        tpp = self.tm.ticks_per_period
+        self.inbox = Inbox(lambda m: {"drive": range(m * tpp, (m + 1) * tpp)})
+        self.inbox.put("drive", 0, (np.zeros(self.n), np.zeros(self.n)))
+        self.history = History()
+        self.lateness = Lateness()
+        self.wall0 = 0.0  # wall time of the start [s] (perf_counter)
+        self._slack_reported = False
+
+    # ------------------------------------------------------------ inputs
+    def drive_batch(self, t0: float, payout: np.ndarray, payout_rate: np.ndarray) -> None:
+        """File a drive batch whose first sample is at ``t0`` [s] (rows: samples)."""
+        self.inbox.extend("drive", round(t0 / self.h), zip(payout, payout_rate, strict=True))
+
+    @property
+    def finished(self) -> bool:
+        """True once every lockstep window of the run was stepped."""
+        return self.inbox.window >= self.tm.n_periods
+
+    @property
+    def steps(self) -> int:
+        """Plant steps recorded so far."""
+        return sum(len(o) for o in self.history.parts["t"])
+
+    # ------------------------------------------------------------ lockstep
+    def windows(self) -> Iterator[PlantOutputs]:
+        """Advance every window whose drive samples are in; yield each window's outputs."""
+        while not self.finished and self.inbox.ready():
+            samples = self.inbox.take()["drive"]
+            u = np.array([s[0] for s in samples])
+            ud = np.array([s[1] for s in samples])
+            rows = drive_rows(u, ud, self.tm.steps_per_tick, self.tm.dt)
+            out = self.plant.advance(*rows)
+            self.history.plant(out, *rows)
+            yield out
+
+    def truth_rows(self, out: PlantOutputs) -> range:
+        """Rows of a lockstep window published as truth (100 Hz)."""
+        return range(self.tm.truth_every - 1, len(out.t), self.tm.truth_every)
+
+    # ------------------------------------------------------------ realtime
+    def realtime_rows(self, k0: int, n: int) -> tuple[np.ndarray, np.ndarray]:
+        """Payout [m] and rate [m/s] rows of steps ``k0 … k0 + n - 1`` from the newest
+        drive sample at or before each step (extrapolated at its rate)."""
+        spt, dt = self.tm.steps_per_tick, self.tm.dt
+        pay, rate = np.empty((n, self.n)), np.empty((n, self.n))
+        box = self.inbox
+        newest = box.newest("drive")
+        assert newest is not None  # the rest sample 0 or a newer one is always kept
+        for i in range(n):
+            k = k0 + i
+            j = min(k // spt, newest)
+            while not box.has("drive", j):
+                j = j - 1 if j > 0 else newest
+            u, ud = box.get("drive", j)
+            pay[i] = u + ud * (k * dt - j * self.h)
+            rate[i] = ud
+        return pay, rate
+
+    def realtime_advance(self, k0: int, n: int) -> tuple[PlantOutputs, np.ndarray, np.ndarray]:
+        """Advance ``n`` steps from step ``k0`` on :meth:`realtime_rows`; drop old samples."""
+        rows = self.realtime_rows(k0, n)
+        out = self.plant.advance(*rows)
+        self.history.plant(out, *rows)
+        keep = (k0 + n) // self.tm.steps_per_tick - 2
+        for j in self.inbox.keys("drive"):
+            if j < keep and len(self.inbox) > 1:
+                self.inbox.pop("drive", j)
+        return out, *rows
+
+    def run_realtime(self, window_s: float, wait_until: Callable[[float], None],
+                     on_window: Callable[[PlantOutputs, int, int], None],
+                     stop: Callable[[], bool]) -> None:
+        """The wall-paced loop: windows of ``window_s`` [s], each started at its wall
+        deadline (``wait_until(t_wall)`` spins until then), then ``on_window(out, k0, n)``.
+
+        The garbage collector is frozen and disabled while it runs (young-generation
+        collections only in the slack before a window), so a collection never makes a
+        step late.
+        """
+        tm = self.tm
+        W, N = max(1, round(window_s / tm.dt)), tm.n_periods * tm.steps_per_period
+        gc.collect()
+        gc.freeze()  # the start-up objects are never collected again
+        gc.disable()
+        try:
+            self.wall0 = wall0 = time.perf_counter()
+            k = 0
+            while k < N and not stop():
+                sched = wall0 + k * tm.dt
+                if sched - time.perf_counter() > 0.003:
+                    gc.collect(0)
+                wait_until(sched)
+                n = min(W, N - k)
+                out, *_ = self.realtime_advance(k, n)
+                self.lateness.add(time.perf_counter(), wall0 + (k + 1 + np.arange(n)) * tm.dt)
+                on_window(out, k, n)
+                k += n
+        finally:
+            gc.enable()
+
+    def realtime_marks(self, k0: int, n: int) -> Iterator[tuple[int, bool, bool]]:
+        """``(row, truth?, sensors?)`` of the rows of steps ``k0 …`` that publish."""
+        for i in range(n):
+            k = k0 + i + 1  # steps completed at the end of row i
+            truth, sensors = k % self.tm.truth_every == 0, k % self.tm.steps_per_period == 0
+            if truth or sensors:
+                yield i, truth, sensors
+
+    # ------------------------------------------------------------ outputs
+    def first_slack(self, out: PlantOutputs) -> tuple[float, int] | None:
+        """``(t [s], slack elements)`` the first time a window has a slack tether."""
+        if self._slack_reported or int(out.slack.max()) <= 0:
+            return None
+        self._slack_reported = True
+        i = int(np.argmax(out.slack > 0))
+        return float(out.t[i]), int(out.slack.max())
+
+    def timing(self, wall: float) -> dict[str, float]:
+        """Wall-clock figures of the run: rtf, wall and sim time, late steps."""
+        sim = self.steps * self.tm.dt
+        return {"rtf": sim / wall if wall > 0 else math.inf, "wall_time_s": wall,
+                "sim_time_s": sim, **self.lateness.stats()}
+
+    def save(self, run_dir: str | Path, wall: float) -> None:
+        """Write ``plant.npz`` (histories) and ``plant_timing.json`` into ``run_dir``."""
+        d = Path(run_dir)
+        d.mkdir(parents=True, exist_ok=True)
+        np.savez(d / "plant.npz", **self.history.histories())
+        (d / "plant_timing.json").write_text(json.dumps(self.timing(wall), indent=1))
