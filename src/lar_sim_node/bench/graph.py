@@ -46,7 +46,8 @@ def run(json: bool = False, *, lockstep_s: float = 30.0, realtime_s: float = 60.
     on a machine shared with other CPU-bound work the default-priority figures mostly
     measure the other work.
     """
-    from lar_sim_node.launch.launcher import ClockMode, LaunchOptions, run_graph
+    from lar_msgs.inbox import ClockMode
+    from lar_sim_node.launch import LaunchOptions, run_graph
 
     name, overrides, label = _scenario()
     out: dict[str, object] = {"scenario": label, "controller": "pid"}

@@ -7,6 +7,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from lar_msgs.inbox import ClockMode
 from lar_sim_node.cli.common import Progress, emit
 from lar_sim_node.config.loader import add_scenario_arguments
 from lar_sim_node.errors import LarConfigError
@@ -21,7 +22,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
                                    "separate processes over Fast DDS (loopback), run the "
                                    "scenario, stop them and print the summary.")
     add_scenario_arguments(p)
-    p.add_argument("--clock", choices=["lockstep", "realtime"], default="lockstep",
+    p.add_argument("--clock", choices=[m.value for m in ClockMode], default="lockstep",
                    help="lockstep: deterministic, as fast as the graph goes (default); "
                         "realtime: wall-clock paced")
     p.add_argument("--controller", default=None, help="controller name (default: scenario's)")
@@ -53,13 +54,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
 
 def run(args: argparse.Namespace) -> int:
     """Run the graph; exit 0 when it completed, 1 when a node died."""
-    from lar_sim_node.launch.launcher import (
-        ClockMode,
-        LaunchOptions,
-        node_command,
-        prepare,
-        run_graph,
-    )
+    from lar_sim_node.launch import LaunchOptions, node_command, prepare, run_graph
 
     if args.duration is not None and not args.duration > 0:
         raise LarConfigError(f"--duration must be > 0 s, got {args.duration}")

@@ -42,6 +42,7 @@ from lar_controller.design.gauss_markov import TABLE_6_3, GaussMarkov, fit_distu
 from lar_controller.design.pipeline import DEFAULT_WEIGHTS, design_gains
 from lar_controller.errors import ControllerError
 from lar_controller.gains import GainSet, check_compatible
+from lar_controller.registry import CONTROLLERS
 from lar_sim_node.analysis.linearize import LinearModel, geometry_hash, linearize
 from lar_sim_node.errors import LarConfigError, LarError
 from lar_sim_node.model.scenario import Scenario
@@ -64,8 +65,9 @@ __all__ = [
 DESIGN_KINDS = ("lqr", "lqg", "ff_lqg", "ff_pid")
 """Designs ``lar design`` makes (``lqr``: the full-state gain only, for studies)."""
 
-GAIN_CONTROLLERS = {"lqg": "lqg", "ff_lqg": "ff_lqg", "ff_pid": "ff_pid"}
-"""Controllers that need a gain set, and the design each gets automatically."""
+GAIN_CONTROLLERS = {c.name: c.design for c in CONTROLLERS.values() if c.design is not None}
+"""Controllers that need a gain set, and the design each gets automatically (from their
+:class:`~lar_controller.registry.ControllerInfo` records)."""
 
 AUTO_WEIGHTS: dict[str, float] = dict(DEFAULT_WEIGHTS)
 """Output weight ``Q_y = q·I`` of the automatic designs (R = I): the thesis' values,
@@ -432,10 +434,10 @@ def resolve_controller_params(sc: Scenario, name: str,
     out = dict(params)
     if name not in GAIN_CONTROLLERS:
         return out
-    if name == "ff_pid" and sc.controller.get("name") == "pid":
-        from lar_controller.params import PID_PARAMS
-
-        for spec in PID_PARAMS:  # section 6.4.2: the feedforward is added to the field PID
+    base = CONTROLLERS[name].extends
+    if base is not None and sc.controller.get("name") == base:
+        # section 6.4.2: FF+PID adds the feedforward to the field PID, with its gains
+        for spec in getattr(CONTROLLERS[base].load(), "schema", ()):
             if spec.name in sc.controller and spec.name not in out:
                 out[spec.name] = sc.controller[spec.name]
     rate = _rate_of(sc, None)

@@ -421,7 +421,7 @@ def bench_record_graph(
     and ``record_rate`` (recorded messages per wall second of the run) [msg/s].
     """
     from lar_sim_node.io.bagio import bag_info
-    from lar_sim_node.launch.launcher import LaunchOptions, run_graph
+    from lar_sim_node.launch import LaunchOptions, run_graph
 
     tmp = Path(tempfile.mkdtemp(prefix="lar_bench_graph_record_"))
     try:

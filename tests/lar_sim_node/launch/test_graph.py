@@ -13,8 +13,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from lar_msgs.inbox import ClockMode
 from lar_sim_node.config.loader import load_scenario
-from lar_sim_node.launch.launcher import ClockMode, LaunchOptions, run_graph
+from lar_sim_node.launch import LaunchOptions, run_graph
 from lar_sim_node.ros import introspect as ri
 from lar_sim_node.ros.env import fresh_domain_id, graph_env
 from lar_sim_node.sim.loop import run_in_process

@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 
 from lar_sim_node.errors import LarConfigError
-from lar_sim_node.launch.launcher import LaunchOptions, node_command, prepare, stop_process
+from lar_sim_node.launch import LaunchOptions, node_command, prepare, stop_process
 from lar_sim_node.ros.env import graph_env
 
 LAR = [sys.executable, "-m", "lar_sim_node.cli"]

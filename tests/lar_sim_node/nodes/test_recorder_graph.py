@@ -13,7 +13,7 @@ pytestmark = [pytest.mark.ros, pytest.mark.slow]
 
 
 def test_lockstep_run_records_every_sample(tmp_path: Path) -> None:
-    from lar_sim_node.launch.launcher import LaunchOptions, run_graph
+    from lar_sim_node.launch import LaunchOptions, run_graph
 
     out = run_graph(
         LaunchOptions(

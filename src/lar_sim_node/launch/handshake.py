@@ -1,0 +1,91 @@
+"""The launcher's own rclpy node: readiness handshake, start signal, diagnostics, clock.
+
+Every node publishes its role on ``/lar/graph/ready`` once its endpoints have matched
+(:mod:`lar_msgs.ros.node`); :class:`LauncherNode` collects the roles, publishes
+``/lar/graph/start`` and, during the run, records ``/diagnostics`` as
+:class:`~lar_sim_node.sim.summary.Event` records and follows ``/clock``. It runs in a
+context of its own (Ctrl-C stays with the launcher).
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Mapping
+from typing import Any
+
+from lar_sim_node.sim.summary import Event
+
+__all__ = ["LauncherNode"]
+
+
+class LauncherNode:
+    """The launcher on the graph's domain.
+
+    Parameters
+    ----------
+    env : mapping  The graph's environment (its ``ROS_DOMAIN_ID``).
+    on_clock : callable, optional  ``on_clock(t)`` on every ``/clock`` [s].
+    """
+
+    def __init__(self, env: Mapping[str, str],
+                 on_clock: Callable[[float], None] | None = None) -> None:
+        import rclpy
+        from rclpy.executors import SingleThreadedExecutor
+        from rclpy.node import Node
+        from rclpy.signals import SignalHandlerOptions
+
+        from lar_msgs import convert as cv
+        from lar_msgs import topics as tp
+        from lar_msgs.ros.qos import to_rclpy
+
+        self.cv = cv
+        self._on_clock_cb = on_clock
+        self.ctx = rclpy.Context()
+        rclpy.init(args=["lar_launcher"], context=self.ctx,
+                   domain_id=int(env["ROS_DOMAIN_ID"]) if "ROS_DOMAIN_ID" in env else None,
+                   signal_handler_options=SignalHandlerOptions.NO)  # Ctrl-C is ours
+        self.node = Node("lar_launcher", context=self.ctx, start_parameter_services=False)
+        self.executor = SingleThreadedExecutor(context=self.ctx)
+        self.executor.add_node(self.node)
+        self.ready: set[str] = set()
+        self.diagnostics: list[Event] = []
+        self.sim_t = 0.0
+
+        def sub(name: str, cb: Callable[[Any], None]) -> None:
+            row = tp.TOPIC_BY_NAME[name]
+            self.node.create_subscription(cv.msg_class(row.msg_type), name, cb,
+                                          to_rclpy(row.qos))
+
+        sub(tp.GRAPH_READY, lambda m: self.ready.add(cv.string_from_msg(m)))
+        sub(tp.DIAGNOSTICS, self._on_diag)
+        sub(tp.CLOCK, self._on_clock)
+        start = tp.TOPIC_BY_NAME[tp.GRAPH_START]
+        self.start_pub = self.node.create_publisher(cv.msg_class(start.msg_type),
+                                                    tp.GRAPH_START, to_rclpy(start.qos))
+
+    def _on_diag(self, msg: Any) -> None:
+        t, statuses = self.cv.diagnostics_from_msg(msg)
+        self.diagnostics.extend(Event(t, s.level.name, s.name, s.message) for s in statuses)
+
+    def _on_clock(self, msg: Any) -> None:
+        self.sim_t = self.cv.clock_from_msg(msg)
+        if self._on_clock_cb is not None:
+            self._on_clock_cb(self.sim_t)
+
+    def spin(self, seconds: float) -> None:
+        """Handle callbacks for ``seconds`` of wall time."""
+        end = time.perf_counter() + seconds
+        while (left := end - time.perf_counter()) > 0:
+            self.executor.spin_once(timeout_sec=left)
+
+    def start(self, run_id: str) -> None:
+        """Publish the go (``/lar/graph/start``, data = run id)."""
+        self.start_pub.publish(self.cv.string_to_msg(run_id))
+
+    def close(self) -> None:
+        """Leave the graph."""
+        import rclpy
+
+        self.executor.shutdown()
+        self.node.destroy_node()
+        rclpy.try_shutdown(context=self.ctx)

@@ -1,0 +1,200 @@
+"""A graph run before any process starts: options, validation, node parameters.
+
+:func:`prepare` loads and validates the scenario, the controller name and its parameters
+(a typo is a :class:`~lar_sim_node.errors.LarConfigError`, exit 2) and writes the run
+folder's ``params.yaml`` (one ``ros__parameters`` block per node); :func:`node_command`
+is the command line that starts a node on it.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from lar_controller.errors import ControllerConfigError
+from lar_controller.registry import make_controller
+from lar_msgs.inbox import ClockMode
+from lar_sim_node.config.loader import load_scenario
+from lar_sim_node.devices.gps import fix_lag
+from lar_sim_node.errors import LarConfigError
+from lar_sim_node.model.scenario import Scenario
+from lar_sim_node.seeds import STREAMS
+from lar_sim_node.sim.loop import controller_context, controller_params, loop_timing
+
+__all__ = ["ROLES", "ROLE_MODULES", "LaunchOptions", "Plan", "node_command", "prepare"]
+
+ROLE_MODULES: dict[str, str] = {
+    "plant": "lar_sim_node.nodes.plant_node",
+    "gps": "lar_sim_node.nodes.gps_node",
+    "winch": "lar_sim_node.nodes.winch_node",
+    "controller": "lar_controller.nodes.controller_node",
+}
+
+ROLES = tuple(ROLE_MODULES)
+"""The rig's roles, in start order."""
+
+
+@dataclass(frozen=True)
+class LaunchOptions:
+    """Everything ``lar run`` takes.
+
+    Attributes
+    ----------
+    scenario : str  Scenario file or name.
+    overrides : tuple[str, ...]  ``KEY=VALUE`` scenario overrides (``--set``).
+    clock : ClockMode
+    controller : str | None  Controller name (default: the scenario's).
+    controller_params : Mapping[str, object]  Extra controller parameters.
+    duration : float | None  Simulated time [s] (default: the scenario's).
+    seed : int | None  Run seed (default: the scenario's).
+    run_dir : Path | None  Run folder (default: ``runs/<scenario>-<time>``).
+    record : Path | None  Bag folder: also start the recorder node.
+    domain_id : int | None  ``ROS_DOMAIN_ID`` (default: fresh).
+    network : bool  Leave discovery to the user's environment (no LOCALHOST).
+    ready_timeout_s : float  Wall time allowed for the handshake [s].
+    grace_s : float  Wall time the graph keeps running after a node died [s].
+    command_timeout_s : float  Lockstep: wall time the drives wait for a command [s].
+    rt_priority : int  Realtime: SCHED_FIFO priority of the plant and drives (0 = off).
+    respawn : int  Restart a dead node other than the plant up to this many times (like
+        launch's ``respawn``); 0 = a dead node ends the run.
+    gps_latency : float  GPS latency [s] (a multiple of the 10 ms truth period).
+    by_hand : bool  Prepare parameters for nodes started by hand (no launcher role: the
+        nodes start by themselves once all are ready).
+    progress : Callable | None  ``progress(t, T)`` on every ``/clock``.
+    """
+
+    scenario: str
+    overrides: tuple[str, ...] = ()
+    clock: ClockMode = ClockMode.LOCKSTEP
+    controller: str | None = None
+    controller_params: Mapping[str, object] = field(default_factory=dict)
+    duration: float | None = None
+    seed: int | None = None
+    run_dir: Path | None = None
+    record: Path | None = None
+    domain_id: int | None = None
+    network: bool = False
+    ready_timeout_s: float = 180.0
+    grace_s: float = 3.0
+    command_timeout_s: float = 1.0
+    rt_priority: int = 0
+    respawn: int = 0
+    gps_latency: float = 0.0
+    by_hand: bool = False
+    progress: Callable[[float, float], None] | None = None
+
+
+@dataclass(frozen=True)
+class Plan:
+    """A validated run: scenario, roles, node parameters, folder."""
+
+    options: LaunchOptions
+    scenario: Scenario
+    controller: str
+    seed: int
+    duration: float
+    roles: tuple[str, ...]
+    params: dict[str, dict[str, object]]
+    run_dir: Path
+
+
+def _float_list(a: np.ndarray) -> list[float]:
+    return [float(x) for x in np.asarray(a, dtype=float).ravel()]
+
+
+def _controller_ros_params(ctrl: Any, params: Mapping[str, object]) -> dict[str, object]:
+    """Controller parameters typed as their schema says (ROS is strict about types)."""
+    out: dict[str, object] = {}
+    for spec in getattr(ctrl, "schema", ()):
+        if spec.name not in params:
+            continue
+        v = params[spec.name]
+        if spec.type is object:  # e.g. the gain set: handed over as the path of its .npz
+            if isinstance(v, str | Path):
+                out[spec.name] = str(v)
+            continue
+        out[spec.name] = float(v) if spec.type is float else v  # type: ignore[arg-type]
+    return out
+
+
+class _NoAliasDumper(yaml.SafeDumper):
+    """rcl's params-file parser rejects YAML aliases: write shared lists out in full."""
+
+    def ignore_aliases(self, data: Any) -> bool:
+        return True
+
+
+def prepare(opts: LaunchOptions) -> Plan:
+    """Validate everything and write ``params.yaml``; start nothing.
+
+    Raises
+    ------
+    LarConfigError
+        Bad scenario, override, duration, controller name or controller parameter.
+    """
+    sc = load_scenario(opts.scenario, list(opts.overrides))
+    name = opts.controller or str(sc.controller.get("name", "none"))
+    seed = sc.simulation.seed if opts.seed is None else int(opts.seed)
+    tm = loop_timing(sc, opts.duration)
+    T = tm.n_periods / tm.control_rate_hz
+    steps = opts.gps_latency / (tm.truth_every * tm.dt)
+    if not (opts.gps_latency >= 0.0 and abs(steps - round(steps)) < 1e-9):
+        raise LarConfigError(f"gps latency must be a multiple of "
+                             f"{tm.truth_every * tm.dt:g} s and >= 0, got {opts.gps_latency!r}")
+    from lar_sim_node.design.gain_design import resolve_controller_params
+
+    cparams = resolve_controller_params(sc, name,
+                                        controller_params(sc, name, opts.controller_params))
+    ctx = controller_context(sc)
+    try:
+        ctrl = make_controller(name)
+        ctrl.configure(ctx, cparams)
+    except ControllerConfigError as exc:
+        raise LarConfigError(str(exc)) from None
+    roles = ROLES
+    graph_roles = [*roles] + ([] if opts.by_hand else ["launcher"]) \
+        + (["recorder"] if opts.record else [])
+    run_dir = opts.run_dir or Path("runs") / f"{sc.name}-{time.strftime('%Y%m%d-%H%M%S')}"
+    run_dir = run_dir.resolve()
+    common: dict[str, object] = {
+        "scenario": str(Path(sc.source_path).resolve()) if sc.source_path else opts.scenario,
+        "overrides": list(opts.overrides) or [""], "seed": seed, "clock": opts.clock.value,
+        "run_dir": str(run_dir), "graph_roles": graph_roles,
+    }
+    params: dict[str, dict[str, object]] = {
+        "plant": {**common, "duration": float(T), "realtime_priority": int(opts.rt_priority)},
+        "gps": {k: common[k] for k in ("scenario", "overrides", "seed", "graph_roles")}
+        | {"latency_s": float(opts.gps_latency)},
+        "winch": {k: common[k] for k in ("scenario", "overrides", "clock", "graph_roles")}
+        | {"command_timeout_s": float(opts.command_timeout_s),
+           "realtime_priority": int(opts.rt_priority)},
+        "controller": {
+            "graph_roles": graph_roles, "clock": opts.clock.value, "run_dir": str(run_dir),
+            "controller": name, "rate_hz": float(tm.control_rate_hz),
+            "drive_rate_hz": float(sc.winch.rate_hz),
+            "winch_positions": _float_list(ctx.winch_positions),
+            "setpoint": _float_list(ctx.setpoint), "max_speed": float(ctx.max_speed),
+            "max_accel": float(ctx.max_accel),
+            "payout_sigma_m": float(sc.simulation.payout_sigma), "noise_seed": seed,
+            "noise_stream": STREAMS.index("payout"),
+            "gps_lag_s": fix_lag(opts.gps_latency, tm.control_rate_hz),
+            **_controller_ros_params(ctrl, cparams),
+        },
+    }
+    run_dir.mkdir(parents=True, exist_ok=True)
+    doc = {f"lar_{role}": {"ros__parameters": p} for role, p in params.items()}
+    (run_dir / "params.yaml").write_text(yaml.dump(doc, Dumper=_NoAliasDumper, sort_keys=True))
+    return Plan(opts, sc, name, seed, T, roles, params, run_dir)
+
+
+def node_command(role: str, params_file: Path) -> list[str]:
+    """``argv`` that starts the node of ``role`` (no console script needed on PATH)."""
+    return [sys.executable, "-m", ROLE_MODULES[role], "--ros-args", "-r",
+            f"__node:=lar_{role}", "--params-file", str(params_file)]

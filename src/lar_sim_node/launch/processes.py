@@ -1,0 +1,98 @@
+"""The node processes of a graph run: spawn, watch, respawn, stop like ``ros2 launch``.
+
+Every node is its own OS process (``python -m <module> --ros-args --params-file
+params.yaml``) in a session of its own, with one log per node in the run folder. The
+stop sequence is ``ros2 launch``'s: SIGINT, wait, SIGTERM, wait, SIGKILL.
+"""
+
+from __future__ import annotations
+
+import signal
+import subprocess
+import time
+from collections.abc import Mapping
+from pathlib import Path
+from typing import IO
+
+from lar_sim_node.launch.plan import Plan, node_command
+
+__all__ = ["Children", "node_commands", "stop_process"]
+
+
+def node_commands(plan: Plan) -> dict[str, list[str]]:
+    """Command line of every process of ``plan`` (the recorder's too, if recording)."""
+    params_file = plan.run_dir / "params.yaml"
+    cmds = {role: node_command(role, params_file) for role in plan.roles}
+    if plan.options.record is not None:
+        from lar_sim_node.io.recorder import recorder_command
+
+        cmds["recorder"] = recorder_command(plan.options.record,
+                                            stats_file=plan.run_dir / "recorder_stats.json")
+    return cmds
+
+
+def stop_process(proc: subprocess.Popen[bytes], *, sigint_s: float = 5.0,
+                 sigterm_s: float = 3.0) -> int | None:
+    """Stop a child like ``ros2 launch``: SIGINT, wait, SIGTERM, wait, SIGKILL."""
+    for sig, wait in ((signal.SIGINT, sigint_s), (signal.SIGTERM, sigterm_s),
+                      (signal.SIGKILL, 2.0)):
+        if proc.poll() is not None:
+            break
+        try:
+            proc.send_signal(sig)
+        except ProcessLookupError:
+            break
+        try:
+            proc.wait(timeout=wait)
+        except subprocess.TimeoutExpired:
+            continue
+    return proc.poll()
+
+
+class Children:
+    """The running processes of one graph, by role.
+
+    Parameters
+    ----------
+    cmds : mapping  Role → command line.
+    env : mapping  Environment of every child (:func:`lar_sim_node.ros.env.graph_env`).
+    run_dir : Path  Folder of the ``<role>.log`` files.
+    """
+
+    def __init__(self, cmds: Mapping[str, list[str]], env: Mapping[str, str],
+                 run_dir: Path) -> None:
+        self.cmds, self.env, self.run_dir = dict(cmds), dict(env), run_dir
+        self._logs: list[IO[bytes]] = []
+        self.procs: dict[str, subprocess.Popen[bytes]] = {}
+        for role in self.cmds:
+            self.spawn(role)
+
+    def spawn(self, role: str) -> None:
+        """Start (or restart) the process of ``role``, its output appended to its log."""
+        log = open(self.run_dir / f"{role}.log", "ab")  # noqa: SIM115 (closed in stop_all)
+        self._logs.append(log)
+        self.procs[role] = subprocess.Popen(self.cmds[role], env=self.env, stdout=log,
+                                            stderr=subprocess.STDOUT,
+                                            stdin=subprocess.DEVNULL, start_new_session=True)
+
+    def dead(self) -> list[tuple[str, int | None]]:
+        """``(role, exit status)`` of every process that has ended."""
+        return [(r, p.poll()) for r, p in self.procs.items() if p.poll() is not None]
+
+    def poll(self, role: str) -> int | None:
+        """Exit status of ``role`` (None while it runs)."""
+        return self.procs[role].poll()
+
+    def stop_all(self) -> dict[str, int | None]:
+        """Stop every process (the plant after the others, the recorder last, after a
+        moment to drain what is still in flight); close the logs; the exit codes."""
+        codes: dict[str, int | None] = {}
+        order = [r for r in self.procs if r not in ("plant", "recorder")] + ["plant"]
+        for role in order:
+            codes[role] = stop_process(self.procs[role])
+        if "recorder" in self.procs:
+            time.sleep(0.5)
+            codes["recorder"] = stop_process(self.procs["recorder"])
+        for log in self._logs:
+            log.close()
+        return codes

@@ -1,0 +1,67 @@
+"""The outcome of a graph run from its run folder: histories, timing, summary.
+
+The plant's ``plant.npz`` and ``plant_timing.json`` and the controller's
+``controller.npz`` become a :class:`~lar_sim_node.sim.loop.RunResult`
+(:func:`collect`); :func:`graph_summary` has the keys of ``lar simulate``
+(:func:`lar_sim_node.sim.summary.summarize`) plus ``rtf``, ``late_steps_fraction``,
+``step_lateness_p99_ms``, the warnings seen on ``/diagnostics`` and the nodes' exit
+status.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Mapping, Sequence
+
+import numpy as np
+
+from lar_sim_node.launch.plan import Plan
+from lar_sim_node.sim.loop import RunResult
+from lar_sim_node.sim.summary import Event, summarize
+
+__all__ = ["collect", "graph_summary"]
+
+
+def collect(plan: Plan, diagnostics: Sequence[Event]) -> RunResult | None:
+    """The run's result from its folder (None if the plant wrote nothing)."""
+    f = plan.run_dir / "plant.npz"
+    if not f.exists():
+        return None
+    with np.load(f) as z:
+        hist = {k: z[k] for k in z.files}
+    c = plan.run_dir / "controller.npz"
+    if c.exists():
+        with np.load(c) as z:
+            for k in z.files:
+                hist[k] = z[k]
+    timing_file = plan.run_dir / "plant_timing.json"
+    timing = json.loads(timing_file.read_text()) if timing_file.exists() else {}
+    T = float(len(hist["t"]) * plan.scenario.simulation.dt)
+    wall = float(timing.get("wall_time_s", math.nan))
+    return RunResult(plan.scenario, plan.controller, plan.seed, T, wall, hist,
+                     [e for e in diagnostics if e.is_warning],
+                     {k: float(v) for k, v in timing.items()})
+
+
+def graph_summary(plan: Plan, result: RunResult | None, diagnostics: Sequence[Event],
+                  codes: Mapping[str, int | None], dead: Sequence[tuple[str, int | None]],
+                  env: Mapping[str, str]) -> dict[str, object]:
+    """The summary ``lar run`` prints (see the module docstring)."""
+    out: dict[str, object] = {}
+    if result is not None and len(result.histories["t"]):
+        out.update(summarize(result.histories))
+    out.update({"scenario": plan.scenario.name, "controller": plan.controller,
+                "seed": plan.seed, "clock": plan.options.clock.value})
+    timing = result.timing if result is not None else {}
+    for key in ("rtf", "late_steps_fraction", "step_lateness_p99_ms"):
+        out[key] = timing.get(key, math.nan)
+    out["wall_s"] = timing.get("wall_time_s", math.nan)  # same key as lar simulate
+    warnings = [e for e in diagnostics if e.is_warning]
+    out["watchdog_tripped"] = any(e.name == "winch: watchdog" for e in warnings)
+    out["warnings"] = [e.line() for e in warnings]
+    out["exit_codes"] = dict(codes)
+    out["dead_nodes"] = [r for r, _ in dead]
+    out["run_dir"] = str(plan.run_dir)
+    out["domain_id"] = env.get("ROS_DOMAIN_ID")
+    return out

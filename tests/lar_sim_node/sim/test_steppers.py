@@ -1,0 +1,97 @@
+"""The plant and drive sides of a graph run without DDS: windows, batches, watchdog."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from lar_sim_node.config.loader import load_scenario
+from lar_sim_node.sim.drive_stepper import DriveStepper
+from lar_sim_node.sim.loop import run_in_process
+from lar_sim_node.sim.plant_stepper import Lateness, PlantStepper
+
+STEADY = ["wind.turbulence_intensity=0.0"]
+
+
+@pytest.fixture(scope="module")
+def scenario():  # type: ignore[no-untyped-def]
+    return load_scenario("symmetric", STEADY)
+
+
+def test_lockstep_windows_reproduce_the_in_process_loop(scenario) -> None:  # type: ignore[no-untyped-def]
+    # the graph's composition without DDS: drive batches → plant windows, zero commands
+    plant, drives = PlantStepper(scenario, seed=3, duration=0.5), DriveStepper(scenario)
+    n = plant.n
+    drives.on_clock(0.0, wall=0.0)
+    while not plant.finished:
+        for batch in drives.lockstep(now=0.0):
+            plant.drive_batch(batch.t0, batch.payout, batch.payout_rate)
+        outs = list(plant.windows())
+        assert len(outs) == 1  # one window per batch
+        drives.on_clock(float(outs[0].t[-1]), wall=0.0)
+        drives.on_command(np.zeros(n))
+    ref = run_in_process(scenario, duration=0.5, seed=3, controller="none").histories
+    got = plant.history.histories()
+    assert got.keys() <= ref.keys() and got["t"].shape == (500,)
+    for k, v in got.items():
+        np.testing.assert_array_equal(v, ref[k], err_msg=k)
+
+
+def test_window_waits_for_all_its_samples(scenario) -> None:  # type: ignore[no-untyped-def]
+    plant = PlantStepper(scenario, seed=1, duration=0.2)
+    assert list(plant.windows()) == []  # window 0 needs samples 0 … 49, only 0 is in
+    plant.drive_batch(0.002, np.zeros((48, 3)), np.zeros((48, 3)))  # samples 1 … 48
+    assert list(plant.windows()) == [] and plant.inbox.missing() == {"drive": [49]}
+    plant.drive_batch(0.098, np.zeros((1, 3)), np.zeros((1, 3)))
+    assert len(list(plant.windows())) == 1 and plant.steps == 100
+
+
+def test_realtime_rows_extrapolate_the_newest_sample(scenario) -> None:  # type: ignore[no-untyped-def]
+    plant = PlantStepper(scenario, seed=1, duration=0.2)
+    plant.drive_batch(0.002, np.full((1, 3), 0.5), np.full((1, 3), 0.1))  # sample j = 1
+    pay, rate = plant.realtime_rows(0, 6)
+    np.testing.assert_array_equal(pay[:2], 0.0)  # steps 0, 1: the rest sample j = 0
+    # steps 2 … 5 hold j = 1 (t = 2 ms), extrapolated at 0.1 m/s
+    np.testing.assert_allclose(pay[2:, 0], 0.5 + 0.1 * (np.arange(2, 6) * 1e-3 - 2e-3))
+    np.testing.assert_array_equal(rate[2:], 0.1)
+
+
+def test_lateness_and_slack_reports() -> None:
+    lat = Lateness()
+    assert lat.report() is None and lat.stats()["late_steps_fraction"] == 0.0
+    lat.add(1.0, np.array([0.999, 1.0, 1.001, 1.002]))
+    frac, worst = lat.report()  # type: ignore[misc]
+    assert frac == 0.25 and worst == pytest.approx(1e-3)
+    assert lat.report() is None  # reported once
+    assert lat.stats()["step_lateness_max_ms"] == pytest.approx(1.0)
+
+
+def test_drives_wait_for_the_command_then_run_on_without(scenario) -> None:  # type: ignore[no-untyped-def]
+    d = DriveStepper(scenario, timeout_s=2.0)
+    assert list(d.lockstep(now=0.0)) == []  # the plant has not started
+    d.on_clock(0.0, wall=0.0)
+    (b0,) = d.lockstep(now=0.0)  # batch 0: the freewheel before the first tick
+    assert b0.t0 == pytest.approx(0.002) and b0.payout.shape == (50, 3)
+    d.on_clock(0.1, wall=0.0)
+    assert list(d.lockstep(now=1.0)) == []  # waits (1 s < 2 s) for command 1
+    assert list(d.lockstep(now=2.5)) == []  # 2 s are counted from the first wait (1 s)
+    (b1,) = d.lockstep(now=3.5)  # gave up: running on without commands
+    assert [(e.level, e.name) for e in b1.events] == [("ERROR", "controller")]
+    assert "no command for tick t = 0.100 s within 2.0 s" in b1.events[0].message
+    d.on_clock(0.6, wall=0.0)
+    later = list(d.lockstep(now=4.0))  # lost: no more waiting, the watchdog trips
+    assert len(later) == 5
+    trips = [e for b in later for e in b.events]
+    assert [(e.level, e.name) for e in trips] == [("WARN", "watchdog")]
+    assert trips[0].values == (("tripped_at_s", f"{trips[0].t:.3f}"),)
+    assert d.on_command(np.full(3, 0.01)) is True  # back: this command is for the next tick
+    assert d.inbox.keys("command") == [d.inbox.window]
+
+
+def test_realtime_drives_step_up_to_sim_time(scenario) -> None:  # type: ignore[no-untyped-def]
+    d = DriveStepper(scenario)
+    assert d.realtime(now=0.0) is None  # no /clock yet
+    d.on_clock(0.0, wall=10.0)
+    b = d.realtime(now=10.0101)  # 10.1 ms of sim time: five 2 ms drive ticks
+    assert b is not None and b.payout.shape == (5, 3)
+    assert d.realtime(now=10.0101) is None
