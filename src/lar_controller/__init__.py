@@ -13,12 +13,22 @@ from lar_controller.errors import (
 )
 from lar_controller.gains import GainSet, check_compatible, geometry_hash
 from lar_controller.interface import Controller, ControllerContext, Measurement
-from lar_controller.registry import available_controllers, make_controller
+from lar_controller.manager import ControllerManager
+from lar_controller.registry import (
+    CONTROLLERS,
+    ControllerInfo,
+    available_controllers,
+    controller_info,
+    make_controller,
+)
 
 __all__ = [
+    "CONTROLLERS",
     "Controller",
     "ControllerConfigError",
     "ControllerContext",
+    "ControllerInfo",
+    "ControllerManager",
     "DesignError",
     "GainCompatibilityError",
     "GainSet",
@@ -26,6 +36,7 @@ __all__ = [
     "UnknownControllerError",
     "available_controllers",
     "check_compatible",
+    "controller_info",
     "geometry_hash",
     "make_controller",
 ]

@@ -100,7 +100,8 @@ class DriveStepper:
                 cmd = box.take().get("command")
                 self.wait_since = None
             elif self.controller_lost:
-                cmd, _ = None, box.skip_to(m + 1)
+                cmd = None
+                box.skip_to(m + 1)
             else:
                 now = time.perf_counter() if now is None else now
                 if self.wait_since is None:
@@ -112,7 +113,8 @@ class DriveStepper:
                                     f"no command for tick t = {self.bank.t:.3f} s within "
                                     f"{self.timeout} s of wall time: running on without "
                                     "commands"))
-                cmd, _ = None, box.skip_to(m + 1)
+                cmd = None
+                box.skip_to(m + 1)
             yield self.step(cmd, self.tm.ticks_per_period, events)
 
     def realtime(self, now: float | None = None) -> DriveBatch | None:

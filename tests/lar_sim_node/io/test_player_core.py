@@ -62,7 +62,7 @@ def test_bad_options_and_topics(bag: Path) -> None:
 def test_player_command(bag: Path) -> None:
     cmd = player_command(bag, rate=0.5, topics=["/lar/text"], clock=True, wait_subscribers_s=3)
     assert cmd[:4] == [sys.executable, "-m", "lar_sim_node.nodes.player_node", str(bag)]
-    from lar_sim_node.nodes.player_node import _parse
+    from lar_sim_node.io.player import parse_player_args as _parse
 
     args = _parse(cmd[3:])
     assert args.rate == 0.5 and args.clock and args.topics == ["/lar/text"]

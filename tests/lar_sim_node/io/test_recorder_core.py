@@ -110,7 +110,7 @@ def test_recorder_command_for_the_launcher(tmp_path: Path) -> None:
     joined = " ".join(cmd)
     assert "--topics /lar/* /clock --storage sqlite3 --stamp auto --duration 2.0" in joined
     assert f"--stats {tmp_path / 's.json'} --flush-period 0.5 --node-name lar_recorder" in joined
-    from lar_sim_node.nodes.recorder_node import _parse
+    from lar_sim_node.io.recording import parse_recorder_args as _parse
 
     args = _parse(cmd[3:])
     assert args.out == tmp_path / "bag" and args.topics == ["/lar/*", "/clock"]
