@@ -139,7 +139,7 @@ def bench_record_graph(
     Returns ``recorded`` [msgs], ``dropped`` (sum of :func:`bag_gaps`), ``rtf`` of the run
     and ``record_rate`` (recorded messages per wall second of the run) [msg/s].
     """
-    from lar_sim_node.launch.launcher import LaunchOptions, run_graph
+    from lar_sim_node.launch import LaunchOptions, run_graph
 
     tmp = Path(tempfile.mkdtemp(prefix="lar_bench_graph_record_"))
     try:
