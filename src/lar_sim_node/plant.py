@@ -4,6 +4,11 @@
 and starts from it; :meth:`Plant.advance` integrates with RK4 sub-steps (compiled
 kernel, :mod:`lar_sim_node.kernels.tethers`) under the winch payouts it is given. The same
 object serves ``lar simulate`` (in-process) and the plant node (``lar run``).
+
+The plant's mathematics has one public entry: :meth:`Plant.rhs` (ẋ = F(x, u)) and
+:meth:`Plant.jacobian` (∂F/∂x, ∂F/∂u), both over the workspace of :meth:`Plant.workspace`
+(:func:`lar_sim_node.kernels.workspace.build_workspace`); analysis and benchmarks use
+these, never the plant's private fields.
 """
 
 from __future__ import annotations
@@ -15,7 +20,10 @@ import numpy as np
 from lar_sim_node.analysis.static import StaticSolution, solve_static
 from lar_sim_node.errors import NumericalInstabilityError
 from lar_sim_node.kernels import tethers as kn
+from lar_sim_node.kernels.workspace import KernelWorkspace, build_workspace
 from lar_sim_node.model.assembly import Mode
+from lar_sim_node.model.forcing import load_force_series
+from lar_sim_node.model.leash_force import force_at
 from lar_sim_node.model.scenario import Scenario
 from lar_sim_node.seeds import rng_for
 from lar_wind.field import WindField, build_wind_field
@@ -120,7 +128,7 @@ class Plant:
         self.n_sub_min = int(n_sub_min)
         self._wt, self._wv = self._force_series()
         aero = self.equilibrium.aerostat
-        self._P_aero = aero["params"] if aero is not None else np.zeros(1)
+        self._P_aero = aero.params if aero is not None else np.zeros(1)
         s = self.system
         self._top_el = np.ascontiguousarray(s.top_elements)
         self._bot_el = np.ascontiguousarray(s.bottom_elements)
@@ -149,8 +157,6 @@ class Plant:
     def _force_series(self) -> tuple[np.ndarray, np.ndarray]:
         sc = self.scenario
         if self.mode is not Mode.BODY and sc.leash_force.series_file:
-            from lar_sim_node.model.forcing import load_force_series
-
             return load_force_series(sc)
         return np.zeros(1), np.ascontiguousarray(self.equilibrium.top_force[None, :])
 
@@ -190,11 +196,82 @@ class Plant:
         self._x = x
         self.t = self.t + n * self.dt
         if self.mode is Mode.PLATFORM:
-            w = np.column_stack([np.interp(o.t, self._wt, self._wv[:, k]) for k in range(3)]) \
-                if len(self._wt) > 1 else np.repeat(self._wv, n, axis=0)
+            w = force_at(o.t, self._wt, self._wv)
             o.leash_force_platform[:] = w
             o.leash_tension[:] = np.linalg.norm(w, axis=1)
         return o
+
+    def workspace(self, x: np.ndarray | None = None, *, still_air: bool = False,
+                  force: np.ndarray | None = None) -> KernelWorkspace:
+        """Kernel workspace for evaluations around state ``x`` (default: the current one).
+
+        Parameters
+        ----------
+        x : (n_state,), optional  State whose geometry places the wind samples.
+        still_air : bool  No wind; otherwise the mean wind (no gusts, no trend) at the
+            element midpoints, the platform and the aerostat's cm of ``x``, held.
+        force : (3,) [N], optional  A constant prescribed leash force instead of the
+            plant's series (ignored in BODY mode, where the aerostat pulls).
+        """
+        xx = self._x if x is None else np.asarray(x, dtype=float)
+        return build_workspace(self.system, xx,
+                               wind=None if still_air else self.wind.mean_velocity,
+                               P_aero=self._P_aero,
+                               series=None if force is not None else (self._wt, self._wv),
+                               force=force)
+
+    def rhs(self, x: np.ndarray | None = None, u: np.ndarray | None = None, *,
+            udot: np.ndarray | None = None, t: float = 0.0,
+            workspace: KernelWorkspace | None = None) -> np.ndarray:
+        """ẋ = F(x, u) of the compiled kernel (eqs. 3.1–3.25, 6.2 order).
+
+        Parameters
+        ----------
+        x : (n_state,), optional  State (default: the current one).
+        u : (n_tethers,) [m], optional  Payouts (default 0, the equilibrium lengths).
+        udot : (n_tethers,) [m/s], optional  Payout speeds (default 0).
+        t : float  Time [s] (for the prescribed force series).
+        workspace : KernelWorkspace, optional  Default: :meth:`workspace` at ``x``.
+        """
+        xx = self._x if x is None else np.asarray(x, dtype=float)
+        ws = self.workspace(xx) if workspace is None else workspace
+        uu = np.zeros(self.n_tethers) if u is None else u
+        return ws.rhs(xx, uu, udot, t)
+
+    def jacobian(self, x: np.ndarray | None = None, u: np.ndarray | None = None, *,
+                 delta: float = 1e-6,
+                 workspace: KernelWorkspace | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """∂F/∂x and ∂F/∂u of :meth:`rhs` by central differences.
+
+        Parameters
+        ----------
+        x, u, workspace : as in :meth:`rhs` (the wind stays at the workspace's samples).
+        delta : float  Perturbation Δ [m, m/s, rad] of every state and input.
+
+        Returns
+        -------
+        A : (n_state, n_state)  [1/s, 1/s²]
+        B : (n_state, n_tethers)  Per metre of payout.
+
+        Notes
+        -----
+        Eq. 3.33: column ``i`` is ``(F(x + Δ e_i) − F(x − Δ e_i)) / 2Δ``.
+        """
+        x0 = self._x.copy() if x is None else np.asarray(x, dtype=float)
+        u0 = np.zeros(self.n_tethers) if u is None else np.asarray(u, dtype=float)
+        ws = self.workspace(x0) if workspace is None else workspace
+        n, m = len(x0), len(u0)
+        A = np.empty((n, n))
+        for i in range(n):
+            e = np.zeros(n)
+            e[i] = delta
+            A[:, i] = (ws.rhs(x0 + e, u0) - ws.rhs(x0 - e, u0)) / (2 * delta)
+        B = np.empty((n, m))
+        for j in range(m):
+            e = np.zeros(m)
+            e[j] = delta
+            B[:, j] = (ws.rhs(x0, u0 + e) - ws.rhs(x0, u0 - e)) / (2 * delta)
+        return A, B
 
     def _dump(self, x: np.ndarray, t: float) -> str:
         pos, vel, _ = self.system.unpack(x)

@@ -21,17 +21,9 @@ def _energy(plant: Plant) -> float:
     """Kinetic + gravitational + elastic energy − work potential of the constant w [J]."""
     s = plant.system
     x = plant.state
-    nt = s.n_tethers
-    nn = s.n_free + nt + 1
-    pos = np.zeros((nn, 3))
-    pos[s.n_free:s.n_free + nt] = s.anchors
-    vel = np.zeros((nn, 3))
-    force = np.zeros((nn, 3))
-    mass = np.zeros(nn)
-    ten = np.zeros(s.EI.shape[0])
-    ne = s.EI.shape[0]
-    kn.node_forces(0.0, x, np.zeros(nt), np.zeros(nt), s.EI, s.E, s.C, np.zeros((ne, 3)),
-                   np.zeros(3), np.zeros(3), np.zeros(1), pos, vel, force, mass, ten)
+    ws = plant.workspace(x, still_air=True, force=np.zeros(3))
+    ws.node_forces(x)
+    pos, vel, mass = ws.pos, ws.vel, ws.mass
     g = s.C[kn.C_G]
     m = mass[: s.n_free]
     kin = 0.5 * np.sum(m * np.sum(vel[: s.n_free] ** 2, axis=1))

@@ -105,38 +105,6 @@ def tether_only(sc: Scenario) -> Scenario:
     return dataclasses.replace(sc, leash_force=lf, aerostat=aero)
 
 
-def _rhs_fn(plant: Plant):  # type: ignore[no-untyped-def]
-    s = plant.system
-    nt = s.n_tethers
-    nn = s.n_free + nt + 1
-    ne = s.EI.shape[0]
-    pos = np.zeros((nn, 3))
-    pos[s.n_free:s.n_free + nt] = s.anchors
-    positions, _, body = s.unpack(plant.state)
-    allpos = pos.copy()
-    allpos[: s.n_free] = positions
-    if plant.equilibrium.aerostat is not None:
-        allpos[s.n_free + nt] = plant.equilibrium.aerostat["attachment"]
-    mid = 0.5 * (allpos[s.EI[:, 0]] + allpos[s.EI[:, 1]])
-    wind_el = np.ascontiguousarray(plant.wind.mean_velocity(mid))
-    wind_p = np.ascontiguousarray(plant.wind.mean_velocity(positions[s.platform_node])[0])
-    if body is not None:
-        cm = np.array([body[1], body[3], body[5]])
-        wind_cm = np.ascontiguousarray(plant.wind.mean_velocity(cm)[0])
-    else:
-        wind_cm = wind_p.copy()
-    work = (pos, np.zeros((nn, 3)), np.zeros((nn, 3)), np.zeros(nn), np.zeros(ne), np.zeros(3))
-
-    def f(x: np.ndarray, u: np.ndarray, w: np.ndarray) -> np.ndarray:
-        xd = np.zeros_like(x)
-        wv = np.ascontiguousarray(w[None, :])
-        kn.rhs(0.0, x, u, np.zeros(nt), s.EI, s.E, s.C, wind_el, wind_p, wind_cm,
-               np.zeros(1), wv, plant._P_aero, xd, *work)
-        return xd
-
-    return f
-
-
 def linearize(sc: Scenario, *, full: bool = False, delta: float = 1e-6) -> LinearModel:
     """Central-difference linearisation (eq. 3.33) about the static equilibrium.
 
@@ -150,22 +118,13 @@ def linearize(sc: Scenario, *, full: bool = False, delta: float = 1e-6) -> Linea
     wind = build_scenario_wind(model_sc, duration=1.0, steady=True)
     plant = Plant(model_sc, wind=wind, duration=1.0)
     s = plant.system
-    f = _rhs_fn(plant)
     x0 = plant.state
-    n, m = len(x0), s.n_tethers
     w0 = plant.equilibrium.top_force.copy()
     w_applied = w0 if s.mode is not Mode.BODY else np.zeros(3)
-    u0 = np.zeros(m)
-    A = np.empty((n, n))
-    for i in range(n):
-        e = np.zeros(n)
-        e[i] = delta
-        A[:, i] = (f(x0 + e, u0, w_applied) - f(x0 - e, u0, w_applied)) / (2 * delta)
-    B = np.empty((n, m))
-    for j in range(m):
-        e = np.zeros(m)
-        e[j] = delta
-        B[:, j] = (f(x0, u0 + e, w_applied) - f(x0, u0 - e, w_applied)) / (2 * delta)
+    # the wind held at its equilibrium values (steady field: no gusts, no trend)
+    A, B = plant.jacobian(x0, np.zeros(s.n_tethers), delta=delta,
+                          workspace=plant.workspace(x0, force=w_applied))
+    n = len(x0)
     p = s.platform_node
     rows = np.arange(6 * p, 6 * p + 6)
     mp = sc.platform.mass

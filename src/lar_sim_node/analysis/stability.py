@@ -22,29 +22,11 @@ def rk4_amplification(z: np.ndarray) -> np.ndarray:
 
 
 def jacobian(plant: Plant, u: np.ndarray | None = None, delta: float = 1e-6) -> np.ndarray:
-    """∂ẋ/∂x by central differences (eq. 3.33) at the plant's state, still air."""
-    s = plant.system
-    nt = s.n_tethers
-    nn = s.n_free + nt + 1
-    ne = s.EI.shape[0]
-    uu = np.zeros(nt) if u is None else np.asarray(u, dtype=float)
-    pos = np.zeros((nn, 3))
-    pos[s.n_free:s.n_free + nt] = s.anchors
-    work = (pos, np.zeros((nn, 3)), np.zeros((nn, 3)), np.zeros(nn), np.zeros(ne), np.zeros(3))
-
-    def f(x: np.ndarray) -> np.ndarray:
-        xd = np.zeros_like(x)
-        kn.rhs(0.0, x, uu, np.zeros(nt), s.EI, s.E, s.C, np.zeros((ne, 3)), np.zeros(3),
-               np.zeros(3), plant._wt, plant._wv, plant._P_aero, xd, *work)
-        return xd
-
-    x0 = plant.state
-    J = np.empty((len(x0), len(x0)))
-    for i in range(len(x0)):
-        e = np.zeros(len(x0))
-        e[i] = delta
-        J[:, i] = (f(x0 + e) - f(x0 - e)) / (2 * delta)
-    return J
+    """∂ẋ/∂x by central differences (eq. 3.33) at the plant's state, still air, payouts
+    ``u`` [m] (default 0)."""
+    A, _ = plant.jacobian(plant.state, u, delta=delta,
+                          workspace=plant.workspace(still_air=True))
+    return A
 
 
 def _limit_step(ev: np.ndarray) -> float:

@@ -35,14 +35,19 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq, root
 
+from lar_sim_node.analysis.aerostat_static import AerostatEquilibrium, trim_with_leash
 from lar_sim_node.analysis.catenary import elastic_catenary
+from lar_sim_node.analysis.leash import solve_leash
 from lar_sim_node.errors import SlackTetherError, StaticSolveError, UnreachableGeometryError
-from lar_sim_node.kernels import tethers as kn
+from lar_sim_node.kernels.workspace import build_workspace
 from lar_sim_node.model.assembly import Mode, TetherSystem
+from lar_sim_node.model.forcing import load_force_series
+from lar_sim_node.model.leash_force import steady_leash_force
+from lar_sim_node.model.platform import sphere_drag
 from lar_sim_node.model.scenario import AerostatModel, LineParams, Scenario
+from lar_sim_node.model.tether import chain_forces, element_tension
 
-__all__ = ["StaticSolution", "plant_mode", "solve_static", "solve_static_for_lengths",
-           "steady_leash_force"]
+__all__ = ["StaticSolution", "plant_mode", "solve_static", "solve_static_for_lengths"]
 
 WindFn = Callable[[np.ndarray], np.ndarray]
 
@@ -63,7 +68,7 @@ class StaticSolution:
     leash_tensions : (N_L,) [N] or None
     top_force : (3,) [N]  Prescribed/trim force at the top of the leash (or platform).
     leash_force_platform : (3,) [N]  Force of the leash (or w) on the platform.
-    aerostat : dict | None  Trim of the aerostat (BODY mode): position, euler, body state.
+    aerostat : AerostatEquilibrium | None  Trim of the aerostat (BODY mode).
     max_residual_N : float  Largest net force on any free node at rest (kernel check).
     iterations : int  Outer iterations used.
     system : TetherSystem  Assembled model at equilibrium (element lengths set).
@@ -80,7 +85,7 @@ class StaticSolution:
     leash_tensions: np.ndarray | None
     top_force: np.ndarray
     leash_force_platform: np.ndarray
-    aerostat: dict[str, np.ndarray] | None
+    aerostat: AerostatEquilibrium | None
     max_residual_N: float
     iterations: int
     system: TetherSystem
@@ -105,48 +110,11 @@ class StaticSolution:
 
 
 # ----------------------------------------------------------------------------------------
-# element forces at rest (NumPy twin of kernel.node_forces with zero node velocities)
-# ----------------------------------------------------------------------------------------
-def _loading(eta: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Loading functions f_p, f_q of eq. 3.2."""
-    fp = (0.5 - 0.1 * np.cos(eta) + 0.1 * np.sin(eta) - 0.4 * np.cos(2 * eta)
-          - 0.011 * np.sin(2 * eta))
-    fq = 0.01 * (2.008 - 0.3858 * eta + 1.9159 * eta**2 - 4.1615 * eta**3
-                 + 3.5064 * eta**4 - 1.1873 * eta**5)
-    return fp, fq
-
-
-def _chain_forces(P: np.ndarray, lu: np.ndarray, line: LineParams, rho: float, g: float,
-                  wind: WindFn) -> tuple[np.ndarray, np.ndarray]:
-    """Nodal forces [N] (N+1, 3) and element tensions [N] (N,) of a chain at rest.
-
-    Tension ``EA ε`` (eq. 3.4, tension only), weight (3.3) and steady drag (3.1–3.2)
-    of each element, half to each end node.
-    """
-    d = P[1:] - P[:-1]
-    l = np.linalg.norm(d, axis=1)
-    q = d / l[:, None]
-    T = np.maximum(line.EA * (l - lu) / lu, 0.0)
-    me = line.linear_density * lu
-    v = -wind(0.5 * (P[1:] + P[:-1]))  # element velocity relative to the air
-    v2 = np.einsum("ij,ij->i", v, v)
-    vmag = np.sqrt(v2)
-    vq = np.einsum("ij,ij->i", v, q)
-    vn_vec = v - vq[:, None] * q
-    vn = np.linalg.norm(vn_vec, axis=1)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        eta = np.arccos(np.clip(np.where(vmag > 1e-12, np.abs(vq) / vmag, 0.0), 0, 1))
-        fp, fq = _loading(eta)
-        K = 0.5 * rho * line.drag_coefficient * line.diameter * lu * v2
-        Dn = np.where((vn > 1e-12)[:, None], -(K * fp / np.where(vn > 1e-12, vn, 1))[:, None]
-                      * vn_vec, 0.0)
-    Dq = (-K * fq * np.sign(vq))[:, None] * q
-    half = 0.5 * (Dn + Dq)
-    half[:, 2] -= 0.5 * me * g
-    F = np.zeros_like(P)
-    F[:-1] += T[:, None] * q + half
-    F[1:] += -T[:, None] * q + half
-    return F, T
+def _chain(P: np.ndarray, lu: np.ndarray, line: LineParams, rho: float, g: float,
+           wind: WindFn) -> tuple[np.ndarray, np.ndarray]:
+    """Nodal forces [N] and tensions [N] of a chain at rest in the mean wind
+    (:func:`lar_sim_node.model.tether.chain_forces`, eqs. 3.1–3.5)."""
+    return chain_forces(P, lu, line, rho, g, wind(0.5 * (P[1:] + P[:-1])))
 
 
 def _solve_chain(A: np.ndarray, B: np.ndarray, L: float, N: int, line: LineParams,
@@ -164,7 +132,7 @@ def _solve_chain(A: np.ndarray, B: np.ndarray, L: float, N: int, line: LineParam
     for start in starts:
         P = _newton_chain(A, B, lu, N, line, rho, g, wind, start)
         if P is not None:
-            return P, _chain_forces(P, lu, line, rho, g, wind)[1]
+            return P, _chain(P, lu, line, rho, g, wind)[1]
     P = cat
     for frac in (0.25, 0.5, 0.75, 1.0):
         scale = math.sqrt(frac)
@@ -178,7 +146,7 @@ def _solve_chain(A: np.ndarray, B: np.ndarray, L: float, N: int, line: LineParam
                                    f"{np.round(A, 1).tolist()} and {np.round(B, 1).tolist()}) "
                                    f"did not converge at {100 * frac:.0f} % of the drag")
         P = Pn
-    return P, _chain_forces(P, lu, line, rho, g, wind)[1]
+    return P, _chain(P, lu, line, rho, g, wind)[1]
 
 
 def _newton_chain(A: np.ndarray, B: np.ndarray, lu: np.ndarray, N: int, line: LineParams,
@@ -187,7 +155,7 @@ def _newton_chain(A: np.ndarray, B: np.ndarray, lu: np.ndarray, N: int, line: Li
 
     def res(X: np.ndarray) -> np.ndarray:
         P = np.vstack([A, X.reshape(N - 1, 3), B])
-        F, _ = _chain_forces(P, lu, line, rho, g, wind)
+        F, _ = _chain(P, lu, line, rho, g, wind)
         return F[1:-1].ravel() / line.EA * N
 
     def jac(X: np.ndarray) -> np.ndarray:
@@ -213,7 +181,7 @@ def _tension_jacobian(P: np.ndarray, lu: np.ndarray, EA: float) -> np.ndarray:
     d = P[1:] - P[:-1]
     l = np.linalg.norm(d, axis=1)
     q = d / l[:, None]
-    T = np.maximum(EA * (l - lu) / lu, 0.0)
+    T = element_tension(l, lu, EA)
     for e in range(n - 1):
         qq = np.outer(q[e], q[e])
         k_ax = EA / lu[e] if l[e] > lu[e] else 1e-6 * EA / lu[e]
@@ -292,81 +260,21 @@ def _platform_external(sc: Scenario, r_p: np.ndarray, f_leash: np.ndarray,
                        wind: WindFn) -> np.ndarray:
     """External force on the platform [N]: leash, weight, steady sphere drag (3.22)."""
     g, rho = sc.environment.g, sc.environment.rho_air
-    U = wind(r_p[None, :])[0]
-    drag = 0.5 * rho * sc.platform.area * sc.platform.drag_coefficient * np.linalg.norm(U) * U
+    U = wind(r_p[None, :])[0]  # the platform is at rest: its velocity relative to the air is −U
+    drag = sphere_drag(-U, sc.platform.area, sc.platform.drag_coefficient, rho)
     return f_leash + np.array([0.0, 0.0, -sc.platform.mass * g]) + drag
-
-
-def _solve_leash(r_p: np.ndarray, w_top: np.ndarray, leash: LineParams, n_el: int,
-                 length: float, rho: float, g: float,
-                 wind: WindFn) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Leash hanging from the platform with force ``w_top`` at its top node.
-
-    Returns node positions (N_L+1, 3), element tensions (N_L,), the tension force [N] of
-    the bottom element on the platform, and the share [N] of the bottom element's weight
-    and drag lumped at the platform node.
-    """
-    lu = np.full(n_el, length / n_el)
-    u = w_top / np.linalg.norm(w_top)
-    P = r_p + np.outer(np.arange(n_el + 1) * length / n_el, u)
-    Tvec = np.zeros((n_el, 3))
-    for _ in range(200):
-        F, _ = _chain_forces(P, lu, leash, rho, g, wind)
-        # external loads (weight, drag) per node: F with the tension part removed
-        ext = F.copy()
-        ext_T = np.zeros_like(P)
-        d = P[1:] - P[:-1]
-        l = np.linalg.norm(d, axis=1)
-        q = d / l[:, None]
-        T = np.maximum(leash.EA * (l - lu) / lu, 0.0)
-        ext_T[:-1] += T[:, None] * q
-        ext_T[1:] -= T[:, None] * q
-        ext -= ext_T
-        # march the tension vector down from the top: T_k q_k = T_{k+1} q_{k+1} + ext_{k+1}
-        Tvec[-1] = w_top + ext[-1]
-        for k in range(n_el - 2, -1, -1):
-            Tvec[k] = Tvec[k + 1] + ext[k + 1]
-        Tm = np.linalg.norm(Tvec, axis=1)
-        newP = np.empty_like(P)
-        newP[0] = r_p
-        for k in range(n_el):
-            newP[k + 1] = newP[k] + Tvec[k] / Tm[k] * lu[k] * (1.0 + Tm[k] / leash.EA)
-        delta = np.max(np.abs(newP - P))
-        P = newP
-        if delta < 1e-11:
-            break
-    return P, np.linalg.norm(Tvec, axis=1), Tvec[0].copy(), ext[0].copy()
 
 
 # ----------------------------------------------------------------------------------------
 def plant_mode(sc: Scenario) -> Mode:
     """Which :class:`Mode` a scenario runs in.
 
-    A prescribed aerostat uses its ``leash_force.mode``. A named aerostat runs as a
-    rigid body when the aerostat kernel provides one (:func:`aerostat_available`),
-    otherwise with the steady leash force of :func:`steady_leash_force` at the top.
+    A prescribed aerostat uses its ``leash_force.mode``; a named aerostat (streamlined
+    or sphere) runs as a rigid body on the leash.
     """
     if sc.aerostat.model is AerostatModel.PRESCRIBED:
         return Mode.PLATFORM if sc.leash_force.mode.value == "platform" else Mode.TOP
-    return Mode.BODY if aerostat_available() else Mode.TOP
-
-
-def aerostat_available() -> bool:
-    """True when the rigid-body aerostat model (with trim) is implemented."""
-    import importlib.util
-
-    from lar_sim_node.kernels import aerostat as aerostat_kernel
-    return bool(getattr(aerostat_kernel, "RIGID_BODY_READY", False)) and (
-        importlib.util.find_spec("lar_sim_node.analysis.aerostat_static") is not None)
-
-
-def steady_leash_force(sc: Scenario, wind_at_top: np.ndarray) -> np.ndarray:
-    """Steady leash force [N] of an aerostat estimated from its net lift (upward) and its
-    zero-angle drag ``½ ρ |U| U · drag_area`` in the mean wind (section 4.2.1 stand-in)."""
-    rho = sc.environment.rho_air
-    U = np.asarray(wind_at_top, dtype=float)
-    return np.array([0.0, 0.0, sc.aerostat.net_lift]) + 0.5 * rho * sc.aerostat.drag_area \
-        * np.linalg.norm(U) * U
+    return Mode.BODY
 
 
 def solve_static(sc: Scenario, *, wind: WindFn, top_force: np.ndarray | None = None,
@@ -379,7 +287,8 @@ def solve_static(sc: Scenario, *, wind: WindFn, top_force: np.ndarray | None = N
     sc : Scenario
     wind : callable  Mean wind velocity [m/s] at points (n, 3) → (n, 3).
     top_force : (3,) [N] or None  Prescribed top (or platform) force w; None = from the
-        scenario (``leash_force.steady``, else :func:`steady_leash_force`).
+        scenario (``leash_force.steady``, else
+        :func:`lar_sim_node.model.leash_force.steady_leash_force`).
     tension_floor : float  Minimum top tension of any tether [N]; below it a tether is
         reported slack (and, for more than 3 tethers, the floor of the min-norm rule).
     tol : float  Platform force residual [N] at convergence.
@@ -401,13 +310,13 @@ def solve_static(sc: Scenario, *, wind: WindFn, top_force: np.ndarray | None = N
     N, NL = sc.discretization.tether_elements, sc.discretization.leash_elements
     aero = None
     if mode is Mode.BODY:
-        from lar_sim_node.analysis.aerostat_static import trim_with_leash
-
-        w, leash_P, leash_T, f_leash, f_lump, aero = trim_with_leash(sc, r_p, wind)
+        leash, aero = trim_with_leash(sc, r_p, wind)
+        w = aero.force.copy()
+        leash_P, leash_T, f_leash, f_lump = leash
     else:
         w = _resolve_top_force(sc, r_p, wind, top_force, mode)
         if mode is Mode.TOP:
-            leash_P, leash_T, f_leash, f_lump = _solve_leash(
+            leash_P, leash_T, f_leash, f_lump = solve_leash(
                 r_p, w, sc.leash, NL, sc.leash_length, rho, g, wind)
         else:
             leash_P, leash_T, f_leash, f_lump = None, None, w.copy(), np.zeros(3)
@@ -485,8 +394,6 @@ def _resolve_top_force(sc: Scenario, r_p: np.ndarray, wind: WindFn,
     if top_force is not None:
         return np.asarray(top_force, dtype=float)
     if sc.leash_force.series_file:
-        from lar_sim_node.model.forcing import load_force_series
-
         _, wv = load_force_series(sc)
         return wv.mean(axis=0)
     if sc.leash_force.steady is not None:
@@ -521,7 +428,7 @@ def _solve_tethers(sc: Scenario, anchors: np.ndarray, r_p: np.ndarray, F_ext: np
             guesses[i] = nodes[i]
             top = nodes[i, -2] - nodes[i, -1]
             D[:, i] = top / np.linalg.norm(top)
-            Fc, _ = _chain_forces(nodes[i], np.full(N, L[i] / N), line, rho, g, wind)
+            Fc, _ = _chain(nodes[i], np.full(N, L[i] / N), line, rho, g, wind)
             lumps[i] = Fc[-1] - tens[i, -1] * D[:, i]  # top element's weight/drag share
         resid = D @ tens[:, -1] + lumps.sum(axis=0) + F_ext
         if np.max(np.abs(resid)) < tol:
@@ -573,7 +480,7 @@ def _tether_length_secant(A: np.ndarray, B: np.ndarray, t: float, N: int, line: 
 
 
 def _assemble_state(system: TetherSystem, nodes: np.ndarray, leash_P: np.ndarray | None,
-                    aero: dict[str, np.ndarray] | None) -> np.ndarray:
+                    aero: AerostatEquilibrium | None) -> np.ndarray:
     pos = np.zeros((system.n_free, 3))
     for i in range(system.n_tethers):
         for j in range(1, system.n_el):
@@ -583,33 +490,14 @@ def _assemble_state(system: TetherSystem, nodes: np.ndarray, leash_P: np.ndarray
         last = system.n_leash_el if system.mode is Mode.TOP else system.n_leash_el - 1
         for k in range(1, last + 1):
             pos[system.leash_node(k)] = leash_P[k]
-    body = None if aero is None else aero["body_state"]
+    body = None if aero is None else aero.body_state
     return system.pack(pos, body=body)
 
 
 def _kernel_residual(system: TetherSystem, state: np.ndarray, w: np.ndarray, wind: WindFn,
-                     aero: dict[str, np.ndarray] | None) -> float:
+                     aero: AerostatEquilibrium | None) -> float:
     """Largest net force [N] on any free node at rest, from the compiled kernel."""
-    nt = system.n_tethers
-    nn = system.n_free + nt + 1
-    pos = np.zeros((nn, 3))
-    pos[system.n_free:system.n_free + nt] = system.anchors
-    vel = np.zeros((nn, 3))
-    force = np.zeros((nn, 3))
-    mass = np.zeros(nn)
-    ne = system.EI.shape[0]
-    tension = np.zeros(ne)
-    positions, _, _ = system.unpack(state)
-    # wind at the element midpoints of the equilibrium geometry
-    allpos = pos.copy()
-    allpos[: system.n_free] = positions
-    if aero is not None:
-        allpos[system.n_free + nt] = aero["attachment"]
-    mid = 0.5 * (allpos[system.EI[:, 0]] + allpos[system.EI[:, 1]])
-    wind_el = np.ascontiguousarray(wind(mid))
-    wind_p = np.ascontiguousarray(wind(positions[system.platform_node][None, :])[0])
-    P_aero = aero["params"] if aero is not None else np.zeros(1)
     fvec = np.zeros(3) if system.mode is Mode.BODY else np.asarray(w, dtype=float)
-    kn.node_forces(0.0, state, np.zeros(nt), np.zeros(nt), system.EI, system.E, system.C,
-                   wind_el, wind_p, fvec, P_aero, pos, vel, force, mass, tension)
-    return float(np.max(np.abs(force[: system.n_free])))
+    ws = build_workspace(system, state, wind=wind,
+                         P_aero=None if aero is None else aero.params, force=fvec)
+    return float(np.max(np.abs(ws.node_forces(state)[: system.n_free])))

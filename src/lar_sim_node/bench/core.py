@@ -53,21 +53,8 @@ pop_cache_dir()
 
 def rhs_us(plant: Plant, n: int = 200_000) -> float:
     """µs per right-hand side of ``plant``'s system at its equilibrium, in its mean wind."""
-    s = plant.system
-    nt = s.n_tethers
-    nn = s.n_free + nt + 1
-    pos = np.zeros((nn, 3))
-    pos[s.n_free:s.n_free + nt] = s.anchors
-    ne = s.EI.shape[0]
-    positions, _, _ = s.unpack(plant.state)
-    allpos = pos.copy()
-    allpos[: s.n_free] = positions
-    mid = 0.5 * (allpos[s.EI[:, 0]] + allpos[s.EI[:, 1]])
-    wind_el = np.ascontiguousarray(plant.wind.mean_velocity(mid))
-    wind_p = np.ascontiguousarray(plant.wind.mean_velocity(positions[s.platform_node]))[0]
-    args = (plant.state, s.EI, s.E, s.C, wind_el, wind_p, wind_p.copy(), plant._wt,
-            plant._wv, plant._P_aero, pos, np.zeros((nn, 3)), np.zeros((nn, 3)),
-            np.zeros(nn), np.zeros(ne), np.zeros(3))
+    ws = plant.workspace()
+    args = (plant.state, *ws.inputs, *ws.scratch)
     _rhs_loop(10, *args)
     best = np.inf
     for _ in range(3):  # CPU time of this process: other load on the machine does not count

@@ -51,8 +51,8 @@ def static_report(sol: StaticSolution, sc: object, *, nodes: bool = False) -> di
         out["leash_angle_deg"] = float(np.degrees(np.arctan2(np.hypot(d[0], d[1]), d[2])))
         out["leash_top_position_m"] = sol.leash_nodes[-1]
     if sol.aerostat is not None:
-        out["aerostat_position_m"] = sol.aerostat["position"]
-        out["aerostat_euler_deg"] = np.degrees(sol.aerostat["euler"])
+        out["aerostat_position_m"] = sol.aerostat.position
+        out["aerostat_euler_deg"] = np.degrees(sol.aerostat.euler)
     if nodes:
         out["tether_nodes_m"] = sol.tether_nodes
         if sol.leash_nodes is not None:

@@ -14,6 +14,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from lar_sim_node.model.leash_force import leash_force
+
 if TYPE_CHECKING:  # pragma: no cover
     from lar_sim_node.plant import PlantOutputs
 
@@ -68,7 +70,7 @@ def leash_force_estimate(T_L: float, r_a: np.ndarray, r_p: np.ndarray) -> np.nda
     norm = float(np.linalg.norm(d))
     if not np.isfinite(norm) or norm == 0.0:
         return np.full(3, np.nan)
-    return float(T_L) * d / norm
+    return leash_force(T_L, r_a, r_p)
 
 
 def sample_sensors(out: PlantOutputs, i: int) -> SensorSample:

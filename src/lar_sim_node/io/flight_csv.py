@@ -64,6 +64,7 @@ from lar_sim_node.io.bagio import (
     read_messages,
     serialize,
 )
+from lar_sim_node.model.leash_force import leash_force as _eq_4_2
 
 __all__ = [
     "FLIGHT_TOPICS",
@@ -120,13 +121,12 @@ def leash_force(
     the platform→aerostat GPS baseline. Raises :class:`FlightDataError` where the two
     antennas coincide.
     """
-    T_L = np.asarray(leash_tension, dtype=float).reshape(-1)
     d = np.asarray(aerostat_position, dtype=float) - np.asarray(platform_position, dtype=float)
     norm = np.linalg.norm(d, axis=1)
     if np.any(norm <= 0.0):
         k = int(np.flatnonzero(norm <= 0.0)[0])
         raise FlightDataError(f"sample {k}: platform and aerostat GPS coincide; eq. 4.2 undefined")
-    return T_L[:, None] * d / norm[:, None]
+    return _eq_4_2(leash_tension, aerostat_position, platform_position)
 
 
 @dataclass(frozen=True)

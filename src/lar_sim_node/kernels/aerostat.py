@@ -12,7 +12,7 @@ Z (up) [rad/s] interleaved with the Z-Y-X Euler angles roll, pitch, yaw [rad] (e
 Body → world rotation ``R = Rz(ψ) Ry(θ) Rx(φ)``, so that gravity in body axes is
 ``W (sin θ, −sin φ cos θ, −cos φ cos θ)`` as in eq. 3.10.
 
-Parameter vector ``P`` (built by :func:`lar_sim_node.aerostat.pack_params`)
+Parameter vector ``P`` (built by :func:`lar_sim_node.model.aerostat.pack_params`)
 --------------------------------------------------------------------------
 Positions are body-frame vectors from the centre of mass [m]. Index constants below;
 ``P[P_MODEL]`` is 1 (streamlined BOB, section 3.3) or 2 (sphere, section 4.3.2).
@@ -29,14 +29,10 @@ __all__ = [
     "MODEL_SPHERE",
     "MODEL_STREAMLINED",
     "P_SIZE",
-    "RIGID_BODY_READY",
     "attachment_kinematics",
     "body_forces",
     "body_rhs",
 ]
-
-#: the plant's static solver checks this flag before running the aerostat as a rigid body
-RIGID_BODY_READY = True
 
 MODEL_STREAMLINED = 1
 MODEL_SPHERE = 2

@@ -67,3 +67,52 @@ def test_modes_are_sorted_and_damped(sym_linear) -> None:
     for m in ms:
         assert 0.0 < m["damping_ratio"] < 1.0
         assert sum(m["platform_share_xyz"]) == pytest.approx(1.0)
+
+
+@pytest.mark.parametrize("full", [False, True], ids=["tether_only", "full"])
+def test_linearize_is_the_plain_kernel_central_difference_bit_for_bit(scenario, full) -> None:
+    """Plant.jacobian over Plant.workspace changes no bit against the kernel called with a
+    workspace assembled here by hand (the pre-issue-10 code of linearize)."""
+    from lar_sim_node.kernels import tethers as kn
+    from lar_sim_node.model.assembly import Mode
+
+    sc = scenario("symmetric")
+    lm = linearize(sc, full=full)
+    model_sc = sc if full else tether_only(sc)
+    plant = Plant(model_sc, wind=build_scenario_wind(model_sc, duration=1.0, steady=True),
+                  duration=1.0)
+    s = plant.system
+    nt, nf, ne = s.n_tethers, s.n_free, s.EI.shape[0]
+    nn = nf + nt + 1
+    pos = np.zeros((nn, 3))
+    pos[nf:nf + nt] = s.anchors
+    positions, _, body = s.unpack(plant.state)
+    allpos = pos.copy()
+    allpos[:nf] = positions
+    aero = plant.equilibrium.aerostat
+    if aero is not None:
+        allpos[nf + nt] = aero.attachment
+    mid = 0.5 * (allpos[s.EI[:, 0]] + allpos[s.EI[:, 1]])
+    wind_el = np.ascontiguousarray(plant.wind.mean_velocity(mid))
+    wind_p = np.ascontiguousarray(plant.wind.mean_velocity(positions[s.platform_node])[0])
+    wind_cm = (np.ascontiguousarray(plant.wind.mean_velocity(body[1:6:2])[0])
+               if body is not None else wind_p.copy())
+    P = aero.params if aero is not None else np.zeros(1)
+    w = plant.equilibrium.top_force if s.mode is not Mode.BODY else np.zeros(3)
+    work = (pos, np.zeros((nn, 3)), np.zeros((nn, 3)), np.zeros(nn), np.zeros(ne), np.zeros(3))
+
+    def f(x: np.ndarray, u: np.ndarray) -> np.ndarray:
+        xd = np.zeros_like(x)
+        kn.rhs(0.0, x, u, np.zeros(nt), s.EI, s.E, s.C, wind_el, wind_p, wind_cm,
+               np.zeros(1), np.ascontiguousarray(w[None, :]), P, xd, *work)
+        return xd
+
+    x0, u0, d = plant.state, np.zeros(nt), 1e-6
+    for i in (0, 1, s.platform_node * 6 + 4, len(x0) - 1):
+        e = np.zeros(len(x0))
+        e[i] = d
+        np.testing.assert_array_equal(lm.A[:, i], (f(x0 + e, u0) - f(x0 - e, u0)) / (2 * d))
+    for j in range(nt):
+        e = np.zeros(nt)
+        e[j] = d
+        np.testing.assert_array_equal(lm.B[:, j], (f(x0, u0 + e) - f(x0, u0 - e)) / (2 * d))

@@ -9,8 +9,9 @@ import sys
 import numpy as np
 import pytest
 
-from lar_sim_node.analysis.static import _chain_forces, solve_static
+from lar_sim_node.analysis.static import solve_static
 from lar_sim_node.errors import SlackTetherError, UnreachableGeometryError
+from lar_sim_node.model.tether import chain_forces
 from lar_sim_node.plant import build_scenario_wind
 
 
@@ -30,9 +31,10 @@ def test_every_node_is_in_balance(scenario, name) -> None:
     # and independently, the NumPy chain forces of each tether at its internal nodes
     N = sc.discretization.tether_elements
     for i in range(sc.geometry.n_tethers):
-        F, T = _chain_forces(sol.tether_nodes[i], np.full(N, sol.tether_lengths[i] / N),
-                             sc.tether, sc.environment.rho_air, sc.environment.g,
-                             wind.mean_velocity)
+        P = sol.tether_nodes[i]
+        F, T = chain_forces(P, np.full(N, sol.tether_lengths[i] / N), sc.tether,
+                            sc.environment.rho_air, sc.environment.g,
+                            wind.mean_velocity(0.5 * (P[1:] + P[:-1])))
         assert np.max(np.abs(F[1:-1])) < 1e-4
         assert np.all(T > 0)
     np.testing.assert_allclose(sol.platform_position, sc.geometry.platform_target(), atol=1e-9)

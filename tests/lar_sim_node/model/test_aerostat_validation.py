@@ -70,15 +70,15 @@ class StaticResult:
 
 def static_with_trim(name: str) -> StaticResult:
     """The flight's static equilibrium with the rigid-body aerostat (Mode.BODY): trim and
-    leash iterated by :func:`lar_sim_node.aerostat_static.trim_with_leash`."""
+    leash iterated by :func:`lar_sim_node.analysis.aerostat_static.trim_with_leash`."""
     sc = load_scenario(SCEN / f"flight_{name}.yaml")
     sc = replace(sc, wind=replace(sc.wind, turbulence_intensity=0.0))
     wind = build_scenario_wind(sc, duration=1.0).mean_velocity
     st = solve_static(sc, wind=wind)
     assert st.mode is Mode.BODY
     a = st.aerostat
-    tr = A.Trim(a["euler"], a["force"], a["cm_offset"], 0.0)
-    return StaticResult(sc, st, tr, a["attachment"])
+    tr = A.Trim(a.euler, a.force, a.cm_offset, 0.0)
+    return StaticResult(sc, st, tr, a.attachment)
 
 
 @pytest.fixture(scope="module")
