@@ -3,10 +3,8 @@
 from __future__ import annotations
 
 import argparse
-import importlib.util
 
 from lar_sim_node.cli.common import emit
-from lar_sim_node.errors import LarError
 
 __all__ = ["register"]
 
@@ -24,22 +22,15 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.set_defaults(func=run)
 
 
-def _require(module: str, what: str) -> None:
-    if importlib.util.find_spec(module) is None:
-        raise LarError(f"lar bench {what}: {module} is not available in this build")
-
-
 def run(args: argparse.Namespace) -> int:
     if args.what == "core":
         from lar_sim_node.bench.core import bench_core
 
         result: dict[str, object] = dict(bench_core(args.seconds))
     elif args.what == "graph":
-        _require("lar_sim_node.bench.graph", "graph")
         from lar_sim_node.bench import graph as bench_graph
         result = dict(bench_graph.run(json=args.json))
     elif args.what == "design":
-        _require("lar_sim_node.bench.design", "design")
         from lar_sim_node.bench import design as bench_design
         result = dict(bench_design.run())
     else:

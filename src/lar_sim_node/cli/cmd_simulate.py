@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import importlib.util
 import json
 import time
 from pathlib import Path
@@ -70,10 +69,7 @@ def run(args: argparse.Namespace) -> int:
     controller = args.controller or str(sc.controller.get("name", "none"))
     progress = Progress(duration, f"lar simulate {sc.name}")
     t0 = time.perf_counter()
-    if controller == "none" or importlib.util.find_spec("lar_sim_node.sim.loop") is None:
-        if controller != "none":
-            raise LarConfigError(f"controller {controller!r}: the multi-rate loop is not "
-                                 "available in this build")
+    if controller == "none":
         hist = histories_of(run_passive(sc, duration=duration, seed=seed, progress=progress))
     else:
         from lar_sim_node.sim.loop import run_in_process
