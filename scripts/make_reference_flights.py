@@ -39,7 +39,7 @@ from pathlib import Path
 import numpy as np
 
 from lar_sim_node.model import aerostat as aero_model
-from lar_sim_node.kernels import aerostat as ak
+from lar_sim_node.model import layout
 from lar_sim_node.config.loader import load_scenario
 from lar_sim_node.io.flight_csv import FlightRecord, flight_from_histories, write_flight_csv
 from lar_sim_node.sim.loop import run_in_process
@@ -58,7 +58,7 @@ GENERATOR = "scripts/make_reference_flights.py"
 def _attachment_offsets(sc: Scenario, euler: np.ndarray) -> np.ndarray:
     """World vectors cm → leash attachment [m] for rows of Euler angles (n, 3)."""
     P = aero_model.pack_params(sc.aerostat, sc.environment, sc.leash.drag_coefficient)
-    r_a = P[ak.P_RA:ak.P_RA + 3]
+    r_a = P[layout.P_RA:layout.P_RA + 3]
     return np.array([aero_model.rotation_matrix(*row) @ r_a for row in euler])
 
 

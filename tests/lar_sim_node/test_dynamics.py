@@ -10,6 +10,7 @@ import pytest
 from lar_sim_node.analysis.static import solve_static_for_lengths
 from lar_sim_node.errors import NumericalInstabilityError
 from lar_sim_node.kernels import tethers as kn
+from lar_sim_node.model import layout
 from lar_sim_node.plant import Plant
 
 LOSSLESS = ("tether={name: plasma_5mm, damping_bl_Ns: 0.0, drag_coefficient: 0.0}",
@@ -24,15 +25,15 @@ def _energy(plant: Plant) -> float:
     ws = plant.workspace(x, still_air=True, force=np.zeros(3))
     ws.node_forces(x)
     pos, vel, mass = ws.pos, ws.vel, ws.mass
-    g = s.C[kn.C_G]
+    g = s.C[layout.C_G]
     m = mass[: s.n_free]
     kin = 0.5 * np.sum(m * np.sum(vel[: s.n_free] ** 2, axis=1))
     grav = np.sum(m * g * pos[: s.n_free, 2])
     l = np.linalg.norm(pos[s.EI[:, 1]] - pos[s.EI[:, 0]], axis=1)
-    lu = s.E[:, kn.E_LU0]
+    lu = s.E[:, layout.E_LU0]
     eps = np.maximum((l - lu) / lu, 0.0)
-    elastic = np.sum(0.5 * s.E[:, kn.E_EA] * lu * eps**2)
-    top = int(s.C[kn.C_FNODE])
+    elastic = np.sum(0.5 * s.E[:, layout.E_EA] * lu * eps**2)
+    top = int(s.C[layout.C_FNODE])
     work = -np.dot(plant.equilibrium.top_force, pos[top])
     return float(kin + grav + elastic + work)
 
@@ -188,7 +189,7 @@ def test_sub_steps_follow_the_bottom_element_length(scenario) -> None:
     plant = Plant(scenario("calm"), duration=1)
     n = 10
     rest = plant.advance(np.zeros((n, 3)), np.zeros((n, 3))).substeps
-    short = plant.system.E[0, kn.E_LU0] - 10.0  # bottom elements reeled in to 10 m
+    short = plant.system.E[0, layout.E_LU0] - 10.0  # bottom elements reeled in to 10 m
     u = np.full((n, 3), -short)
     lam10 = kn.stability_bound(plant.system.EI, plant.system.E, plant.system.C, u[0], 1e-6)
     lam0 = kn.stability_bound(plant.system.EI, plant.system.E, plant.system.C, np.zeros(3),

@@ -30,7 +30,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from lar_sim_node.kernels import tethers as kn
+from lar_sim_node.model import layout
 from lar_sim_node.model.assembly import Mode
 from lar_sim_node.model.scenario import AerostatModel, LeashForceMode, Scenario
 from lar_sim_node.plant import Plant, build_scenario_wind
@@ -147,8 +147,8 @@ def _platform_lumped_mass(plant: Plant) -> float:
     p = s.platform_node
     for e in range(s.EI.shape[0]):
         if p in (s.EI[e, 0], s.EI[e, 1]):
-            mass[p] += 0.5 * s.E[e, kn.E_MU] * s.E[e, kn.E_LU0]
-    return float(mass[p] + s.C[kn.C_MPLAT])
+            mass[p] += 0.5 * s.E[e, layout.E_MU] * s.E[e, layout.E_LU0]
+    return float(mass[p] + s.C[layout.C_MPLAT])
 
 
 def modes(lm: LinearModel, *, fmin: float = 0.0, fmax: float = np.inf) -> list[dict[str, object]]:

@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from lar_sim_node.kernels import tethers as kn
+from lar_sim_node.model import layout
 from lar_sim_node.plant import H_LAMBDA, Plant
 
 __all__ = ["jacobian", "rk4_amplification", "stability_report"]
@@ -58,7 +59,7 @@ def stability_report(plant: Plant, payouts: tuple[float, ...] = (0.0,)) -> list[
         h = plant.dt / n_sub
         rows.append({
             "payout_m": float(u),
-            "bottom_element_m": float(s.E[s.bottom_elements[0], kn.E_LU0] + u),
+            "bottom_element_m": float(s.E[s.bottom_elements[0], layout.E_LU0] + u),
             "max_abs_eig": float(np.max(np.abs(ev))),
             "min_real_eig": float(np.min(ev.real)),
             "gershgorin_bound": float(bound),

@@ -14,8 +14,9 @@ Body → world rotation ``R = Rz(ψ) Ry(θ) Rx(φ)``, so that gravity in body ax
 
 Parameter vector ``P`` (built by :func:`lar_sim_node.model.aerostat.pack_params`)
 --------------------------------------------------------------------------
-Positions are body-frame vectors from the centre of mass [m]. Index constants below;
-``P[P_MODEL]`` is 1 (streamlined BOB, section 3.3) or 2 (sphere, section 4.3.2).
+Positions are body-frame vectors from the centre of mass [m]. The index constants live in
+:mod:`lar_sim_node.model.layout`; ``P[P_MODEL]`` is 1 (streamlined BOB, section 3.3) or 2
+(sphere, section 4.3.2).
 """
 
 from __future__ import annotations
@@ -25,58 +26,62 @@ import math
 import numpy as np
 from numba import njit
 
-__all__ = [
-    "MODEL_SPHERE",
-    "MODEL_STREAMLINED",
-    "P_SIZE",
-    "attachment_kinematics",
-    "body_forces",
-    "body_rhs",
-]
+from lar_sim_node.kernels.jitcache import pop_cache_dir, push_cache_dir
+from lar_sim_node.model import layout
+from lar_sim_node.model.layout import (
+    F_AREA,
+    F_ASTALL,
+    F_CD0,
+    F_CLA,
+    F_KIND,
+    F_NRM,
+    F_POS,
+    FIN_STRIDE,
+    MODEL_SPHERE,
+    P_ACC_CDA,
+    P_CD0,
+    P_CDC,
+    P_ETA,
+    P_FB,
+    P_FIN0,
+    P_G,
+    P_I,
+    P_I1,
+    P_I3,
+    P_IINV,
+    P_J1,
+    P_J2,
+    P_K1,
+    P_K3,
+    P_MASS,
+    P_MODEL,
+    P_MU_AIR,
+    P_MX,
+    P_MY,
+    P_MZ,
+    P_NFIN,
+    P_RA,
+    P_RB,
+    P_RE_SUB,
+    P_RE_SUP,
+    P_RHO,
+    P_RNOSE,
+    P_SH,
+    P_SPH_AREA,
+    P_SPH_CD_SUB,
+    P_SPH_CD_SUP,
+    P_SPH_D,
+    P_VS_CY,
+    P_VS_FREQ,
+    P_VS_PHASE,
+)
 
-MODEL_STREAMLINED = 1
-MODEL_SPHERE = 2
+__all__ = ["attachment_kinematics", "body_forces", "body_rhs"]
 
-# --- general ----------------------------------------------------------------------------
-P_MODEL = 0  # 1 streamlined, 2 sphere
-P_G = 1  # gravitational acceleration [m/s²]
-P_RHO = 2  # air density [kg/m³]
-P_MASS = 3  # total mass m (envelope + gases) [kg]
-P_FB = 4  # total buoyant force F_B [N]
-P_MX, P_MY, P_MZ = 5, 6, 7  # diagonal of the mass matrix incl. added mass (eq. 3.20) [kg]
-P_I = 8  # 9 entries, row-major inertia tensor incl. added inertia (eq. 3.20) [kg m²]
-P_IINV = 17  # 9 entries, its inverse [1/(kg m²)]
-P_RB = 26  # 3: centre of buoyancy [m]
-P_RA = 29  # 3: leash attachment (harness confluence point) [m]
-P_RNOSE = 32  # 3: hull nose [m]
-# --- hull (eqs. 3.13–3.14, Table 3.3) -----------------------------------------------------
-P_K1, P_K3, P_ETA, P_CDC, P_CD0, P_SH = 35, 36, 37, 38, 39, 40
-P_I1, P_I3, P_J1, P_J2 = 41, 42, 43, 44
-# --- accessories (eq. 3.19): μ_fh A_fh C_d [m²] ------------------------------------------
-P_ACC_CDA = 45
-# --- tail fins (eqs. 3.15–3.18), P_NFIN fins of FIN_STRIDE entries from P_FIN0 ------------
-P_NFIN = 46
-P_FIN0 = 47
-FIN_STRIDE = 11
-F_POS = 0  # 3: aerodynamic centre [m]
-F_NRM = 3  # 3: unit normal of the fin plane [-]
-F_AREA = 6  # planform area A_f [m²]
-F_CLA = 7  # lift-curve slope C_Lα [1/rad]
-F_CD0 = 8  # parasitic drag C_D0 incl. the tail lines [-]
-F_KIND = 9  # induced-drag factor 1/(π A e) [-]
-F_ASTALL = 10  # stall angle: C_L linear up to it, then down to 0 at 90° [rad]
-MAX_FINS = 3
-# --- sphere (section 4.3.2) -----------------------------------------------------------------
-P_SPH_D = 80  # diameter [m]
-P_SPH_AREA = 81  # frontal area [m²]
-P_SPH_CD_SUB = 82  # C_D for Re ≤ Re_sub (0.65)
-P_SPH_CD_SUP = 83  # C_D for Re ≥ Re_sup (0.55)
-P_RE_SUB, P_RE_SUP = 84, 85  # Reynolds-number bounds (2e5, 3.5e5)
-P_MU_AIR = 86  # dynamic viscosity of air [Pa s]
-P_VS_CY = 87  # vortex-shedding transverse force coefficient C_Y [-]
-P_VS_FREQ = 88  # vortex-shedding frequency [Hz]
-P_VS_PHASE = 89  # phase at t = 0 [rad]
-P_SIZE = 90
+#: every file whose compiled code this module depends on: numba freezes the layout's indices
+#: into the code (see lar_sim_node.kernels.jitcache)
+KERNEL_SOURCES = (__file__, layout.__file__)
+push_cache_dir(KERNEL_SOURCES)
 
 
 @njit(cache=True, inline="always")
@@ -339,3 +344,6 @@ def body_rhs(t, s12, F_leash, wind_cm, P, out12):
     out12[7] = p + sf * tt * q + cf * tt * r
     out12[9] = cf * q - sf * r
     out12[11] = (sf * q + cf * r) / ct
+
+
+pop_cache_dir()

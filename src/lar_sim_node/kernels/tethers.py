@@ -48,29 +48,42 @@ from numba import njit
 import lar_wind.kernel as _wk
 from lar_sim_node.kernels import aerostat as ak
 from lar_sim_node.kernels.jitcache import pop_cache_dir, push_cache_dir
+from lar_sim_node.model.layout import (
+    C_ATTACH,
+    C_FNODE,
+    C_G,
+    C_HASBODY,
+    C_MPLAT,
+    C_NANCH,
+    C_NFREE,
+    C_PDRAG,
+    C_PLAT,
+    C_RHO,
+    C_TOP,
+    E_BL,
+    E_CD,
+    E_D,
+    E_EA,
+    E_LU0,
+    E_MU,
+    I_A,
+    I_B,
+    I_WINCH,
+)
 from lar_wind.kernel import sample_points
 
-#: every file whose compiled code this module inlines (see lar_sim_node.kernels.jitcache)
-KERNEL_SOURCES = (__file__, ak.__file__, _wk.__file__)
+#: every file whose compiled code this module inlines (see lar_sim_node.kernels.jitcache;
+#: the aerostat kernel's sources include the array layouts of lar_sim_node.model.layout)
+KERNEL_SOURCES = (__file__, *ak.KERNEL_SOURCES, _wk.__file__)
 push_cache_dir(KERNEL_SOURCES)
 
 __all__ = [
-    "C_G",
     "advance",
     "node_forces",
     "rhs",
     "stability_bound",
 ]
 
-# --- element table columns (float array E[ne, :]) --------------------------------------
-E_LU0, E_EA, E_BL, E_D, E_CD, E_MU = 0, 1, 2, 3, 4, 5
-N_ECOLS = 6
-# --- element topology columns (int array EI[ne, :]) ------------------------------------
-I_A, I_B, I_WINCH = 0, 1, 2
-# --- constants vector C ------------------------------------------------------------------
-C_G, C_RHO, C_NFREE, C_PLAT, C_TOP, C_MPLAT, C_PDRAG = 0, 1, 2, 3, 4, 5, 6
-C_FNODE, C_HASBODY, C_ATTACH, C_NANCH = 7, 8, 9, 10
-N_CONSTS = 11
 
 #: LLVM fast-math flags for the force loop: reassociation, contraction, reciprocal and
 #: approximate functions, but NOT no-NaN/no-Inf, so the finiteness check stays exact.

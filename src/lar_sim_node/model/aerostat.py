@@ -44,7 +44,7 @@ import numpy as np
 from scipy.optimize import least_squares
 
 from lar_sim_node.errors import LarConfigError, StaticSolveError
-from lar_sim_node.kernels import aerostat as ak
+from lar_sim_node.model import layout
 from lar_sim_node.model.scenario import AerostatModel
 
 if TYPE_CHECKING:
@@ -214,8 +214,7 @@ def pack_params(aero: AerostatParams, env: Environment, cable_cd: float) -> np.n
 
     Returns
     -------
-    P : np.ndarray  Shape (``aerostat_kernel.P_SIZE``,); layout in
-        :mod:`lar_sim_node.kernels.aerostat`.
+    P : np.ndarray  Shape (``layout.P_SIZE``,); layout in :mod:`lar_sim_node.model.layout`.
 
     Raises
     ------
@@ -232,36 +231,36 @@ def pack_params(aero: AerostatParams, env: Environment, cable_cd: float) -> np.n
         raise LarConfigError(f"aerostat {aero.name}: the prescribed model has no body "
                              f"parameters")
     get = _getter(aero)
-    P = np.zeros(ak.P_SIZE)
-    P[ak.P_G], P[ak.P_RHO] = env.g, env.rho_air
+    P = np.zeros(layout.P_SIZE)
+    P[layout.P_G], P[layout.P_RHO] = env.g, env.rho_air
     m = aero.total_mass
-    P[ak.P_MASS], P[ak.P_FB] = m, aero.net_lift + m * env.g
+    P[layout.P_MASS], P[layout.P_FB] = m, aero.net_lift + m * env.g
     if aero.model is AerostatModel.SPHERE:
         _pack_sphere(P, aero, env, get)
         return P
-    P[ak.P_MODEL] = ak.MODEL_STREAMLINED
+    P[layout.P_MODEL] = layout.MODEL_STREAMLINED
     L, D = get("length_m"), get("diameter_m")
     k1, k3 = get("k1"), get("k3")
     am = added_mass(L, D, env.rho_air, k1, k3, aero.extra.get("kI"))  # type: ignore[arg-type]
-    P[ak.P_MX], P[ak.P_MY], P[ak.P_MZ] = m + am.m_ax, m + am.m_ay, m + am.m_az
+    P[layout.P_MX], P[layout.P_MY], P[layout.P_MZ] = m + am.m_ax, m + am.m_ay, m + am.m_az
     Ixz = get("Ixz_kg_m2")
     Icm = np.array([[get("Ixx_kg_m2") + am.I_axx, 0.0, -Ixz],
                     [0.0, get("Iyy_kg_m2") + am.I_ayy, 0.0],
                     [-Ixz, 0.0, get("Izz_kg_m2") + am.I_azz]])
-    P[ak.P_I:ak.P_I + 9] = Icm.ravel()
-    P[ak.P_IINV:ak.P_IINV + 9] = np.linalg.inv(Icm).ravel()
+    P[layout.P_I:layout.P_I + 9] = Icm.ravel()
+    P[layout.P_IINV:layout.P_IINV + 9] = np.linalg.inv(Icm).ravel()
     cm = np.array([get("cm_x_m"), 0.0, get("cm_z_m")])
-    P[ak.P_RB:ak.P_RB + 3] = np.array([get("cb_x_m"), 0.0, get("cb_z_m")]) - cm
-    P[ak.P_RA:ak.P_RA + 3] = np.array([get("confluence_x_m"), 0.0,
+    P[layout.P_RB:layout.P_RB + 3] = np.array([get("cb_x_m"), 0.0, get("cb_z_m")]) - cm
+    P[layout.P_RA:layout.P_RA + 3] = np.array([get("confluence_x_m"), 0.0,
                                        get("confluence_z_m")]) - cm
-    P[ak.P_RNOSE:ak.P_RNOSE + 3] = -cm
-    for idx, key in ((ak.P_K1, "k1"), (ak.P_K3, "k3"), (ak.P_ETA, "eta_k"),
-                     (ak.P_CDC, "Cdc_h"), (ak.P_CD0, "Cd_h0"), (ak.P_SH, "S_h_m2"),
-                     (ak.P_I1, "I1_m2"), (ak.P_I3, "I3_m3"), (ak.P_J1, "J1_m2"),
-                     (ak.P_J2, "J2_m3")):
+    P[layout.P_RNOSE:layout.P_RNOSE + 3] = -cm
+    for idx, key in ((layout.P_K1, "k1"), (layout.P_K3, "k3"), (layout.P_ETA, "eta_k"),
+                     (layout.P_CDC, "Cdc_h"), (layout.P_CD0, "Cd_h0"), (layout.P_SH, "S_h_m2"),
+                     (layout.P_I1, "I1_m2"), (layout.P_I3, "I3_m3"), (layout.P_J1, "J1_m2"),
+                     (layout.P_J2, "J2_m3")):
         P[idx] = get(key)
     mu = get("accessory_efficiency")
-    P[ak.P_ACC_CDA] = mu * get("accessory_area_m2") * cable_cd
+    P[layout.P_ACC_CDA] = mu * get("accessory_area_m2") * cable_cd
     _pack_fins(P, cm, get, mu, cable_cd)
     return P
 
@@ -272,38 +271,38 @@ def _pack_fins(P: np.ndarray, cm: np.ndarray, get: Callable[..., float], mu: flo
     A_f = get("fin_area_m2")
     dCD0 = mu * get("tail_lines_area_m2", 0.0) * cable_cd / (len(FIN_ROLLS) * A_f)
     roll0, x_ac, rad = get("fin_roll_rad", 0.0), get("fin_ac_x_m"), get("fin_ac_radius_m")
-    P[ak.P_NFIN] = len(FIN_ROLLS)
+    P[layout.P_NFIN] = len(FIN_ROLLS)
     for i, dr in enumerate(FIN_ROLLS):
         phi = roll0 + dr
         span = np.array([0.0, -math.sin(phi), math.cos(phi)])  # fin 1 (φ = 0) points up
-        b = ak.P_FIN0 + i * ak.FIN_STRIDE
-        P[b + ak.F_POS:b + ak.F_POS + 3] = np.array([x_ac, 0.0, 0.0]) + rad * span - cm
-        P[b + ak.F_NRM:b + ak.F_NRM + 3] = np.array([0.0, -span[2], span[1]])  # e_x × span
-        P[b + ak.F_AREA] = A_f
-        P[b + ak.F_CLA] = get("fin_CL_alpha")
-        P[b + ak.F_CD0] = get("fin_CD0") + dCD0
-        P[b + ak.F_KIND] = 1.0 / (math.pi * get("fin_aspect_ratio") * get("fin_oswald_e"))
-        P[b + ak.F_ASTALL] = get("fin_alpha_stall_rad", FIN_ALPHA_STALL_DEFAULT)
+        b = layout.P_FIN0 + i * layout.FIN_STRIDE
+        P[b + layout.F_POS:b + layout.F_POS + 3] = np.array([x_ac, 0.0, 0.0]) + rad * span - cm
+        P[b + layout.F_NRM:b + layout.F_NRM + 3] = np.array([0.0, -span[2], span[1]])  # e_x × span
+        P[b + layout.F_AREA] = A_f
+        P[b + layout.F_CLA] = get("fin_CL_alpha")
+        P[b + layout.F_CD0] = get("fin_CD0") + dCD0
+        P[b + layout.F_KIND] = 1.0 / (math.pi * get("fin_aspect_ratio") * get("fin_oswald_e"))
+        P[b + layout.F_ASTALL] = get("fin_alpha_stall_rad", FIN_ALPHA_STALL_DEFAULT)
 
 
 def _pack_sphere(P: np.ndarray, aero: AerostatParams, env: Environment,
                  get: Callable[..., float]) -> None:
     """Sphere: isotropic added mass ½ ρ V, drag table, attachment at the bottom."""
-    P[ak.P_MODEL] = ak.MODEL_SPHERE
+    P[layout.P_MODEL] = layout.MODEL_SPHERE
     D = get("diameter_m")
     m_a = get("k1", 0.5) * env.rho_air * math.pi / 6.0 * D**3
-    P[ak.P_MX] = P[ak.P_MY] = P[ak.P_MZ] = aero.total_mass + m_a
-    P[ak.P_I:ak.P_I + 9] = np.eye(3).ravel()  # unused: no rotational dynamics
-    P[ak.P_IINV:ak.P_IINV + 9] = np.eye(3).ravel()
-    P[ak.P_RA:ak.P_RA + 3] = [0.0, 0.0, -0.5 * D]
-    P[ak.P_RNOSE] = 0.5 * D
-    P[ak.P_SPH_D], P[ak.P_SPH_AREA] = D, math.pi * D * D / 4.0
+    P[layout.P_MX] = P[layout.P_MY] = P[layout.P_MZ] = aero.total_mass + m_a
+    P[layout.P_I:layout.P_I + 9] = np.eye(3).ravel()  # unused: no rotational dynamics
+    P[layout.P_IINV:layout.P_IINV + 9] = np.eye(3).ravel()
+    P[layout.P_RA:layout.P_RA + 3] = [0.0, 0.0, -0.5 * D]
+    P[layout.P_RNOSE] = 0.5 * D
+    P[layout.P_SPH_D], P[layout.P_SPH_AREA] = D, math.pi * D * D / 4.0
     cd = get("drag_coefficient", 0.55)
-    P[ak.P_SPH_CD_SUB] = get("cd_subcritical", cd)
-    P[ak.P_SPH_CD_SUP] = get("cd_supercritical", cd)
-    P[ak.P_RE_SUB] = get("re_subcritical", 2.0e5)
-    P[ak.P_RE_SUP] = get("re_supercritical", 3.5e5)
-    P[ak.P_MU_AIR] = float(getattr(env, "mu_air", MU_AIR_DEFAULT))
+    P[layout.P_SPH_CD_SUB] = get("cd_subcritical", cd)
+    P[layout.P_SPH_CD_SUP] = get("cd_supercritical", cd)
+    P[layout.P_RE_SUB] = get("re_subcritical", 2.0e5)
+    P[layout.P_RE_SUP] = get("re_supercritical", 3.5e5)
+    P[layout.P_MU_AIR] = float(getattr(env, "mu_air", MU_AIR_DEFAULT))
     set_vortex_shedding(P, VS_KNEE_SPEED)
 
 
@@ -335,15 +334,15 @@ def set_vortex_shedding(P: np.ndarray, mean_speed: float,
     with ``T = |(net lift, drag)|``, mass ``m + m_a``, damping ``½ ρ C_D A U``; the force
     amplitude is ``A |k − m ω² + i c ω|``.
     """
-    if int(P[ak.P_MODEL]) != ak.MODEL_SPHERE:
+    if int(P[layout.P_MODEL]) != layout.MODEL_SPHERE:
         return {}
     U = max(float(mean_speed), 0.1)
-    rho, D, A = P[ak.P_RHO], P[ak.P_SPH_D], P[ak.P_SPH_AREA]
-    cd = P[ak.P_SPH_CD_SUP] if rho * U * D / P[ak.P_MU_AIR] >= P[ak.P_RE_SUP] else \
-        P[ak.P_SPH_CD_SUB]
+    rho, D, A = P[layout.P_RHO], P[layout.P_SPH_D], P[layout.P_SPH_AREA]
+    cd = P[layout.P_SPH_CD_SUP] if rho * U * D / P[layout.P_MU_AIR] >= P[layout.P_RE_SUP] else \
+        P[layout.P_SPH_CD_SUB]
     q = 0.5 * rho * U * U
-    T = math.hypot(P[ak.P_FB] - P[ak.P_MASS] * P[ak.P_G], cd * q * A)
-    k, m, c = T / leash_length, P[ak.P_MX], 0.5 * rho * cd * A * U
+    T = math.hypot(P[layout.P_FB] - P[layout.P_MASS] * P[layout.P_G], cd * q * A)
+    k, m, c = T / leash_length, P[layout.P_MX], 0.5 * rho * cd * A * U
     wn = math.sqrt(k / m)
     fn = wn / (2.0 * math.pi)
     Ustar = U / (fn * D)
@@ -351,13 +350,13 @@ def set_vortex_shedding(P: np.ndarray, mean_speed: float,
     amp = VS_AMPLITUDE_RATIO * D * max(1.0, U / VS_KNEE_SPEED)
     w = 2.0 * math.pi * f
     F0 = amp * math.hypot(k - m * w * w, c * w)
-    P[ak.P_VS_FREQ], P[ak.P_VS_CY] = f, F0 / (q * A)
+    P[layout.P_VS_FREQ], P[layout.P_VS_CY] = f, F0 / (q * A)
     return {"amplitude_m": amp, "frequency_hz": f, "natural_hz": fn, "force_N": F0,
             "C_Y": F0 / (q * A)}
 
 
 # ----------------------------------------------------------------------------------------
-# NumPy reference physics (same equations as aerostat_kernel)
+# NumPy reference physics (same equations as lar_sim_node.kernels.aerostat)
 # ----------------------------------------------------------------------------------------
 def rotation_matrix(phi: float, theta: float, psi: float) -> np.ndarray:
     """Body → world rotation ``Rz(ψ) Ry(θ) Rx(φ)`` (Z-Y-X Euler angles [rad])."""
@@ -396,15 +395,16 @@ def hull_forces(P: np.ndarray, v_body: np.ndarray) -> tuple[np.ndarray, np.ndarr
     u, v, w = v_body
     vc = math.hypot(v, w)
     alpha = math.atan2(vc, u)
-    q0 = 0.5 * P[ak.P_RHO] * V * V
-    kk = (P[ak.P_K3] - P[ak.P_K1]) * P[ak.P_ETA]
+    q0 = 0.5 * P[layout.P_RHO] * V * V
+    kk = (P[layout.P_K3] - P[layout.P_K1]) * P[layout.P_ETA]
     sa, s2a = math.sin(alpha), math.sin(2.0 * alpha)
-    L = q0 * (kk * P[ak.P_I1] * s2a * math.cos(alpha / 2) + P[ak.P_CDC] * P[ak.P_J1] * sa * abs(sa))
-    D = q0 * (P[ak.P_CD0] * P[ak.P_SH] * math.cos(alpha) ** 2
-              - kk * P[ak.P_I1] * s2a * math.sin(alpha / 2))
-    Mn = -q0 * (kk * P[ak.P_I3] * s2a * math.cos(alpha / 2)
-                + P[ak.P_CDC] * P[ak.P_J2] * sa * abs(sa))
-    nose = P[ak.P_RNOSE:ak.P_RNOSE + 3]
+    L = q0 * (kk * P[layout.P_I1] * s2a * math.cos(alpha / 2)
+              + P[layout.P_CDC] * P[layout.P_J1] * sa * abs(sa))
+    D = q0 * (P[layout.P_CD0] * P[layout.P_SH] * math.cos(alpha) ** 2
+              - kk * P[layout.P_I1] * s2a * math.sin(alpha / 2))
+    Mn = -q0 * (kk * P[layout.P_I3] * s2a * math.cos(alpha / 2)
+                + P[layout.P_CDC] * P[layout.P_J2] * sa * abs(sa))
+    nose = P[layout.P_RNOSE:layout.P_RNOSE + 3]
     fD = -D * np.asarray(v_body) / V
     F += fD
     M += np.cross(nose, fD)
@@ -432,10 +432,10 @@ def fin_forces(P: np.ndarray, v_body: np.ndarray,
     """
     F, M = np.zeros(3), np.zeros(3)
     ex = np.array([1.0, 0.0, 0.0])
-    for i in range(int(P[ak.P_NFIN])):
-        b = ak.P_FIN0 + i * ak.FIN_STRIDE
-        r = P[b + ak.F_POS:b + ak.F_POS + 3]
-        n = P[b + ak.F_NRM:b + ak.F_NRM + 3]
+    for i in range(int(P[layout.P_NFIN])):
+        b = layout.P_FIN0 + i * layout.FIN_STRIDE
+        r = P[b + layout.F_POS:b + layout.F_POS + 3]
+        n = P[b + layout.F_NRM:b + layout.F_NRM + 3]
         vf = np.asarray(v_body) + np.cross(omega, r)
         va, vn = float(vf[0]), float(vf @ n)
         V2 = va * va + vn * vn
@@ -443,12 +443,12 @@ def fin_forces(P: np.ndarray, v_body: np.ndarray,
             continue
         Vi = math.sqrt(V2)
         alpha = math.atan(vn / va) if va != 0.0 else math.copysign(0.5 * math.pi, vn)
-        a_s = P[b + ak.F_ASTALL]
+        a_s = P[b + layout.F_ASTALL]
         a_eff = alpha if abs(alpha) <= a_s else math.copysign(
             a_s * (0.5 * math.pi - abs(alpha)) / (0.5 * math.pi - a_s), alpha)
-        CL = P[b + ak.F_CLA] * a_eff
-        CD = P[b + ak.F_CD0] + P[b + ak.F_KIND] * CL * CL
-        qA = 0.5 * P[ak.P_RHO] * V2 * P[b + ak.F_AREA]
+        CL = P[b + layout.F_CLA] * a_eff
+        CD = P[b + layout.F_CD0] + P[b + layout.F_KIND] * CL * CL
+        qA = 0.5 * P[layout.P_RHO] * V2 * P[b + layout.F_AREA]
         f = qA * CL * (vn * ex - va * n) / Vi - qA * CD * (va * ex + vn * n) / Vi
         F += f
         M += np.cross(r, f)
@@ -457,7 +457,7 @@ def fin_forces(P: np.ndarray, v_body: np.ndarray,
 
 def accessory_drag(P: np.ndarray, v_body: np.ndarray) -> np.ndarray:
     """Accessory-cable drag at the cm (body) [N], eq. 3.19: ``−½ ρ μ_fh A_fh C_d |V| V``."""
-    return -0.5 * P[ak.P_RHO] * P[ak.P_ACC_CDA] * float(np.linalg.norm(v_body)) \
+    return -0.5 * P[layout.P_RHO] * P[layout.P_ACC_CDA] * float(np.linalg.norm(v_body)) \
         * np.asarray(v_body)
 
 
@@ -472,16 +472,17 @@ def sphere_forces(t: float, P: np.ndarray, v_rel: np.ndarray) -> np.ndarray:
     F = np.zeros(3)
     if V == 0.0:
         return F
-    Re = P[ak.P_RHO] * V * P[ak.P_SPH_D] / P[ak.P_MU_AIR]
-    s = float(np.clip((Re - P[ak.P_RE_SUB]) / (P[ak.P_RE_SUP] - P[ak.P_RE_SUB]), 0.0, 1.0))
-    CD = P[ak.P_SPH_CD_SUB] + s * (P[ak.P_SPH_CD_SUP] - P[ak.P_SPH_CD_SUB])
-    qA = 0.5 * P[ak.P_RHO] * V * V * P[ak.P_SPH_AREA]
+    Re = P[layout.P_RHO] * V * P[layout.P_SPH_D] / P[layout.P_MU_AIR]
+    Re_sub, Re_sup = P[layout.P_RE_SUB], P[layout.P_RE_SUP]
+    s = float(np.clip((Re - Re_sub) / (Re_sup - Re_sub), 0.0, 1.0))
+    CD = P[layout.P_SPH_CD_SUB] + s * (P[layout.P_SPH_CD_SUP] - P[layout.P_SPH_CD_SUB])
+    qA = 0.5 * P[layout.P_RHO] * V * V * P[layout.P_SPH_AREA]
     F -= qA * CD * v_rel / V
     vh = math.hypot(v_rel[0], v_rel[1])
-    if P[ak.P_VS_CY] != 0.0 and vh > 1e-9:
+    if P[layout.P_VS_CY] != 0.0 and vh > 1e-9:
         tdir = np.array([v_rel[1] / vh, -v_rel[0] / vh, 0.0])
-        F += P[ak.P_VS_CY] * qA * math.sin(2 * math.pi * P[ak.P_VS_FREQ] * t
-                                           + P[ak.P_VS_PHASE]) * tdir
+        F += P[layout.P_VS_CY] * qA * math.sin(2 * math.pi * P[layout.P_VS_FREQ] * t
+                                           + P[layout.P_VS_PHASE]) * tdir
     return F
 
 
@@ -491,20 +492,20 @@ def body_forces_reference(t: float, s12: np.ndarray, F_leash: np.ndarray,
     """Net force and moment about the cm in body axes [N, N m] and the rotation R.
 
     Gravity (cm), buoyancy (cb), leash (attachment point) and aerodynamics; NumPy
-    counterpart of :func:`lar_sim_node.aerostat_kernel.body_forces`.
+    counterpart of :func:`lar_sim_node.kernels.aerostat.body_forces`.
     """
     s12 = np.asarray(s12, dtype=float)
     R = rotation_matrix(s12[7], s12[9], s12[11])
     ez_b = R[2, :]  # world ẑ in body axes
-    F = -P[ak.P_MASS] * P[ak.P_G] * ez_b
-    fB = P[ak.P_FB] * ez_b
+    F = -P[layout.P_MASS] * P[layout.P_G] * ez_b
+    fB = P[layout.P_FB] * ez_b
     F = F + fB
-    M = np.cross(P[ak.P_RB:ak.P_RB + 3], fB)
+    M = np.cross(P[layout.P_RB:layout.P_RB + 3], fB)
     fL = R.T @ np.asarray(F_leash, dtype=float)
     F = F + fL
-    M = M + np.cross(P[ak.P_RA:ak.P_RA + 3], fL)
+    M = M + np.cross(P[layout.P_RA:layout.P_RA + 3], fL)
     v_rel = s12[0:6:2] - np.asarray(wind_cm, dtype=float)
-    if int(P[ak.P_MODEL]) == ak.MODEL_SPHERE:
+    if int(P[layout.P_MODEL]) == layout.MODEL_SPHERE:
         return F + R.T @ sphere_forces(t, P, v_rel), M, R
     vb = R.T @ v_rel
     Fh, Mh = hull_forces(P, vb)
@@ -515,17 +516,17 @@ def body_forces_reference(t: float, s12: np.ndarray, F_leash: np.ndarray,
 def body_rhs_reference(t: float, s12: np.ndarray, F_leash: np.ndarray,
                        wind_cm: np.ndarray, P: np.ndarray) -> np.ndarray:
     """Time derivative of the 12 body states (eqs. 3.9–3.12), NumPy reference of
-    :func:`lar_sim_node.aerostat_kernel.body_rhs` (same arguments, returns ``out12``)."""
+    :func:`lar_sim_node.kernels.aerostat.body_rhs` (same arguments, returns ``out12``)."""
     s12 = np.asarray(s12, dtype=float)
     Fb, Mb, R = body_forces_reference(t, s12, F_leash, wind_cm, P)
     out = np.zeros(12)
-    a_body = Fb / P[ak.P_MX:ak.P_MZ + 1]
+    a_body = Fb / P[layout.P_MX:layout.P_MZ + 1]
     out[0:6:2] = R @ a_body
     out[1:6:2] = s12[0:6:2]
-    if int(P[ak.P_MODEL]) == ak.MODEL_SPHERE:
+    if int(P[layout.P_MODEL]) == layout.MODEL_SPHERE:
         return out
     w = s12[6:12:2]
-    Icm = P[ak.P_I:ak.P_I + 9].reshape(3, 3)
+    Icm = P[layout.P_I:layout.P_I + 9].reshape(3, 3)
     out[6:12:2] = np.linalg.solve(Icm, Mb - np.cross(w, Icm @ w))
     p, q, r = w
     phi, theta = s12[7], s12[9]
@@ -574,7 +575,7 @@ def _pinned_loads(euler: np.ndarray, wind: np.ndarray, P: np.ndarray
     s = np.zeros(12)
     s[7:12:2] = euler
     Fb, Mb, R = body_forces_reference(0.0, s, np.zeros(3), wind, P)
-    Ma = Mb - np.cross(P[ak.P_RA:ak.P_RA + 3], Fb)
+    Ma = Mb - np.cross(P[layout.P_RA:layout.P_RA + 3], Fb)
     return R @ Fb, R @ Ma, R
 
 
@@ -609,12 +610,12 @@ def aerostat_trim(wind_world: np.ndarray, P: np.ndarray, *, tol: float = 1e-6) -
     aerodynamic force, which in still air is the net lift straight up.
     """
     wind = np.asarray(wind_world, dtype=float)
-    if int(P[ak.P_MODEL]) == ak.MODEL_SPHERE:
+    if int(P[layout.P_MODEL]) == layout.MODEL_SPHERE:
         e = np.zeros(3)
         F, _, R = _pinned_loads(e, wind, P)
-        return Trim(e, F, -R @ P[ak.P_RA:ak.P_RA + 3], 0.0)
+        return Trim(e, F, -R @ P[layout.P_RA:layout.P_RA + 3], 0.0)
     Wh = math.hypot(wind[0], wind[1])
-    scale = max(P[ak.P_FB], 1.0)
+    scale = max(P[layout.P_FB], 1.0)
     psi0 = math.atan2(-wind[1], -wind[0]) if Wh > 1e-9 else 0.0
     if Wh < YAW_FREE_WIND:
         # yaw is (nearly) indeterminate: hold the weather-vane heading, solve roll/pitch
@@ -650,4 +651,4 @@ def aerostat_trim(wind_world: np.ndarray, P: np.ndarray, *, tol: float = 1e-6) -
         raise StaticSolveError(f"aerostat trim: no equilibrium attitude in wind "
                                f"{np.round(wind, 2).tolist()} m/s (moment residual "
                                f"{resid:.3g} N m, pitch {math.degrees(e[1]):.1f} deg)")
-    return Trim(e, F, -R @ P[ak.P_RA:ak.P_RA + 3], resid)
+    return Trim(e, F, -R @ P[layout.P_RA:layout.P_RA + 3], resid)

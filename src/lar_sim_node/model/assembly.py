@@ -1,7 +1,8 @@
 """Assembly of the tethered structure: the one place that numbers nodes and elements and
 packs/unpacks the state vector (eq. 6.2 order), like MoorPy's ``System`` get/set.
 
-Numbering (checked on entry; see also :mod:`lar_sim_node.kernels.tethers`):
+Numbering (checked on entry; see also :mod:`lar_sim_node.kernels.tethers`; the columns of
+the element table and the constants vector are in :mod:`lar_sim_node.model.layout`):
 
 * free node of tether ``i`` (0-based), level ``j`` = 1…N−1 from the winch up:
   ``i·(N−1) + j − 1``; the platform is node ``n·(N−1)``;
@@ -23,7 +24,7 @@ from enum import Enum
 
 import numpy as np
 
-from lar_sim_node.kernels import tethers as kn
+from lar_sim_node.model import layout
 
 __all__ = ["Mode", "TetherSystem"]
 
@@ -47,7 +48,7 @@ class TetherSystem:
     mode : Mode
     EI : ndarray (ne, 3) int64  Element end nodes (a lower, b upper) and winch index (−1).
     E : ndarray (ne, 6)  l_u0 [m], EA [N], b·l [N·s], d [m], C_d [-], μ [kg/m].
-    C : ndarray (11,)  Constants (see ``kernel.C_*``): g, ρ, counts, node ids, platform.
+    C : ndarray (11,)  Constants (``layout.C_*``): g, ρ, counts, node ids, platform.
     anchors : ndarray (n, 3)  Winch positions [m].
     """
 
@@ -64,7 +65,7 @@ class TetherSystem:
     @property
     def n_free(self) -> int:
         """Number of free (state) nodes."""
-        return int(self.C[kn.C_NFREE])
+        return int(self.C[layout.C_NFREE])
 
     @property
     def platform_node(self) -> int:
@@ -122,9 +123,9 @@ class TetherSystem:
             n_free += 1
         ne = n_tethers * n_el + n_leash_el
         EI = np.full((ne, 3), -1, dtype=np.int64)
-        E = np.zeros((ne, kn.N_ECOLS))
-        C = np.zeros(kn.N_CONSTS)
-        C[kn.C_NFREE] = n_free
+        E = np.zeros((ne, layout.N_ECOLS))
+        C = np.zeros(layout.N_CONSTS)
+        C[layout.C_NFREE] = n_free
         self = cls(n_tethers, n_el, n_leash_el, mode, EI, E, C,
                    np.ascontiguousarray(anchors, dtype=float))
         for i in range(n_tethers):
@@ -139,17 +140,17 @@ class TetherSystem:
             EI[e, 0] = self.leash_node(k)
             EI[e, 1] = self.leash_node(k + 1)
             E[e] = _line_row(leash, leash_length / n_leash_el)
-        C[kn.C_G] = g
-        C[kn.C_RHO] = rho
-        C[kn.C_PLAT] = self.platform_node
-        C[kn.C_TOP] = self.leash_node(n_leash_el) if mode is Mode.TOP else -1
-        C[kn.C_MPLAT] = platform.mass
-        C[kn.C_PDRAG] = platform.area * platform.drag_coefficient
-        C[kn.C_FNODE] = {Mode.TOP: C[kn.C_TOP], Mode.PLATFORM: self.platform_node,
+        C[layout.C_G] = g
+        C[layout.C_RHO] = rho
+        C[layout.C_PLAT] = self.platform_node
+        C[layout.C_TOP] = self.leash_node(n_leash_el) if mode is Mode.TOP else -1
+        C[layout.C_MPLAT] = platform.mass
+        C[layout.C_PDRAG] = platform.area * platform.drag_coefficient
+        C[layout.C_FNODE] = {Mode.TOP: C[layout.C_TOP], Mode.PLATFORM: self.platform_node,
                          Mode.BODY: -1}[mode]
-        C[kn.C_HASBODY] = 1.0 if mode is Mode.BODY else 0.0
-        C[kn.C_ATTACH] = n_free + n_tethers if mode is Mode.BODY else -1
-        C[kn.C_NANCH] = n_tethers
+        C[layout.C_HASBODY] = 1.0 if mode is Mode.BODY else 0.0
+        C[layout.C_ATTACH] = n_free + n_tethers if mode is Mode.BODY else -1
+        C[layout.C_NANCH] = n_tethers
         return self
 
     # ---- state packing --------------------------------------------------------------
@@ -183,11 +184,11 @@ class TetherSystem:
 
 def _line_row(line: object, lu: float) -> np.ndarray:
     """Element-table row for a cable of type ``line`` and unstretched length ``lu`` [m]."""
-    row = np.zeros(kn.N_ECOLS)
-    row[kn.E_LU0] = lu
-    row[kn.E_EA] = line.EA  # type: ignore[attr-defined]
-    row[kn.E_BL] = line.damping_bl  # type: ignore[attr-defined]
-    row[kn.E_D] = line.diameter  # type: ignore[attr-defined]
-    row[kn.E_CD] = line.drag_coefficient  # type: ignore[attr-defined]
-    row[kn.E_MU] = line.linear_density  # type: ignore[attr-defined]
+    row = np.zeros(layout.N_ECOLS)
+    row[layout.E_LU0] = lu
+    row[layout.E_EA] = line.EA  # type: ignore[attr-defined]
+    row[layout.E_BL] = line.damping_bl  # type: ignore[attr-defined]
+    row[layout.E_D] = line.diameter  # type: ignore[attr-defined]
+    row[layout.E_CD] = line.drag_coefficient  # type: ignore[attr-defined]
+    row[layout.E_MU] = line.linear_density  # type: ignore[attr-defined]
     return row

@@ -14,6 +14,7 @@ import pytest
 
 from lar_sim_node.analysis.linearize import tether_only
 from lar_sim_node.kernels import tethers as kn
+from lar_sim_node.model import layout
 from lar_sim_node.model.assembly import Mode
 from lar_sim_node.model.leash_force import force_at
 from lar_sim_node.model.platform import platform_forces
@@ -59,7 +60,7 @@ def _reference(plant: Plant, x, u, udot, wind_el, wind_p, w):
     bound = np.zeros(len(P))
     for line, els, winch in _lines(plant):
         nodes = np.concatenate([[s.EI[els[0], 0]], s.EI[els, 1]])
-        lu = s.E[els, kn.E_LU0].copy()
+        lu = s.E[els, layout.E_LU0].copy()
         lu_dot = np.zeros(len(els))
         if winch >= 0:
             lu[0] += u[winch]
@@ -75,7 +76,7 @@ def _reference(plant: Plant, x, u, udot, wind_el, wind_p, w):
     p = s.platform_node
     F[p] += platform_forces(V[p], wind_p, sc.platform, env)
     if plant.mode is Mode.TOP:
-        F[int(s.C[kn.C_TOP])] += w
+        F[int(s.C[layout.C_TOP])] += w
     elif plant.mode is Mode.PLATFORM:
         F[p] += w
     return F, bound
@@ -121,8 +122,8 @@ def test_rhs_is_force_over_lumped_mass(plant) -> None:
                               force_at(0.0, ws.wt, ws.wv)[0])
     m = np.zeros(len(F_ref))
     for e in range(s.EI.shape[0]):
-        lu = s.E[e, kn.E_LU0] + (u[s.EI[e, 2]] if s.EI[e, 2] >= 0 else 0.0)
-        m[s.EI[e, :2]] += 0.5 * s.E[e, kn.E_MU] * lu
+        lu = s.E[e, layout.E_LU0] + (u[s.EI[e, 2]] if s.EI[e, 2] >= 0 else 0.0)
+        m[s.EI[e, :2]] += 0.5 * s.E[e, layout.E_MU] * lu
     m[s.platform_node] += plant.scenario.platform.mass
     nf = s.n_free
     acc = xd[: 6 * nf].reshape(nf, 3, 2)
@@ -155,7 +156,7 @@ def test_stable_step_matches_the_kernel_bound(plant) -> None:
     s = plant.system
     u = np.full(s.n_tethers, -10.0)
     lam = kn.stability_bound(s.EI, s.E, s.C, u, 1e-6)
-    lu = s.E[: s.n_el, kn.E_LU0].copy()
+    lu = s.E[: s.n_el, layout.E_LU0].copy()
     lu[0] += u[0]
     h = Tether(plant.scenario.tether, lu, plant.scenario.environment).stable_step()
     assert h == pytest.approx(RK4_REAL_AXIS_LIMIT / lam, rel=1e-12)

@@ -13,6 +13,7 @@ from lar_sim_node.config.loader import default_config_dir, load_parts
 from lar_sim_node.errors import LarConfigError, StaticSolveError
 from lar_sim_node.kernels import aerostat as ak
 from lar_sim_node.model import aerostat as A
+from lar_sim_node.model import layout
 from lar_sim_node.model.environment import Environment
 from lar_sim_node.model.scenario import AerostatModel, AerostatParams
 
@@ -99,12 +100,12 @@ def test_added_mass_matches_table_3_2_at_the_density_that_reproduces_it():
 def test_added_mass_at_the_model_density_and_in_the_mass_matrix(P_bob):
     am = A.added_mass(18.0, 7.7, 1.2, 0.16, 0.76)
     assert am.m_air == pytest.approx(1.2 * 4 / 3 * math.pi * 9.0 * 3.85**2)
-    assert P_bob[ak.P_MX] == pytest.approx(434.7 + am.m_ax)
-    assert P_bob[ak.P_MZ] == pytest.approx(434.7 + am.m_az)
-    Icm = P_bob[ak.P_I:ak.P_I + 9].reshape(3, 3)
+    assert P_bob[layout.P_MX] == pytest.approx(434.7 + am.m_ax)
+    assert P_bob[layout.P_MZ] == pytest.approx(434.7 + am.m_az)
+    Icm = P_bob[layout.P_I:layout.P_I + 9].reshape(3, 3)
     assert Icm[1, 1] == pytest.approx(10011 + am.I_ayy)
     assert Icm[0, 2] == Icm[2, 0] == -641.0
-    assert Icm @ P_bob[ak.P_IINV:ak.P_IINV + 9].reshape(3, 3) == pytest.approx(np.eye(3))
+    assert Icm @ P_bob[layout.P_IINV:layout.P_IINV + 9].reshape(3, 3) == pytest.approx(np.eye(3))
 
 
 def test_lamb_coefficients_limits():
@@ -117,10 +118,10 @@ def test_lamb_coefficients_limits():
 
 # --- packing ----------------------------------------------------------------------------
 def test_pack_params_geometry_and_errors(P_bob):
-    assert P_bob.shape == (ak.P_SIZE,) and P_bob[ak.P_MODEL] == ak.MODEL_STREAMLINED
-    assert P_bob[ak.P_FB] == pytest.approx(6442.6, abs=0.05)  # Table 3.3 total buoyancy
+    assert P_bob.shape == (layout.P_SIZE,) and P_bob[layout.P_MODEL] == layout.MODEL_STREAMLINED
+    assert P_bob[layout.P_FB] == pytest.approx(6442.6, abs=0.05)  # Table 3.3 total buoyancy
     # inverted Y: fin 1 up, fins 2 and 3 below the axis, mirror images in y
-    pos = [P_bob[ak.P_FIN0 + i * ak.FIN_STRIDE:][:3] for i in range(3)]
+    pos = [P_bob[layout.P_FIN0 + i * layout.FIN_STRIDE:][:3] for i in range(3)]
     assert pos[0][2] > 0 > pos[1][2] and pos[1][2] == pytest.approx(pos[2][2])
     assert pos[1][1] == pytest.approx(-pos[2][1])
     with pytest.raises(LarConfigError, match="prescribed model has no body parameters"):
@@ -147,7 +148,7 @@ def test_kernel_matches_numpy_reference(model, P_bob, P_sphere):
         o6 = np.zeros(6)
         ak.attachment_kinematics(s, P, o6)
         R = A.rotation_matrix(s[7], s[9], s[11])
-        ra = P[ak.P_RA:ak.P_RA + 3]
+        ra = P[layout.P_RA:layout.P_RA + 3]
         assert o6[:3] == pytest.approx(s[1:6:2] + R @ ra, abs=1e-12)
         assert o6[3:] == pytest.approx(s[0:6:2] + R @ np.cross(s[6:12:2], ra), abs=1e-12)
 
@@ -168,23 +169,23 @@ def test_attachment_velocity_is_the_time_derivative_of_its_position(P_bob):
 def test_buoyancy_minus_weight_accelerates_the_added_mass(P_bob):
     out = np.zeros(12)
     ak.body_rhs(0.0, np.zeros(12), np.zeros(3), np.zeros(3), P_bob, out)
-    assert out[4] == pytest.approx(2178.2 / P_bob[ak.P_MZ], rel=1e-4)  # ~2.3 m/s²
+    assert out[4] == pytest.approx(2178.2 / P_bob[layout.P_MZ], rel=1e-4)  # ~2.3 m/s²
     assert out[0] == pytest.approx(0.0, abs=1e-12) and out[2] == pytest.approx(0.0, abs=1e-12)
     # the leash holding the net lift leaves no translational acceleration
-    ak.body_rhs(0.0, np.zeros(12), np.array([0, 0, -P_bob[ak.P_FB] + 434.7 * 9.81]),
+    ak.body_rhs(0.0, np.zeros(12), np.array([0, 0, -P_bob[layout.P_FB] + 434.7 * 9.81]),
                 np.zeros(3), P_bob, out)
     assert np.abs(out[0:6]).max() < 1e-9
 
 
 def test_torque_free_rotation_conserves_angular_momentum_and_energy(P_bob):
     P = P_bob.copy()
-    P[ak.P_FB] = P[ak.P_MASS] * P[ak.P_G]  # neutrally buoyant ...
-    P[ak.P_RB:ak.P_RB + 3] = 0.0  # ... with the buoyancy at the cm
-    P[ak.P_RHO] = 0.0  # no aerodynamics
+    P[layout.P_FB] = P[layout.P_MASS] * P[layout.P_G]  # neutrally buoyant ...
+    P[layout.P_RB:layout.P_RB + 3] = 0.0  # ... with the buoyancy at the cm
+    P[layout.P_RHO] = 0.0  # no aerodynamics
     s = np.zeros(12)
     s[6:12:2] = [0.3, -0.2, 0.25]
     s[7:12:2] = [0.1, 0.2, -0.4]
-    Icm = P[ak.P_I:ak.P_I + 9].reshape(3, 3)
+    Icm = P[layout.P_I:layout.P_I + 9].reshape(3, 3)
 
     def H_E(s):
         w = s[6:12:2]
@@ -255,12 +256,12 @@ def test_trim_sphere(P_sphere):
 
 def test_trim_raises_when_no_equilibrium(P_bob):
     P = P_bob.copy()
-    P[ak.P_FB] = 0.5 * P[ak.P_MASS] * P[ak.P_G]  # heavier than air
+    P[layout.P_FB] = 0.5 * P[layout.P_MASS] * P[layout.P_G]  # heavier than air
     with pytest.raises(StaticSolveError, match=r"does not lift its leash .* \(vertical force "
                        r"-2\d\d\d\.\d N\)"):
         A.aerostat_trim(np.array([-3.0, 0.0, 0.0]), P)
     P = P_bob.copy()
-    P[ak.P_RB:ak.P_RB + 3] = [30.0, 0.0, 0.0]  # buoyancy far forward: stands on its tail
+    P[layout.P_RB:layout.P_RB + 3] = [30.0, 0.0, 0.0]  # buoyancy far forward: stands on its tail
     with pytest.raises(StaticSolveError, match="no equilibrium attitude in wind"):
         A.aerostat_trim(np.array([-3.0, 0.0, 0.0]), P)
 
@@ -278,7 +279,7 @@ def test_sphere_vortex_shedding_is_transverse_and_periodic(P_sphere):
     assert info["frequency_hz"] > info["natural_hz"] > 0.02
     assert info["amplitude_m"] == pytest.approx(0.5 * 10.15 * 7.0 / 5.0)
     v = np.array([-7.0, 0.0, 0.0])  # relative to the air: wind toward +X
-    T = 1.0 / P[ak.P_VS_FREQ]
+    T = 1.0 / P[layout.P_VS_FREQ]
     Fq = A.sphere_forces(T / 4, P, v)
     F0 = A.sphere_forces(0.0, P, v)
     assert Fq[1] - F0[1] == pytest.approx(info["force_N"], rel=1e-9)
@@ -336,7 +337,7 @@ def test_hull_forces_follow_eq_3_13(P_bob, alpha_deg):
     lhat = np.array([math.sin(a), 0.0, math.cos(a)])
     assert F @ -vhat == pytest.approx(D, rel=1e-12)
     assert F @ lhat == pytest.approx(L, rel=1e-12)
-    nose = P_bob[ak.P_RNOSE:ak.P_RNOSE + 3]
+    nose = P_bob[layout.P_RNOSE:layout.P_RNOSE + 3]
     M_nose = M - np.cross(nose, F)
     assert M_nose == pytest.approx([0.0, -Mn * math.cos(a), 0.0], abs=1e-9 * abs(Mn))
     if alpha_deg < 20:  # Munk: destabilising, nose-up (rotation about -Y)
