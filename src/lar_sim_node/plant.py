@@ -17,7 +17,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from lar_sim_node.analysis.static import StaticSolution, solve_static
 from lar_sim_node.errors import NumericalInstabilityError
 from lar_sim_node.kernels import tethers as kn
 from lar_sim_node.kernels.workspace import KernelWorkspace, build_workspace
@@ -26,6 +25,7 @@ from lar_sim_node.model.forcing import load_force_series
 from lar_sim_node.model.leash_force import force_at
 from lar_sim_node.model.scenario import Scenario
 from lar_sim_node.seeds import rng_for
+from lar_sim_node.statics.equilibrium import StaticSolution, solve_static
 from lar_wind.field import WindField, build_wind_field
 
 __all__ = ["H_LAMBDA", "Plant", "PlantOutputs", "build_scenario_wind"]

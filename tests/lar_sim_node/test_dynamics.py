@@ -7,11 +7,11 @@ from itertools import pairwise
 import numpy as np
 import pytest
 
-from lar_sim_node.analysis.static import solve_static_for_lengths
 from lar_sim_node.errors import NumericalInstabilityError
 from lar_sim_node.kernels import tethers as kn
 from lar_sim_node.model import layout
 from lar_sim_node.plant import Plant
+from lar_sim_node.statics.equilibrium import solve_static_for_lengths
 
 LOSSLESS = ("tether={name: plasma_5mm, damping_bl_Ns: 0.0, drag_coefficient: 0.0}",
             "leash={name: leash_12mm, length_m: 160, damping_bl_Ns: 0.0, drag_coefficient: 0.0}",

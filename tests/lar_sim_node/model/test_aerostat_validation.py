@@ -15,7 +15,6 @@ from dataclasses import dataclass, replace
 import numpy as np
 import pytest
 
-from lar_sim_node.analysis.static import StaticSolution, solve_static
 from lar_sim_node.config.loader import default_config_dir, load_parts, load_scenario
 from lar_sim_node.kernels import aerostat as ak
 from lar_sim_node.model import aerostat as A
@@ -24,6 +23,7 @@ from lar_sim_node.model.environment import Environment
 from lar_sim_node.model.scenario import AerostatModel, AerostatParams, Scenario
 from lar_sim_node.plant import Plant, build_scenario_wind
 from lar_sim_node.seeds import rng_for
+from lar_sim_node.statics.equilibrium import StaticSolution, solve_static
 from lar_wind.field import WindField, build_wind_field
 from lar_wind.kernel import WindArrays
 from lar_wind.turbulence import generate_gusts
@@ -70,7 +70,7 @@ class StaticResult:
 
 def static_with_trim(name: str) -> StaticResult:
     """The flight's static equilibrium with the rigid-body aerostat (Mode.BODY): trim and
-    leash iterated by :func:`lar_sim_node.analysis.aerostat_static.trim_with_leash`."""
+    leash iterated by :func:`lar_sim_node.statics.aerostat.trim_with_leash`."""
     sc = load_scenario(SCEN / f"flight_{name}.yaml")
     sc = replace(sc, wind=replace(sc.wind, turbulence_intensity=0.0))
     wind = build_scenario_wind(sc, duration=1.0).mean_velocity

@@ -7,9 +7,9 @@ from itertools import pairwise
 import numpy as np
 import pytest
 
-from lar_sim_node.analysis.catenary import elastic_catenary
-from lar_sim_node.analysis.static import _solve_chain
 from lar_sim_node.errors import StaticSolveError
+from lar_sim_node.statics.catenary import elastic_catenary
+from lar_sim_node.statics.equilibrium import _solve_chain
 
 G = 9.81
 

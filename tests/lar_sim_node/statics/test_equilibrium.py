@@ -9,10 +9,10 @@ import sys
 import numpy as np
 import pytest
 
-from lar_sim_node.analysis.static import solve_static
 from lar_sim_node.errors import SlackTetherError, UnreachableGeometryError
 from lar_sim_node.model.tether import chain_forces
 from lar_sim_node.plant import build_scenario_wind
+from lar_sim_node.statics.equilibrium import solve_static
 
 
 def _solve(sc, **kw):

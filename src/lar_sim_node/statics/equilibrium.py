@@ -16,7 +16,7 @@ lengths. Method (documented in ``docs/static.md``):
    re-solved). A tension that must fall below the floor is a slack tether and is
    reported as such (:class:`~lar_sim_node.errors.SlackTetherError`).
 3. **Each tether**: the unstretched length ``L_i`` giving top tension ``t_i`` — first on
-   the elastic catenary (:mod:`lar_sim_node.analysis.catenary`), then refined (secant on ``L``)
+   the elastic catenary (:mod:`lar_sim_node.statics.catenary`), then refined (secant on ``L``)
    with the lumped-mass chain including the steady drag, solved by a damped Newton
    (MINPACK ``hybr``, Levenberg–Marquardt fallback) started from the catenary, never
    from straight elements (slack elements make that Jacobian singular).
@@ -35,9 +35,6 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq, root
 
-from lar_sim_node.analysis.aerostat_static import AerostatEquilibrium, trim_with_leash
-from lar_sim_node.analysis.catenary import elastic_catenary
-from lar_sim_node.analysis.leash import solve_leash
 from lar_sim_node.errors import SlackTetherError, StaticSolveError, UnreachableGeometryError
 from lar_sim_node.kernels.workspace import build_workspace
 from lar_sim_node.model.assembly import Mode, TetherSystem
@@ -46,6 +43,9 @@ from lar_sim_node.model.leash_force import steady_leash_force
 from lar_sim_node.model.platform import sphere_drag
 from lar_sim_node.model.scenario import AerostatModel, LineParams, Scenario
 from lar_sim_node.model.tether import chain_forces, element_tension
+from lar_sim_node.statics.aerostat import AerostatEquilibrium, trim_with_leash
+from lar_sim_node.statics.catenary import elastic_catenary
+from lar_sim_node.statics.leash import solve_leash
 
 __all__ = ["StaticSolution", "plant_mode", "solve_static", "solve_static_for_lengths"]
 

@@ -1,6 +1,6 @@
 """The leash at rest (section 3.7): the chain hanging from the platform with a force at its
-top, shared by the static solver (TOP mode, :mod:`lar_sim_node.analysis.static`) and the
-aerostat trim (BODY mode, :mod:`lar_sim_node.analysis.aerostat_static`).
+top, shared by the static solver (TOP mode, :mod:`lar_sim_node.statics.equilibrium`) and the
+aerostat trim (BODY mode, :mod:`lar_sim_node.statics.aerostat`).
 """
 
 from __future__ import annotations

@@ -2,7 +2,7 @@
 
 Glue between :func:`lar_sim_node.model.aerostat.aerostat_trim` (the pinned aerostat's
 attitude and the force it exerts on the leash) and the leash at rest
-(:func:`lar_sim_node.analysis.leash.solve_leash`, a chain hanging from the platform with
+(:func:`lar_sim_node.statics.leash.solve_leash`, a chain hanging from the platform with
 that force at its top). The two are iterated because the trim
 depends on the wind at the aerostat's height (eq. 3.26), which depends on the leash's
 shape; two or three passes reach 1 mm.
@@ -15,9 +15,9 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from lar_sim_node.analysis.leash import LeashShape, solve_leash
 from lar_sim_node.errors import StaticSolveError
 from lar_sim_node.model import aerostat as aero_model
+from lar_sim_node.statics.leash import LeashShape, solve_leash
 
 if TYPE_CHECKING:
     from collections.abc import Callable
