@@ -19,7 +19,8 @@ import numpy as np
 
 from lar_sim_node.errors import NumericalInstabilityError
 from lar_sim_node.kernels import tethers as kn
-from lar_sim_node.kernels.workspace import KernelWorkspace, build_workspace
+from lar_sim_node.kernels.records import Forcing, Outputs, Window
+from lar_sim_node.kernels.workspace import KernelWorkspace, build_workspace, structure_of
 from lar_sim_node.model.assembly import Mode
 from lar_sim_node.model.forcing import load_force_series
 from lar_sim_node.model.leash_force import force_at
@@ -129,12 +130,7 @@ class Plant:
         self._wt, self._wv = self._force_series()
         aero = self.equilibrium.aerostat
         self._P_aero = aero.params if aero is not None else np.zeros(1)
-        s = self.system
-        self._top_el = np.ascontiguousarray(s.top_elements)
-        self._bot_el = np.ascontiguousarray(s.bottom_elements)
-        le = s.leash_elements
-        self._leash_top = int(le[-1]) if len(le) else -1
-        self._leash_bot = int(le[0]) if len(le) else -1
+        self._structure = structure_of(self.system, self._P_aero)
 
     @property
     def n_tethers(self) -> int:
@@ -182,15 +178,10 @@ class Plant:
                              f"{u.shape} and {ud.shape}")
         n = u.shape[0]
         o = PlantOutputs.empty(n, nt)
-        s = self.system
         x = self._x.copy()
-        bad = kn.advance(x, self.t, self.dt, self.n_sub_min, H_LAMBDA, u, ud, s.anchors,
-                         s.EI, s.E, s.C, self.wind.arrays, self._wt, self._wv, self._P_aero,
-                         o.t, o.platform_position, o.platform_velocity, o.aerostat_position,
-                         o.aerostat_velocity, o.aerostat_euler, o.tether_tension_top,
-                         o.tether_tension_bottom, o.leash_tension, o.leash_force_platform,
-                         o.wind_platform, o.slack, o.substeps, self._top_el, self._bot_el,
-                         self._leash_top, self._leash_bot)
+        bad = kn.advance(x, Window(self.t, self.dt, self.n_sub_min, H_LAMBDA, u, ud),
+                         self._structure, Forcing(self.wind.arrays, self._wt, self._wv),
+                         Outputs(*[getattr(o, name) for name in Outputs._fields]))
         if bad >= 0:
             raise NumericalInstabilityError(self._dump(x, self.t + (bad + 1) * self.dt))
         self._x = x

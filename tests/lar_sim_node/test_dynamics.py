@@ -9,6 +9,8 @@ import pytest
 
 from lar_sim_node.errors import NumericalInstabilityError
 from lar_sim_node.kernels import tethers as kn
+from lar_sim_node.kernels.records import Held, Scratch
+from lar_sim_node.kernels.workspace import structure_of
 from lar_sim_node.model import layout
 from lar_sim_node.plant import Plant
 from lar_sim_node.statics.equilibrium import solve_static_for_lengths
@@ -24,7 +26,7 @@ def _energy(plant: Plant) -> float:
     x = plant.state
     ws = plant.workspace(x, still_air=True, force=np.zeros(3))
     ws.node_forces(x)
-    pos, vel, mass = ws.pos, ws.vel, ws.mass
+    pos, vel, mass = ws.scratch.pos, ws.scratch.vel, ws.scratch.mass
     g = s.C[layout.C_G]
     m = mass[: s.n_free]
     kin = 0.5 * np.sum(m * np.sum(vel[: s.n_free] ** 2, axis=1))
@@ -104,17 +106,18 @@ def test_slack_element_carries_no_compression(scenario) -> None:
     pos = np.zeros((nn, 3))
     pos[s.n_free:s.n_free + nt] = s.anchors
     ten = np.zeros(s.EI.shape[0])
-    n_slack = kn.element_tensions(x, np.zeros(nt), np.zeros(nt), s.EI, s.E, s.C, np.zeros(1),
-                                  pos, np.zeros((nn, 3)), ten)
+    force = np.zeros((nn, 3))
+    mass = np.zeros(nn)
+    st = structure_of(s)
+    sc = Scratch(pos, np.zeros((nn, 3)), force, mass, ten, np.zeros(3))
+    n_slack = kn.element_tensions(x, np.zeros(nt), np.zeros(nt), st, sc)
     assert n_slack == 1
     assert ten[s.bottom_elements[0]] == 0.0
     assert ten[1] > 0.0
     # and a node whose only pull is from taut elements feels no push from the slack one
-    force = np.zeros((nn, 3))
-    mass = np.zeros(nn)
-    kn.node_forces(0.0, x, np.zeros(nt), np.zeros(nt), s.EI, s.E, s.C,
-                   np.zeros((s.EI.shape[0], 3)), np.zeros(3), np.zeros(3), np.zeros(1), pos,
-                   np.zeros((nn, 3)), force, mass, ten)
+    still = Held(np.zeros((s.EI.shape[0], 3)), np.zeros(3), np.zeros(3), np.zeros(1),
+                 np.zeros((1, 3)))
+    kn.node_forces(0.0, x, np.zeros(nt), np.zeros(nt), st, still, sc)
     q = pos[s.tether_node(0, 2)] - pos[j]
     # the node is pulled up along the second element (plus its weight), never pushed
     assert np.dot(force[j], q) > 0

@@ -36,15 +36,20 @@ push_cache_dir((__file__, *kn.KERNEL_SOURCES))
 
 
 @njit(cache=True)
-def _rhs_loop(n, x, EI, E, C, wind_el, wind_p, wind_cm, wt, wv, P, pos, vel, force, mass,
-              tension, w_force):
+def _rhs_loop(n, x, st, held, sc):
+    """``n`` right-hand sides through the positional implementation the step loop calls
+    (:func:`lar_sim_node.kernels.tethers.advance` unpacks its records once per window, so
+    the per-call unpacking of :func:`~lar_sim_node.kernels.tethers.rhs` is not timed)."""
     xdot = np.zeros_like(x)
     u = np.zeros(3)
+    EI, E, C, P = st.EI, st.E, st.C, st.P_aero
+    wind_el, wind_p, wind_cm, wt, wv = held
+    pos, vel, force, mass, tension, w_force = sc
     acc = 0
     for i in range(n):
         x[0] += 1e-12 * i  # keep the compiler from hoisting the call
-        acc += kn.rhs(0.0, x, u, u, EI, E, C, wind_el, wind_p, wind_cm, wt, wv, P, xdot, pos,
-                      vel, force, mass, tension, w_force)
+        acc += kn._rhs(0.0, x, u, u, EI, E, C, wind_el, wind_p, wind_cm, wt, wv, P, xdot, pos,
+                       vel, force, mass, tension, w_force)
     return acc
 
 
@@ -54,7 +59,7 @@ pop_cache_dir()
 def rhs_us(plant: Plant, n: int = 200_000) -> float:
     """µs per right-hand side of ``plant``'s system at its equilibrium, in its mean wind."""
     ws = plant.workspace()
-    args = (plant.state, *ws.inputs, *ws.scratch)
+    args = (plant.state, ws.structure, ws.held, ws.scratch)
     _rhs_loop(10, *args)
     best = np.inf
     for _ in range(3):  # CPU time of this process: other load on the machine does not count

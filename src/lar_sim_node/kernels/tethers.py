@@ -47,6 +47,7 @@ from numba import njit
 
 import lar_wind.kernel as _wk
 from lar_sim_node.kernels import aerostat as ak
+from lar_sim_node.kernels import records
 from lar_sim_node.kernels.jitcache import pop_cache_dir, push_cache_dir
 from lar_sim_node.model.layout import (
     C_ATTACH,
@@ -74,11 +75,12 @@ from lar_wind.kernel import sample_points
 
 #: every file whose compiled code this module inlines (see lar_sim_node.kernels.jitcache;
 #: the aerostat kernel's sources include the array layouts of lar_sim_node.model.layout)
-KERNEL_SOURCES = (__file__, *ak.KERNEL_SOURCES, _wk.__file__)
+KERNEL_SOURCES = (__file__, records.__file__, *ak.KERNEL_SOURCES, _wk.__file__)
 push_cache_dir(KERNEL_SOURCES)
 
 __all__ = [
     "advance",
+    "element_tensions",
     "node_forces",
     "rhs",
     "stability_bound",
@@ -143,8 +145,8 @@ def _kinematics(x, EI, C, P_aero, pos, vel):
 
 
 @njit(cache=True, fastmath=_FM, error_model="numpy")
-def node_forces(t, x, u, udot, EI, E, C, wind_el, wind_p, w_force, P_aero, pos, vel,
-                force, mass, tension):
+def _node_forces(t, x, u, udot, EI, E, C, wind_el, wind_p, w_force, P_aero, pos, vel,
+                 force, mass, tension):
     """Net force [N] and lumped mass [kg] of every node; element tensions [N].
 
     ``force``/``mass`` cover all nodes (free, anchors, attachment point); ``tension``
@@ -261,7 +263,7 @@ def node_forces(t, x, u, udot, EI, E, C, wind_el, wind_p, w_force, P_aero, pos, 
 
 
 @njit(cache=True, fastmath=_FM, error_model="numpy")
-def element_tensions(x, u, udot, EI, E, C, P_aero, pos, vel, tension):
+def _element_tensions(x, u, udot, EI, E, C, P_aero, pos, vel, tension):
     """Tension [N] of every element (eq. 3.4, tension only) without the nodal forces;
     returns the count of slack elements. Used for the step outputs.
 
@@ -321,16 +323,16 @@ def _force_at(t, wt, wv, out):
 
 
 @njit(cache=True, error_model="numpy")
-def rhs(t, x, u, udot, EI, E, C, wind_el, wind_p, wind_cm, wt, wv, P_aero, xdot, pos, vel,
-        force, mass, tension, w_force):
+def _rhs(t, x, u, udot, EI, E, C, wind_el, wind_p, wind_cm, wt, wv, P_aero, xdot, pos, vel,
+         force, mass, tension, w_force):
     """Time derivative ``xdot`` of the state ``x`` (layout in the module docstring).
 
     ``u``/``udot`` are the winch payouts [m] and payout speeds [m/s] at time ``t`` [s].
     Returns the number of slack elements.
     """
     _force_at(t, wt, wv, w_force)
-    n_slack = node_forces(t, x, u, udot, EI, E, C, wind_el, wind_p, w_force, P_aero, pos,
-                          vel, force, mass, tension)
+    n_slack = _node_forces(t, x, u, udot, EI, E, C, wind_el, wind_p, w_force, P_aero, pos,
+                           vel, force, mass, tension)
     nfree = int(C[C_NFREE])
     for i in range(nfree):
         inv_m = 1.0 / mass[i]
@@ -437,10 +439,10 @@ def _outputs(j, x, t, EI, C, P_aero, pos, vel, tension, wind_pts, n_slack, out_t
 
 
 @njit(cache=True, error_model="numpy")
-def advance(x, t0, dt, n_sub_min, h_lambda, payout, prate, anchors, EI, E, C, W, wt, wv,
-            P_aero, out_t, out_pp, out_pv, out_ap, out_av, out_eul, out_ttop, out_tbot,
-            out_tleash, out_fleash, out_wind, out_slack, out_nsub, top_el, bot_el,
-            leash_top_el, leash_bot_el):
+def _advance(x, t0, dt, n_sub_min, h_lambda, payout, prate, anchors, EI, E, C, W, wt, wv,
+             P_aero, out_t, out_pp, out_pv, out_ap, out_av, out_eul, out_ttop, out_tbot,
+             out_tleash, out_fleash, out_wind, out_slack, out_nsub, top_el, bot_el,
+             leash_top_el, leash_bot_el):
     """Advance ``x`` (in place) by ``payout.shape[0]`` output steps of ``dt`` [s].
 
     Each output step takes ``n_sub`` classical RK4 sub-steps, at least ``n_sub_min`` and
@@ -498,27 +500,27 @@ def advance(x, t0, dt, n_sub_min, h_lambda, payout, prate, anchors, EI, E, C, W,
             ts = tk + s * h
             for i in range(nt):
                 uu[i] = payout[j, i] + rd[i] * (s * h)
-            rhs(ts, x, uu, rd, EI, E, C, wind_el, wind_p, wind_cm, wt, wv, P_aero, k1,
-                pos, vel, force, mass, tension, w_force)
+            _rhs(ts, x, uu, rd, EI, E, C, wind_el, wind_p, wind_cm, wt, wv, P_aero, k1,
+                 pos, vel, force, mass, tension, w_force)
             _stage(x, k1, 0.5 * h, xs)
             for i in range(nt):
                 uu[i] = payout[j, i] + rd[i] * (s * h + 0.5 * h)
-            rhs(ts + 0.5 * h, xs, uu, rd, EI, E, C, wind_el, wind_p, wind_cm, wt, wv,
-                P_aero, k2, pos, vel, force, mass, tension, w_force)
+            _rhs(ts + 0.5 * h, xs, uu, rd, EI, E, C, wind_el, wind_p, wind_cm, wt, wv,
+                 P_aero, k2, pos, vel, force, mass, tension, w_force)
             _stage(x, k2, 0.5 * h, xs)
-            rhs(ts + 0.5 * h, xs, uu, rd, EI, E, C, wind_el, wind_p, wind_cm, wt, wv,
-                P_aero, k3, pos, vel, force, mass, tension, w_force)
+            _rhs(ts + 0.5 * h, xs, uu, rd, EI, E, C, wind_el, wind_p, wind_cm, wt, wv,
+                 P_aero, k3, pos, vel, force, mass, tension, w_force)
             _stage(x, k3, h, xs)
             for i in range(nt):
                 uu[i] = payout[j, i] + rd[i] * (s * h + h)
-            rhs(ts + h, xs, uu, rd, EI, E, C, wind_el, wind_p, wind_cm, wt, wv, P_aero, k4,
-                pos, vel, force, mass, tension, w_force)
+            _rhs(ts + h, xs, uu, rd, EI, E, C, wind_el, wind_p, wind_cm, wt, wv, P_aero, k4,
+                 pos, vel, force, mass, tension, w_force)
             for i in range(n):
                 x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
         # outputs at the end of the step (forces evaluated at the new state)
         for i in range(nt):
             uu[i] = payout[j, i] + rd[i] * dt
-        n_slack = element_tensions(x, uu, rd, EI, E, C, P_aero, pos, vel, tension)
+        n_slack = _element_tensions(x, uu, rd, EI, E, C, P_aero, pos, vel, tension)
         finite = True
         for i in range(n):
             if not math.isfinite(x[i]):
@@ -530,6 +532,92 @@ def advance(x, t0, dt, n_sub_min, h_lambda, payout, prate, anchors, EI, E, C, W,
                  out_pp, out_pv, out_ap, out_av, out_eul, out_ttop, out_tbot, out_tleash,
                  out_fleash, out_wind, out_slack, top_el, bot_el, leash_top_el, leash_bot_el)
     return -1
+
+
+# --- entry points over the named records (lar_sim_node.kernels.records) ------------------
+# Callers pass a few records; the compiled loop works on the arrays unpacked here once per
+# call. Reading record fields inside the hot functions instead (one NamedTuple argument
+# per record all the way down) made the right-hand side 16 % and the step loop 11 %
+# slower (reference counting on every field read), so the positional implementations
+# above stay as they were and these wrappers are the only code that reads records.
+
+
+@njit(cache=True, error_model="numpy")
+def node_forces(t, x, u, udot, st, held, sc):
+    """Net force [N] and lumped mass [kg] of every node into ``sc.force``/``sc.mass``,
+    element tensions [N] into ``sc.tension``; returns the count of slack elements.
+
+    ``st`` is the :class:`~lar_sim_node.kernels.records.Structure`, ``held`` the
+    :class:`~lar_sim_node.kernels.records.Held` inputs (its winds; the leash force
+    applied is ``sc.w_force`` as set), ``sc`` the
+    :class:`~lar_sim_node.kernels.records.Scratch` (see :func:`_node_forces`).
+    """
+    return _node_forces(t, x, u, udot, st.EI, st.E, st.C, held.wind_el, held.wind_p,
+                        sc.w_force, st.P_aero, sc.pos, sc.vel, sc.force, sc.mass,
+                        sc.tension)
+
+
+@njit(cache=True, error_model="numpy")
+def element_tensions(x, u, udot, st, sc):
+    """Tension [N] of every element into ``sc.tension`` (eq. 3.4) without the nodal
+    forces; returns the count of slack elements (see :func:`_element_tensions`)."""
+    return _element_tensions(x, u, udot, st.EI, st.E, st.C, st.P_aero, sc.pos, sc.vel,
+                             sc.tension)
+
+
+@njit(cache=True, error_model="numpy")
+def rhs(t, x, u, udot, st, held, sc, xdot):
+    """Time derivative ``xdot`` of the state ``x`` (layout in the module docstring).
+
+    Parameters
+    ----------
+    t : float [s]  Time (for the prescribed leash-force series).
+    x : (n_state,)  State.
+    u, udot : (n_tethers,) [m], [m/s]  Winch payouts and payout speeds at ``t``.
+    st : Structure  The tethered structure.
+    held : Held  Winds held at the samples, leash-force series.
+    sc : Scratch  Work arrays (hold the node forces, masses and tensions on return).
+    xdot : (n_state,)  Output.
+
+    Returns
+    -------
+    int  The number of slack elements.
+    """
+    return _rhs(t, x, u, udot, st.EI, st.E, st.C, held.wind_el, held.wind_p, held.wind_cm,
+                held.wt, held.wv, st.P_aero, xdot, sc.pos, sc.vel, sc.force, sc.mass,
+                sc.tension, sc.w_force)
+
+
+@njit(cache=True, error_model="numpy")
+def advance(x, win, st, fo, out):
+    """Advance ``x`` (in place) by the output steps of the window ``win``.
+
+    Parameters
+    ----------
+    x : (n_state,)  State (layout in the module docstring), advanced in place.
+    win : Window  ``t0`` [s], ``dt`` [s], ``n_sub_min``, ``h_lambda``, and ``payout`` [m]
+        and ``prate`` [m/s] with one row per output step.
+    st : Structure  The tethered structure.
+    fo : Forcing  Wind field ``W``, prescribed leash-force series ``wt``, ``wv``.
+    out : Outputs  Arrays the step outputs are written into, one row per step.
+
+    Returns
+    -------
+    int  ``-1`` on success or the index of the first step whose state is not finite
+        (``x`` then holds that non-finite state).
+
+    Notes
+    -----
+    The step rule, the payout inside a step (eq. 3.25) and the held wind are those of
+    :func:`_advance`.
+    """
+    return _advance(x, win.t0, win.dt, win.n_sub_min, win.h_lambda, win.payout, win.prate,
+                    st.anchors, st.EI, st.E, st.C, fo.W, fo.wt, fo.wv, st.P_aero, out.t,
+                    out.platform_position, out.platform_velocity, out.aerostat_position,
+                    out.aerostat_velocity, out.aerostat_euler, out.tether_tension_top,
+                    out.tether_tension_bottom, out.leash_tension, out.leash_force_platform,
+                    out.wind_platform, out.slack, out.substeps, st.top_el, st.bot_el,
+                    st.leash_top_el, st.leash_bot_el)
 
 
 @njit(cache=True, error_model="numpy")

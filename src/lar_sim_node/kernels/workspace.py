@@ -16,11 +16,28 @@ import numpy as np
 
 from lar_sim_node.kernels import aerostat as ak
 from lar_sim_node.kernels import tethers as kn
+from lar_sim_node.kernels.records import Held, Scratch, Structure
 from lar_sim_node.model.assembly import Mode, TetherSystem
 
-__all__ = ["KernelWorkspace", "build_workspace"]
+__all__ = ["KernelWorkspace", "build_workspace", "structure_of"]
 
 WindFn = Callable[[np.ndarray], np.ndarray]
+
+
+def structure_of(system: TetherSystem, P_aero: np.ndarray | None = None) -> Structure:
+    """The kernel's :class:`~lar_sim_node.kernels.records.Structure` record of ``system``.
+
+    Parameters
+    ----------
+    system : TetherSystem
+    P_aero : (90,) or None  Packed aerostat parameters (BODY mode); None: a placeholder.
+    """
+    le = system.leash_elements
+    return Structure(system.EI, system.E, system.C, system.anchors,
+                     np.zeros(1) if P_aero is None else P_aero,
+                     np.ascontiguousarray(system.top_elements),
+                     np.ascontiguousarray(system.bottom_elements),
+                     int(le[-1]) if len(le) else -1, int(le[0]) if len(le) else -1)
 
 
 @dataclass(frozen=True)
@@ -30,39 +47,17 @@ class KernelWorkspace:
     Attributes
     ----------
     system : TetherSystem  Topology and element table (``EI``, ``E``, ``C``).
-    wind_el : (ne, 3) [m/s]  Wind held at the element midpoints.
-    wind_p, wind_cm : (3,) [m/s]  Wind held at the platform and the aerostat's cm.
-    wt, wv : (k,) [s], (k, 3) [N]  Prescribed leash-force series (one row: constant).
-    P_aero : (90,) or (1,)  Packed aerostat parameters (BODY mode) or a placeholder.
-    pos, vel, force : (nn, 3)  Scratch: node positions [m], velocities [m/s], forces [N].
-    mass : (nn,) [kg], tension : (ne,) [N], w_force : (3,) [N]  Scratch.
+    structure : Structure  The kernel's record of ``system`` and the aerostat parameters.
+    held : Held  Wind held at the element midpoints, the platform and the aerostat's cm
+        [m/s]; the prescribed leash-force series [s], [N] (one row: constant).
+    scratch : Scratch  Node positions [m], velocities [m/s], forces [N], masses [kg],
+        element tensions [N] and the leash force [N] of the last evaluation.
     """
 
     system: TetherSystem
-    wind_el: np.ndarray
-    wind_p: np.ndarray
-    wind_cm: np.ndarray
-    wt: np.ndarray
-    wv: np.ndarray
-    P_aero: np.ndarray
-    pos: np.ndarray
-    vel: np.ndarray
-    force: np.ndarray
-    mass: np.ndarray
-    tension: np.ndarray
-    w_force: np.ndarray
-
-    @property
-    def inputs(self) -> tuple[np.ndarray, ...]:
-        """``(EI, E, C, wind_el, wind_p, wind_cm, wt, wv, P_aero)`` in the kernel's order."""
-        s = self.system
-        return (s.EI, s.E, s.C, self.wind_el, self.wind_p, self.wind_cm, self.wt, self.wv,
-                self.P_aero)
-
-    @property
-    def scratch(self) -> tuple[np.ndarray, ...]:
-        """``(pos, vel, force, mass, tension, w_force)`` in the kernel's order."""
-        return (self.pos, self.vel, self.force, self.mass, self.tension, self.w_force)
+    structure: Structure
+    held: Held
+    scratch: Scratch
 
     def rhs(self, x: np.ndarray, u: np.ndarray, udot: np.ndarray | None = None,
             t: float = 0.0) -> np.ndarray:
@@ -71,22 +66,22 @@ class KernelWorkspace:
         nt = self.system.n_tethers
         ud = np.zeros(nt) if udot is None else np.ascontiguousarray(udot, dtype=float)
         xd = np.zeros_like(x)
-        kn.rhs(t, x, np.ascontiguousarray(u, dtype=float), ud, *self.inputs, xd,
-               *self.scratch)
+        kn.rhs(t, x, np.ascontiguousarray(u, dtype=float), ud, self.structure, self.held,
+               self.scratch, xd)
         return xd
 
     def node_forces(self, x: np.ndarray, u: np.ndarray | None = None,
                     udot: np.ndarray | None = None, t: float = 0.0) -> np.ndarray:
         """Net force [N] on every node (free nodes first, then the anchors and the
-        attachment point) at rest-or-moving state ``x``; tensions land in ``tension``."""
-        s = self.system
-        nt = s.n_tethers
+        attachment point) at rest-or-moving state ``x``; tensions land in
+        ``scratch.tension``."""
+        nt = self.system.n_tethers
         uu = np.zeros(nt) if u is None else np.ascontiguousarray(u, dtype=float)
         ud = np.zeros(nt) if udot is None else np.ascontiguousarray(udot, dtype=float)
-        kn._force_at(t, self.wt, self.wv, self.w_force)
-        kn.node_forces(t, x, uu, ud, s.EI, s.E, s.C, self.wind_el, self.wind_p, self.w_force,
-                       self.P_aero, self.pos, self.vel, self.force, self.mass, self.tension)
-        return self.force.copy()
+        h, sc = self.held, self.scratch
+        kn._force_at(t, h.wt, h.wv, sc.w_force)
+        kn.node_forces(t, x, uu, ud, self.structure, h, sc)
+        return sc.force.copy()
 
 
 def build_workspace(system: TetherSystem, x: np.ndarray, *, wind: WindFn | None,
@@ -138,6 +133,7 @@ def build_workspace(system: TetherSystem, x: np.ndarray, *, wind: WindFn | None,
     else:
         w = np.zeros(3) if force is None else np.asarray(force, dtype=float)
         wt, wv = np.zeros(1), np.ascontiguousarray(w[None, :])
-    return KernelWorkspace(system, wind_el, wind_p, wind_cm, wt, wv, P, pos,
-                           np.zeros((nn, 3)), np.zeros((nn, 3)), np.zeros(nn), np.zeros(ne),
-                           np.zeros(3))
+    scratch = Scratch(pos, np.zeros((nn, 3)), np.zeros((nn, 3)), np.zeros(nn), np.zeros(ne),
+                      np.zeros(3))
+    return KernelWorkspace(system, structure_of(system, P),
+                           Held(wind_el, wind_p, wind_cm, wt, wv), scratch)

@@ -74,6 +74,7 @@ def test_linearize_is_the_plain_kernel_central_difference_bit_for_bit(scenario, 
     """Plant.jacobian over Plant.workspace changes no bit against the kernel called with a
     workspace assembled here by hand (the pre-issue-10 code of linearize)."""
     from lar_sim_node.kernels import tethers as kn
+    from lar_sim_node.kernels.records import Held, Scratch, Structure
     from lar_sim_node.model.assembly import Mode
 
     sc = scenario("symmetric")
@@ -99,12 +100,14 @@ def test_linearize_is_the_plain_kernel_central_difference_bit_for_bit(scenario, 
                if body is not None else wind_p.copy())
     P = aero.params if aero is not None else np.zeros(1)
     w = plant.equilibrium.top_force if s.mode is not Mode.BODY else np.zeros(3)
-    work = (pos, np.zeros((nn, 3)), np.zeros((nn, 3)), np.zeros(nn), np.zeros(ne), np.zeros(3))
+    work = Scratch(pos, np.zeros((nn, 3)), np.zeros((nn, 3)), np.zeros(nn), np.zeros(ne),
+                   np.zeros(3))
+    held = Held(wind_el, wind_p, wind_cm, np.zeros(1), np.ascontiguousarray(w[None, :]))
+    st = Structure(s.EI, s.E, s.C, s.anchors, P, s.top_elements, s.bottom_elements, -1, -1)
 
     def f(x: np.ndarray, u: np.ndarray) -> np.ndarray:
         xd = np.zeros_like(x)
-        kn.rhs(0.0, x, u, np.zeros(nt), s.EI, s.E, s.C, wind_el, wind_p, wind_cm,
-               np.zeros(1), np.ascontiguousarray(w[None, :]), P, xd, *work)
+        kn.rhs(0.0, x, u, np.zeros(nt), st, held, work, xd)
         return xd
 
     x0, u0, d = plant.state, np.zeros(nt), 1e-6

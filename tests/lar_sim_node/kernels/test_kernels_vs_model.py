@@ -101,9 +101,9 @@ def test_node_forces_match_the_model(plant, seed, moving) -> None:
     w = plant.equilibrium.top_force + rng.normal(0.0, 50.0, 3)
     ws = plant.workspace(x, still_air=not moving, force=w)
     F_kernel = ws.node_forces(x, u, udot)
-    F_ref, bound = _reference(plant, x, u, udot, ws.wind_el, ws.wind_p, w)
+    F_ref, bound = _reference(plant, x, u, udot, ws.held.wind_el, ws.held.wind_p, w)
     nf = plant.system.n_free
-    scale = float(np.max(np.abs(ws.tension)))
+    scale = float(np.max(np.abs(ws.scratch.tension)))
     assert scale > 100.0  # the tethers are taut: the comparison is not trivial
     tol = 1e-9 * scale + bound[:, None]
     err = np.abs(F_kernel - F_ref)[:nf]
@@ -118,8 +118,8 @@ def test_rhs_is_force_over_lumped_mass(plant) -> None:
     ws = plant.workspace(x)
     xd = plant.rhs(x, u, udot=udot, workspace=ws)
     s = plant.system
-    F_ref, bound = _reference(plant, x, u, udot, ws.wind_el, ws.wind_p,
-                              force_at(0.0, ws.wt, ws.wv)[0])
+    F_ref, bound = _reference(plant, x, u, udot, ws.held.wind_el, ws.held.wind_p,
+                              force_at(0.0, ws.held.wt, ws.held.wv)[0])
     m = np.zeros(len(F_ref))
     for e in range(s.EI.shape[0]):
         lu = s.E[e, layout.E_LU0] + (u[s.EI[e, 2]] if s.EI[e, 2] >= 0 else 0.0)
@@ -128,7 +128,7 @@ def test_rhs_is_force_over_lumped_mass(plant) -> None:
     nf = s.n_free
     acc = xd[: 6 * nf].reshape(nf, 3, 2)
     np.testing.assert_array_equal(acc[:, :, 1], s.unpack(x)[1])  # ṙ = v exactly
-    tol = (1e-9 * np.max(np.abs(ws.tension)) + bound[:nf, None]) / m[:nf, None]
+    tol = (1e-9 * np.max(np.abs(ws.scratch.tension)) + bound[:nf, None]) / m[:nf, None]
     assert np.all(np.abs(acc[:, :, 0] - F_ref[:nf] / m[:nf, None]) <= tol)
 
 
