@@ -15,8 +15,6 @@ from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
 
-import pytest
-
 # ------------------------------------------------------------------ the declared architecture
 #: which of our other packages each package may import
 PACKAGE_IMPORTS: dict[str, frozenset[str]] = {
@@ -32,6 +30,7 @@ SIM_NODE_LAYERS: tuple[tuple[str, ...], ...] = (
     ("model",),
     ("config",),
     ("kernels",),
+    ("statics",),
     ("plant",),
     ("analysis", "devices"),
     ("design",),
@@ -47,20 +46,6 @@ RCLPY_ROOMS: tuple[str, ...] = ("lar_sim_node.launch", "lar_sim_node.ros", "lar_
 #: what the scripts/ (clients of the libraries) may not import
 SCRIPTS_MAY_NOT_IMPORT: tuple[str, ...] = ("lar_sim_node.cli",)
 
-#: violations other branches of issue 10 are removing; each is an xfail(strict) below, so
-#: the mark has to go once the fix is merged (violation key -> reason)
-BEING_FIXED: dict[str, str] = {
-    "cycle: lar_sim_node.io.recorder, lar_sim_node.launch.launcher":
-        "a benchmark lives in recorder.py (launcher <-> recorder), being moved",
-    "cycle: lar_sim_node.analysis.aerostat_static, lar_sim_node.analysis.static":
-        "static <-> aerostat_static through the private _solve_leash, being split",
-    "upward: lar_sim_node.io.recorder -> lar_sim_node.launch.launcher":
-        "the same launcher <-> recorder cycle, seen as an upward import io -> launch",
-    "upward: lar_sim_node.studies.replay -> lar_sim_node.cli.common":
-        "replay uses the CLI's JSON helper, being moved below the CLI",
-    "script: scripts/make_chapter6_data.py -> lar_sim_node.cli.cmd_simulate":
-        "the script runs the passive plant through a CLI module, being moved",
-}
 
 ROOT = Path(__file__).resolve().parents[1]
 SRC, TESTS, SCRIPTS = ROOT / "src", ROOT / "tests", ROOT / "scripts"
@@ -272,8 +257,8 @@ def test_the_graph_is_read() -> None:
     below could pass on an empty graph)."""
     assert len(modules()) > 100 and "lar_sim_node.cli.cmd_simulate" in modules()
     g = graph()
-    assert "lar_sim_node.plant" in g["lar_sim_node.cli.cmd_simulate"]  # module level
-    assert "lar_sim_node.launch.launcher" in g["lar_sim_node.cli.cmd_run"]  # inside run()
+    assert "lar_sim_node.plant" in g["lar_sim_node.studies.passive"]  # module level
+    assert "lar_sim_node.launch" in g["lar_sim_node.cli.cmd_run"]  # inside run()
     assert "lar_msgs.errors" in g["lar_wind.errors"]
     rclpy_users = {e.source for e in edges() if e.target.split(".")[0] == "rclpy"}
     assert "lar_msgs.ros.node" in rclpy_users and all(in_rclpy_room(m) for m in
@@ -299,12 +284,12 @@ def test_layer_table_covers_every_subpackage() -> None:
 
 
 def test_no_import_cycle() -> None:
-    cycles = [c for c in import_cycles() if "cycle: " + ", ".join(c) not in BEING_FIXED]
+    cycles = [c for c in import_cycles()]
     assert not cycles, "import cycles:\n" + "\n".join(cycle_path(c) for c in cycles)
 
 
 def test_no_upward_import() -> None:
-    bad = [str(e) for key, e in upward_imports() if key not in BEING_FIXED]
+    bad = [str(e) for _key, e in upward_imports()]
     assert not bad, "imports against the declared layers:\n" + "\n".join(bad)
 
 
@@ -314,7 +299,7 @@ def test_rclpy_only_in_ros_rooms() -> None:
 
 
 def test_scripts_use_the_libraries_not_the_cli() -> None:
-    bad = [str(e) for key, e in script_imports() if key not in BEING_FIXED]
+    bad = [str(e) for _key, e in script_imports()]
     assert not bad, "scripts importing CLI modules:\n" + "\n".join(bad)
 
 
@@ -327,8 +312,3 @@ def test_tests_mirror_src() -> None:
             stray.append(f"tests/{rel}/ has no package src/{rel}/")
     assert not stray, "\n".join(stray)
 
-
-@pytest.mark.parametrize("key", [pytest.param(k, marks=pytest.mark.xfail(strict=True, reason=r))
-                                 for k, r in BEING_FIXED.items()])
-def test_violation_being_fixed_is_gone(key: str) -> None:
-    assert key not in all_violation_keys()

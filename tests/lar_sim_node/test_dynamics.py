@@ -7,10 +7,13 @@ from itertools import pairwise
 import numpy as np
 import pytest
 
-from lar_sim_node.analysis.static import solve_static_for_lengths
 from lar_sim_node.errors import NumericalInstabilityError
 from lar_sim_node.kernels import tethers as kn
+from lar_sim_node.kernels.records import Held, Scratch
+from lar_sim_node.kernels.workspace import structure_of
+from lar_sim_node.model import layout
 from lar_sim_node.plant import Plant
+from lar_sim_node.statics.equilibrium import solve_static_for_lengths
 
 LOSSLESS = ("tether={name: plasma_5mm, damping_bl_Ns: 0.0, drag_coefficient: 0.0}",
             "leash={name: leash_12mm, length_m: 160, damping_bl_Ns: 0.0, drag_coefficient: 0.0}",
@@ -21,26 +24,18 @@ def _energy(plant: Plant) -> float:
     """Kinetic + gravitational + elastic energy − work potential of the constant w [J]."""
     s = plant.system
     x = plant.state
-    nt = s.n_tethers
-    nn = s.n_free + nt + 1
-    pos = np.zeros((nn, 3))
-    pos[s.n_free:s.n_free + nt] = s.anchors
-    vel = np.zeros((nn, 3))
-    force = np.zeros((nn, 3))
-    mass = np.zeros(nn)
-    ten = np.zeros(s.EI.shape[0])
-    ne = s.EI.shape[0]
-    kn.node_forces(0.0, x, np.zeros(nt), np.zeros(nt), s.EI, s.E, s.C, np.zeros((ne, 3)),
-                   np.zeros(3), np.zeros(3), np.zeros(1), pos, vel, force, mass, ten)
-    g = s.C[kn.C_G]
+    ws = plant.workspace(x, still_air=True, force=np.zeros(3))
+    ws.node_forces(x)
+    pos, vel, mass = ws.scratch.pos, ws.scratch.vel, ws.scratch.mass
+    g = s.C[layout.C_G]
     m = mass[: s.n_free]
     kin = 0.5 * np.sum(m * np.sum(vel[: s.n_free] ** 2, axis=1))
     grav = np.sum(m * g * pos[: s.n_free, 2])
     l = np.linalg.norm(pos[s.EI[:, 1]] - pos[s.EI[:, 0]], axis=1)
-    lu = s.E[:, kn.E_LU0]
+    lu = s.E[:, layout.E_LU0]
     eps = np.maximum((l - lu) / lu, 0.0)
-    elastic = np.sum(0.5 * s.E[:, kn.E_EA] * lu * eps**2)
-    top = int(s.C[kn.C_FNODE])
+    elastic = np.sum(0.5 * s.E[:, layout.E_EA] * lu * eps**2)
+    top = int(s.C[layout.C_FNODE])
     work = -np.dot(plant.equilibrium.top_force, pos[top])
     return float(kin + grav + elastic + work)
 
@@ -111,17 +106,18 @@ def test_slack_element_carries_no_compression(scenario) -> None:
     pos = np.zeros((nn, 3))
     pos[s.n_free:s.n_free + nt] = s.anchors
     ten = np.zeros(s.EI.shape[0])
-    n_slack = kn.element_tensions(x, np.zeros(nt), np.zeros(nt), s.EI, s.E, s.C, np.zeros(1),
-                                  pos, np.zeros((nn, 3)), ten)
+    force = np.zeros((nn, 3))
+    mass = np.zeros(nn)
+    st = structure_of(s)
+    sc = Scratch(pos, np.zeros((nn, 3)), force, mass, ten, np.zeros(3))
+    n_slack = kn.element_tensions(x, np.zeros(nt), np.zeros(nt), st, sc)
     assert n_slack == 1
     assert ten[s.bottom_elements[0]] == 0.0
     assert ten[1] > 0.0
     # and a node whose only pull is from taut elements feels no push from the slack one
-    force = np.zeros((nn, 3))
-    mass = np.zeros(nn)
-    kn.node_forces(0.0, x, np.zeros(nt), np.zeros(nt), s.EI, s.E, s.C,
-                   np.zeros((s.EI.shape[0], 3)), np.zeros(3), np.zeros(3), np.zeros(1), pos,
-                   np.zeros((nn, 3)), force, mass, ten)
+    still = Held(np.zeros((s.EI.shape[0], 3)), np.zeros(3), np.zeros(3), np.zeros(1),
+                 np.zeros((1, 3)))
+    kn.node_forces(0.0, x, np.zeros(nt), np.zeros(nt), st, still, sc)
     q = pos[s.tether_node(0, 2)] - pos[j]
     # the node is pulled up along the second element (plus its weight), never pushed
     assert np.dot(force[j], q) > 0
@@ -196,7 +192,7 @@ def test_sub_steps_follow_the_bottom_element_length(scenario) -> None:
     plant = Plant(scenario("calm"), duration=1)
     n = 10
     rest = plant.advance(np.zeros((n, 3)), np.zeros((n, 3))).substeps
-    short = plant.system.E[0, kn.E_LU0] - 10.0  # bottom elements reeled in to 10 m
+    short = plant.system.E[0, layout.E_LU0] - 10.0  # bottom elements reeled in to 10 m
     u = np.full((n, 3), -short)
     lam10 = kn.stability_bound(plant.system.EI, plant.system.E, plant.system.C, u[0], 1e-6)
     lam0 = kn.stability_bound(plant.system.EI, plant.system.E, plant.system.C, np.zeros(3),
