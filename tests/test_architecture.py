@@ -312,3 +312,15 @@ def test_tests_mirror_src() -> None:
             stray.append(f"tests/{rel}/ has no package src/{rel}/")
     assert not stray, "\n".join(stray)
 
+
+
+#: the longest a node module may be (issue 10: nodes are thin shells over core modules)
+NODE_MAX_LINES = 150
+
+
+def test_node_modules_are_thin() -> None:
+    fat = [f"{p.relative_to(ROOT)}: {n} lines"
+           for p in sorted(SRC.glob("*/nodes/*_node.py"))
+           if (n := len(p.read_text(encoding="utf-8").splitlines())) > NODE_MAX_LINES]
+    assert len(list(SRC.glob("*/nodes/*_node.py"))) >= 6
+    assert not fat, f"node modules over {NODE_MAX_LINES} lines:\n" + "\n".join(fat)

@@ -16,18 +16,59 @@ import hashlib
 import json
 import math
 from dataclasses import dataclass, field, fields
+from enum import StrEnum
 from pathlib import Path
 
 import numpy as np
 
 from lar_controller.errors import ControllerConfigError, GainCompatibilityError
 
-__all__ = ["FORMAT_VERSION", "GainSet", "check_compatible", "geometry_hash"]
+__all__ = ["FORMAT_VERSION", "DesignKind", "GainSet", "check_compatible", "geometry_hash"]
 
 FORMAT_VERSION = 1
 
 _ARRAYS = ("K", "Kff", "Kff_payout", "Ad", "Bd", "Cz", "M", "P", "platform_position", "leash_force",
            "winch_positions", "Q_y", "R")
+
+
+class DesignKind(StrEnum):
+    """What a gain set is designed for (chapter 6); the value is the name on disk and on
+    the command line (``lar design --controller KIND``).
+
+    ``lqr``: state feedback only (section 6.3.2); ``lqg``: + Kalman filter (6.3.5);
+    ``ff_lqg``: + Friedland feedforward (6.4.1, eq. 6.33); ``ff_pid``: the feedforward
+    gain for the field PID (6.4.2).
+    """
+
+    LQR = "lqr"
+    LQG = "lqg"
+    FF_LQG = "ff_lqg"
+    FF_PID = "ff_pid"
+
+    @property
+    def estimates(self) -> bool:
+        """True when the design includes a Kalman filter (``lqg``, ``ff_lqg``)."""
+        return self in (DesignKind.LQG, DesignKind.FF_LQG)
+
+    @property
+    def feeds_forward(self) -> bool:
+        """True when the design includes the eq. 6.33 feedforward (``ff_lqg``, ``ff_pid``)."""
+        return self in (DesignKind.FF_LQG, DesignKind.FF_PID)
+
+    @property
+    def has_state_feedback(self) -> bool:
+        """False for ``ff_pid``, whose loop is the field PID (its K is not used)."""
+        return self is not DesignKind.FF_PID
+
+    @classmethod
+    def parse(cls, value: object) -> DesignKind:
+        """``value`` as a kind; :class:`ControllerConfigError` naming the valid ones."""
+        try:
+            return cls(str(value))
+        except ValueError:
+            valid = ", ".join(k.value for k in cls)
+            raise ControllerConfigError(
+                f"design kind must be one of {valid}, got {value!r}") from None
 
 
 def _empty() -> np.ndarray:

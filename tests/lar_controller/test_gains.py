@@ -73,3 +73,14 @@ def test_force_returns_problems(gains) -> None:
     problems = check_compatible(gains, "x", 100.0, force=True)
     assert len(problems) == 2
     assert "100 Hz" in problems[0]
+
+
+def test_design_kind_parses_names_and_names_the_valid_ones() -> None:
+    from lar_controller.errors import ControllerConfigError
+    from lar_controller.gains import DesignKind
+
+    assert DesignKind.parse("ff_lqg") is DesignKind.FF_LQG and str(DesignKind.FF_LQG) == "ff_lqg"
+    assert [k for k in DesignKind if k.estimates] == [DesignKind.LQG, DesignKind.FF_LQG]
+    assert [k for k in DesignKind if k.feeds_forward] == [DesignKind.FF_LQG, DesignKind.FF_PID]
+    with pytest.raises(ControllerConfigError, match=r"one of lqr, lqg, ff_lqg, ff_pid, got 'h2'"):
+        DesignKind.parse("h2")

@@ -44,11 +44,12 @@ from lar_controller.design.kalman import (
 )
 from lar_controller.design.lqr import lqr_output
 from lar_controller.errors import DesignError
-from lar_controller.gains import GainSet
+from lar_controller.gains import DesignKind, GainSet
 
 __all__ = ["DEFAULT_WEIGHTS", "design_gains"]
 
-DEFAULT_WEIGHTS: dict[str, float] = {"lqr": 1e6, "lqg": 1e6, "ff_lqg": 1e3, "ff_pid": 1e2}
+DEFAULT_WEIGHTS: dict[DesignKind, float] = {DesignKind.LQR: 1e6, DesignKind.LQG: 1e6,
+                                            DesignKind.FF_LQG: 1e3, DesignKind.FF_PID: 1e2}
 """Default output weight ``Q_y = q·I`` per design (sections 6.3.2, 6.4.1, 6.4.2); R = I."""
 
 
@@ -131,9 +132,7 @@ def design_gains(
     -------
     GainSet
     """
-    if kind not in DEFAULT_WEIGHTS:
-        msg = f"design kind must be one of {sorted(DEFAULT_WEIGHTS)}, got {kind!r}"
-        raise DesignError(msg)
+    kind = DesignKind.parse(kind)
     model = augment_winch(A, B, G, C, zeta=zeta, omega_n=omega_n)
     n_aug, m = model.B.shape
     q = model.C.shape[0]
@@ -152,13 +151,13 @@ def design_gains(
         raise DesignError(msg)
     Kff = np.zeros((0, 0))
     Kff_payout = np.zeros((0, 0))
-    if kind in ("ff_lqg", "ff_pid"):
+    if kind.feeds_forward:
         Kff = friedland_feedforward(Ad, Bd, Gd, model.C, K, discrete=True)
-    if kind == "ff_pid":
+    if not kind.has_state_feedback:
         n_x = model.A.shape[0] - 3 * m
         Kff_payout = friedland_feedforward(A, B, G, C, np.zeros((m, n_x)))
     est: KalmanDesign | None = None
-    if kind in ("lqg", "ff_lqg"):
+    if kind.estimates:
         Cz = measurement_matrix(C, m)
         Wu = np.zeros((n_aug, n_aug))
         iu = n_aug - 3 * m + 2 + 3 * np.arange(m)  # the u_i winch states
@@ -166,7 +165,7 @@ def design_gains(
         est = kalman_design(model.A, model.B, model.G, Cz,
                             R_v=measurement_noise(m, sigma_gps=sigma_gps, sigma_u=sigma_u),
                             shaping=shaping, state_noise=Wu, rate_hz=rate_hz)
-        if kind == "lqg" and disturbance_feedback and est.A.shape[0] > n_aug:
+        if kind is DesignKind.LQG and disturbance_feedback and est.A.shape[0] > n_aug:
             K = _disturbance_feedback_gain(est, model.C, Q_y, R, Qx, K)
     shaping_notes = [{k: (None if isinstance(v, float) and np.isnan(v) else v)
                       for k, v in vars(s).items()} for s in shaping] if shaping else None
@@ -178,8 +177,8 @@ def design_gains(
     f_op = np.asarray(leash_force, dtype=float).reshape(3)
     W = np.zeros((0, 0)) if winch_positions is None else np.asarray(winch_positions, float)
     return GainSet(
-        controller=kind, rate_hz=float(rate_hz),
-        K=np.zeros((0, 0)) if kind == "ff_pid" else K, Kff=Kff, Kff_payout=Kff_payout,
+        controller=kind.value, rate_hz=float(rate_hz),
+        K=K if kind.has_state_feedback else np.zeros((0, 0)), Kff=Kff, Kff_payout=Kff_payout,
         Ad=est.A if est else np.zeros((0, 0)), Bd=est.B if est else np.zeros((0, 0)),
         Cz=est.C if est else np.zeros((0, 0)), M=est.M if est else np.zeros((0, 0)),
         P=est.P if est else np.zeros((0, 0)),

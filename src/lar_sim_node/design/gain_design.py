@@ -41,7 +41,7 @@ import numpy as np
 from lar_controller.design.gauss_markov import TABLE_6_3, GaussMarkov
 from lar_controller.design.pipeline import DEFAULT_WEIGHTS, design_gains
 from lar_controller.errors import ControllerError
-from lar_controller.gains import GainSet, check_compatible
+from lar_controller.gains import DesignKind, GainSet, check_compatible
 from lar_controller.registry import CONTROLLERS
 from lar_sim_node.analysis.linearize import LinearModel, geometry_hash, linearize
 from lar_sim_node.errors import LarConfigError, LarError
@@ -64,7 +64,7 @@ __all__ = [
 
 logger = logging.getLogger(__name__)
 
-DESIGN_KINDS = ("lqr", "lqg", "ff_lqg", "ff_pid")
+DESIGN_KINDS = tuple(k.value for k in DesignKind)
 """Designs ``lar design`` makes (``lqr``: the full-state gain only, for studies)."""
 
 GAIN_CONTROLLERS = {c.name: c.design for c in CONTROLLERS.values() if c.design is not None}
@@ -306,6 +306,7 @@ def design_for_scenario(
     if kind not in DESIGN_KINDS:
         raise LarConfigError(f"design kind must be one of {', '.join(DESIGN_KINDS)}, "
                              f"got {kind!r}")
+    kind = DesignKind(kind)
     rate = _rate_of(sc, rate_hz)
     opt = options or DesignOptions()
     if lm is None:
@@ -314,7 +315,7 @@ def design_for_scenario(
         raise LarConfigError(f"design needs the tether-only model, got mode {lm.mode!r}")
     opt = opt.resolved(sc, rate)
     detune: dict[str, object] | None = None
-    if opt.sigma_gps is not None or kind not in ("lqg", "ff_lqg"):
+    if opt.sigma_gps is not None or not kind.estimates:
         gains = _design(sc, kind, rate, lm, dataclasses.replace(
             opt, sigma_gps=opt.sigma_gps or max(sc.simulation.gps_sigma, _SIGMA_FLOOR)))
     else:

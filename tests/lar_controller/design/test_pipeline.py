@@ -7,7 +7,7 @@ import pytest
 from ctrl_toys import PLATFORM_MASS, SETPOINT, WINCHES, toy_tether_model
 
 from lar_controller.design.pipeline import design_gains
-from lar_controller.errors import DesignError
+from lar_controller.errors import ControllerConfigError
 
 
 @pytest.mark.parametrize("kind", ["lqr", "lqg", "ff_lqg", "ff_pid"])
@@ -35,6 +35,7 @@ def test_design_gains_toy(kind) -> None:
 
 def test_design_gains_errors() -> None:
     A, B, G, C = toy_tether_model()
-    with pytest.raises(DesignError, match=r"design kind must be one of .*'lqg'.*got 'mpc'"):
+    with pytest.raises(ControllerConfigError,
+                       match=r"design kind must be one of lqr, lqg, ff_lqg, ff_pid, got 'mpc'"):
         design_gains("mpc", A=A, B=B, G=G, C=C, rate_hz=10.0, platform_position=SETPOINT,
                      leash_force=np.zeros(3), platform_mass=PLATFORM_MASS)
