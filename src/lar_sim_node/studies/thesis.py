@@ -23,12 +23,14 @@ __all__ = ["ThesisValue", "thesis_table", "thesis_value", "values_path"]
 
 @dataclass(frozen=True)
 class ThesisValue:
-    """One thesis number: ``value`` [``unit``] from ``source`` (table/figure and row)."""
+    """One thesis number: ``value`` [``unit``] from ``source`` (table/figure and row);
+    ``printed`` is the string as the seed text prints it (empty when not given)."""
 
     value: float
     unit: str
     source: str
     note: str = ""
+    printed: str = ""
 
 
 def values_path() -> Path:
@@ -61,7 +63,8 @@ def thesis_table(table: str) -> dict[str, ThesisValue]:
     def walk(prefix: str, node: Any) -> None:
         if isinstance(node, dict) and "value" in node:
             out[prefix] = ThesisValue(float(node["value"]), str(node.get("unit", "-")),
-                                      f"{caption}: {prefix}", str(node.get("note", "")))
+                                      f"{caption}: {prefix}", str(node.get("note", "")),
+                                      str(node.get("printed", "")))
         elif isinstance(node, dict):
             for k, v in node.items():
                 walk(f"{prefix}.{k}" if prefix else str(k), v)

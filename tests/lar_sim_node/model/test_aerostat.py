@@ -81,9 +81,12 @@ def kernel_rhs(P, F_leash, wind):
 
 # --- added mass, Table 3.2 --------------------------------------------------------------
 def test_added_mass_matches_table_3_2_at_the_density_that_reproduces_it():
+    from lar_sim_node.studies.thesis import thesis_value
+
+    I_table = thesis_value("table_3_2", "I_ayy").value
     am = A.added_mass(18.0, 7.7, RHO_TABLE_3_2, 0.16, 0.76)
-    assert am.m_ax == pytest.approx(89.2, rel=1e-3)
-    assert am.m_ay == pytest.approx(423.7, rel=1e-3)
+    assert am.m_ax == pytest.approx(thesis_value("table_3_2", "m_ax").value, rel=1e-3)
+    assert am.m_ay == pytest.approx(thesis_value("table_3_2", "m_ay").value, rel=1e-3)
     assert am.m_az == am.m_ay
     assert am.I_axx == 0.0
     # Lamb's rotational coefficient of the 18/7.7 spheroid: k' = 0.327 gives 3496 kg m²,
@@ -91,10 +94,10 @@ def test_added_mass_matches_table_3_2_at_the_density_that_reproduces_it():
     # fineness of ~2.85). Documented in docs/validation.md.
     assert am.k_I == pytest.approx(0.3272, abs=1e-4)
     assert am.I_ayy == pytest.approx(3496, rel=2e-3)
-    assert am.I_ayy / 4672 - 1 == pytest.approx(-0.252, abs=0.005)
+    assert am.I_ayy / I_table - 1 == pytest.approx(-0.252, abs=0.005)
     # an explicit k_I reproduces the table
     assert A.added_mass(18.0, 7.7, RHO_TABLE_3_2, 0.16, 0.76, k_I=0.4373).I_azz == \
-        pytest.approx(4672, rel=1e-3)
+        pytest.approx(I_table, rel=1e-3)
 
 
 def test_added_mass_at_the_model_density_and_in_the_mass_matrix(P_bob):

@@ -24,26 +24,31 @@ from lar_sim_node.model.scenario import AerostatModel, AerostatParams, Scenario
 from lar_sim_node.plant import Plant, build_scenario_wind
 from lar_sim_node.seeds import rng_for
 from lar_sim_node.statics.equilibrium import StaticSolution, solve_static
+from lar_sim_node.studies.thesis import thesis_value
 from lar_wind.field import WindField, build_wind_field
 from lar_wind.kernel import WindArrays
 from lar_wind.turbulence import generate_gusts
 
 SCEN = default_config_dir() / "scenarios"
-#: Table 4.2: leash, tether 1, 2, 3 mean tensions [N]
-TABLE_4_2 = {
-    "2004_03_11": (2473.0, 1309.0, 975.0, 805.0),
-    "2004_03_23": (1849.0, 1036.0, 913.0, 173.0),
-    "2004_04_21": (1897.0, 1356.0, 1287.0, 717.0),
-    "2004_06_15": (2627.0, 1238.0, 1193.0, 1091.0),
-}
-#: Table 4.4 (flights 1 and 3): measured mean aerostat position [m], leash angle [deg]
-TABLE_4_4 = {
-    "2004_03_11": ((-19.94, -9.85, 337.36), 6.9),
-    "2004_04_21": ((62.26, -58.82, 312.66), 1.9),
-}
-#: Table 4.4: the thesis' simulated mean leash tension [N] (flights 1 and 3)
-TABLE_4_4_SIM_TL = {"2004_03_11": 2220.0, "2004_04_21": 1882.0}
+#: the thesis' flight numbers by scenario name (config/thesis/values.yaml)
+FLIGHT_KEYS = {"2004_03_11": "flight_1", "2004_03_23": "flight_2", "2004_04_21": "flight_3",
+               "2004_06_15": "flight_4"}
 
+
+def _tv(table: str, key: str) -> float:
+    return thesis_value(table, key).value
+
+
+#: Table 4.2: leash, tether 1, 2, 3 mean tensions [N]
+TABLE_4_2 = {name: tuple(_tv("table_4_2", f"{f}.{k}") for k in ("T_L", "T_1", "T_2", "T_3"))
+             for name, f in FLIGHT_KEYS.items()}
+#: Table 4.4 (flights 1 and 3): measured mean aerostat position [m], leash angle [deg]
+TABLE_4_4 = {name: (tuple(_tv("table_4_4", f"{FLIGHT_KEYS[name]}.{k}.exp")
+                          for k in ("x_a", "y_a", "z_a")),
+                    _tv("table_4_4", f"{FLIGHT_KEYS[name]}.leash_angle.exp"))
+             for name in ("2004_03_11", "2004_04_21")}
+#: Table 4.4: the thesis' simulated mean leash tension [N] (flights 1 and 3)
+TABLE_4_4_SIM_TL = {name: _tv("table_4_4", f"{FLIGHT_KEYS[name]}.T_L.sim") for name in TABLE_4_4}
 
 @dataclass(frozen=True)
 class StaticResult:
@@ -179,8 +184,9 @@ def _part(name: str) -> AerostatParams:
 
 
 @pytest.mark.parametrize(("name", "U", "T_L"), [
-    ("streamlined_light", 5.0, 2974.0), ("streamlined_light", 7.0, 3068.0),
-    ("sphere", 5.0, 3742.0), ("sphere", 7.0, 3880.0)])
+    (part, _tv("table_4_6", f"{case}.wind_speed"), _tv("table_4_7", f"{case}.{shape}.T_L"))
+    for shape, part in (("streamlined", "streamlined_light"), ("sphere", "sphere"))
+    for case in ("case_1", "case_2")])
 def test_leash_tension_table_4_7(name, U, T_L):
     """Zenith 0, wind U at the aerostat (cases 1, 2): the mean leash tension is the
     magnitude of the trim force; within 2.5 %."""
@@ -283,12 +289,13 @@ def passive_flight(name: str, duration: float, skip: float = 60.0) -> FlightStat
 #: Table 4.4 'Exp.': platform σ (x, y, z), aerostat σ (x, y, z) [m], σ (φ, θ, ψ) [deg],
 #: σ_TL, σ_T1..3 [N]
 TABLE_4_4_STATS = {
-    "2004_03_11": ((0.021, 0.030, 0.093), (3.13, 5.09, 0.411), (2.11, 1.10, 5.24),
-                   182.0, (124.0, 126.0, 89.0)),
-    "2004_04_21": ((0.039, 0.042, 0.077), (2.33, 4.76, 0.170), (1.70, 0.59, 11.78),
-                   35.0, (45.0, 51.0, 30.0)),
-}
-
+    name: tuple(tuple(_tv("table_4_4", f"{FLIGHT_KEYS[name]}.{k}.exp") for k in keys)
+                if isinstance(keys, tuple) else _tv("table_4_4", f"{FLIGHT_KEYS[name]}.{keys}.exp")
+                for keys in (("platform_sigma_x", "platform_sigma_y", "platform_sigma_z"),
+                             ("aerostat_sigma_x", "aerostat_sigma_y", "aerostat_sigma_z"),
+                             ("sigma_phi", "sigma_theta", "sigma_psi"), "sigma_T_L",
+                             ("sigma_T_1", "sigma_T_2", "sigma_T_3")))
+    for name in ("2004_03_11", "2004_04_21")}
 
 @pytest.fixture(scope="module")
 def flights_turbulent() -> dict[str, FlightStats]:

@@ -1,0 +1,75 @@
+"""config/thesis/values.yaml: schema, and every printed value found in the seed text."""
+
+from __future__ import annotations
+
+import math
+import re
+
+import pytest
+import yaml
+
+from lar_sim_node.studies.thesis import thesis_table, values_path
+
+SEED_NAME = "000_cdfe664e11223e76.txt"
+WINDOW = 40  # lines either side of a table's anchor (caption) searched for its values
+
+
+def seed_text() -> str | None:
+    """The thesis text: ``shared/seed`` beside the clone (CI), or above a worktree."""
+    root = values_path().parents[2]
+    for base in (root, *root.parents):
+        p = base / "shared" / "seed" / SEED_NAME
+        if base != root and p.is_file():
+            return p.read_text(encoding="utf-8")
+    return None
+
+
+DATA = yaml.safe_load(values_path().read_text(encoding="utf-8"))
+TABLES = sorted(DATA)
+
+
+@pytest.mark.parametrize("table", TABLES)
+def test_every_entry_has_a_finite_value_and_a_unit(table):
+    entry = DATA[table]
+    assert isinstance(entry.get("caption"), str) and entry["caption"]
+    rows = thesis_table(table)
+    assert rows
+    for key, tv in rows.items():
+        assert math.isfinite(tv.value), key
+        assert isinstance(tv.unit, str) and tv.unit.strip(), key
+        if tv.printed and re.fullmatch(r"-?\d+(\.\d+)?", tv.printed):
+            assert float(tv.printed) == tv.value, key
+
+
+@pytest.mark.parametrize("table", TABLES)
+def test_printed_values_appear_near_their_anchor_in_the_seed(table):
+    text = seed_text()
+    if text is None:
+        pytest.skip(f"seed text shared/seed/{SEED_NAME} not found beside the checkout")
+    anchor = DATA[table].get("anchor")
+    lines = text.splitlines()
+    assert anchor, f"{table}: no anchor"
+    at = [i for i, line in enumerate(lines) if anchor in line]
+    assert at, f"{table}: anchor {anchor!r} not in the seed text"
+    block = "\n".join(lines[max(at[0] - WINDOW, 0):at[0] + WINDOW])
+    missing = [k for k, tv in thesis_table(table).items() if tv.printed and not re.search(
+        r"(?<![\d.])" + re.escape(tv.printed) + r"(?![\d])", block)]
+    assert not missing, f"{table}: not found near {anchor!r}: {missing}"
+
+
+def test_flight_scenarios_carry_table_4_1_and_4_2(scenario):
+    flights = {"flight_1": "flight_2004_03_11", "flight_2": "flight_2004_03_23",
+               "flight_3": "flight_2004_04_21", "flight_4": "flight_2004_06_15"}
+    t41, t42 = thesis_table("table_4_1"), thesis_table("table_4_2")
+    for f, name in flights.items():
+        sc = scenario(name)
+        g = sc.geometry
+        assert g.base_radius == t41[f"{f}.base_radius"].value
+        assert math.degrees(g.zenith) == pytest.approx(t41[f"{f}.zenith"].value)
+        assert math.degrees(g.azimuth) == pytest.approx(t41[f"{f}.azimuth"].value)
+        assert sc.aerostat.net_lift == t41[f"{f}.net_lift"].value
+        assert g.platform_target()[2] == pytest.approx(t41[f"{f}.platform_height"].value,
+                                                       abs=0.1)
+        assert sc.wind.speed == t42[f"{f}.wind_speed"].value
+        assert math.degrees(sc.wind.direction) == pytest.approx(t42[f"{f}.wind_direction"].value)
+        assert sc.wind.turbulence_intensity == t42[f"{f}.turbulence_intensity"].value
