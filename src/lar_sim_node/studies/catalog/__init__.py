@@ -3,10 +3,15 @@
 from __future__ import annotations
 
 from lar_sim_node.studies.base import Study
+from lar_sim_node.studies.catalog import added_mass, passive_statics, wind
 
 __all__ = ["STUDIES", "get_study"]
 
-STUDIES: tuple[Study, ...] = ()
+STUDIES: tuple[Study, ...] = (
+    added_mass.STUDY,
+    passive_statics.STUDY,
+    wind.STUDY,
+)
 """Every study, in the order of the thesis."""
 
 
