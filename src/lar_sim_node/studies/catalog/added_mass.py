@@ -128,18 +128,17 @@ def aggregate(results: Mapping[str, CaseResult], out_dir: Path) -> StudyReport:
     """Table 3.2 rows: masses once per density, inertias per (density, k_I)."""
     rows: list[Row] = []
     notes: list[str] = []
-    for key, res in results.items():
-        if not res.ok:
-            notes.append(f"FAILED case {key}: {res.error}")
+    notes += [f"FAILED case {k}: {r.error}" for k, r in results.items() if not r.ok]
     for c in cases(1, True):
-        res = results.get(c.key)
-        if res is None or not res.ok or res.values is None:
-            if res is None:
+        got = results.get(c.key)
+        if got is None or not got.ok or got.values is None:
+            if got is None:
                 notes.append(f"MISSING case {c.key}: not run")
             continue
+        vals = got.values
         # the masses do not depend on k_I: once per density
         keys = ROWS if c.option("k_I") == "derived" else ROWS[3:]
-        rows += [_row(k, res.values, c) for k in keys]
+        rows += [_row(k, vals, c) for k in keys]
     headline = ""
     ok = {k: r.values for k, r in results.items() if r.ok and r.values is not None}
     if ok:
