@@ -6,7 +6,15 @@ from lar_sim_node.studies.base import Study
 
 __all__ = ["STUDIES", "get_study"]
 
-STUDIES: tuple[Study, ...] = ()
+from lar_sim_node.studies.catalog import bounce as _bounce
+from lar_sim_node.studies.catalog import chapter6_core as _chapter6_core
+from lar_sim_node.studies.catalog import linear_vs_nonlinear as _linear_vs_nonlinear
+
+STUDIES: tuple[Study, ...] = (
+    _bounce.STUDY,
+    _linear_vs_nonlinear.STUDY,
+    _chapter6_core.STUDY,
+)
 """Every study, in the order of the thesis."""
 
 
