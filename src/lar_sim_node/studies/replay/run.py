@@ -22,9 +22,14 @@ Choices made here (the thesis leaves them open):
   off. The noise-free standard deviations are reported beside it (``simulated_truth``).
 * Percentage differences are (simulated − measured) / measured · 100.
 * ``leash_direction="sag"`` (:func:`applied_leash_force`) corrects eq. 4.2's chord
-  direction for the leash's weight and mean-wind drag; on the soft configurations of the
-  reference flights (March 23, 2004; May 27, 2005) the chord makes the replay 25–39 % too
-  mobile, the correction brings every flight within 4 % (``docs/recording.md``).
+  direction for the leash's weight and mean-wind drag. On the SYNTHETIC reference flights
+  (``data/flights/*_synthetic.csv``, made by our complete model) the chord makes the
+  replay of the soft configurations (March 23, 2004; May 27, 2005) 20–25 % too mobile and
+  the correction brings every one within 4 % (``docs/recording.md``). That is
+  self-consistency — our tether-only model against our complete model, whose leash is
+  the same lumped leash the correction describes — not evidence that ``sag`` is better
+  on the real rig's records, which are not available.
+* ``platform_horizontal`` is σ_h = √((σx² + σy²)/2) (docs/definitions.md).
 
 Everything is seeded: the same record, scenario, controller and seed give identical
 numbers.
@@ -340,9 +345,10 @@ def _statistics(t: np.ndarray, sel: np.ndarray, meas_p: np.ndarray, sim_p: np.nd
             f"platform_{ax}", "m", _std(tw, meas_p[sel, j], dz), _std(tw, sim_p[sel, j], dz),
             _std(tw, truth_p[sel, j], dz), float(np.mean(meas_p[sel, j])),
             float(np.mean(sim_p[sel, j]))))
-    hm = math.hypot(out[0].measured_std, out[1].measured_std)
-    hs = math.hypot(out[0].simulated_std, out[1].simulated_std)
-    ht = math.hypot(out[0].simulated_truth_std, out[1].simulated_truth_std)
+    # σ_horizontal = √((σx² + σy²)/2), the project's one definition (docs/definitions.md)
+    hm = math.hypot(out[0].measured_std, out[1].measured_std) / math.sqrt(2.0)
+    hs = math.hypot(out[0].simulated_std, out[1].simulated_std) / math.sqrt(2.0)
+    ht = math.hypot(out[0].simulated_truth_std, out[1].simulated_truth_std) / math.sqrt(2.0)
     out.insert(3, Statistic("platform_horizontal", "m", hm, hs, ht, math.nan, math.nan))
     for i in range(meas_T.shape[1]):
         sm = _std(tw, sim_T[sel, i], False)
