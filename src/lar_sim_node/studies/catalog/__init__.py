@@ -3,7 +3,14 @@
 from __future__ import annotations
 
 from lar_sim_node.studies.base import Study
-from lar_sim_node.studies.catalog import added_mass, passive_statics, wind
+from lar_sim_node.studies.catalog import (
+    added_mass,
+    bounce,
+    chapter6_core,
+    linear_vs_nonlinear,
+    passive_statics,
+    wind,
+)
 
 __all__ = ["STUDIES", "get_study"]
 
@@ -11,6 +18,9 @@ STUDIES: tuple[Study, ...] = (
     added_mass.STUDY,
     passive_statics.STUDY,
     wind.STUDY,
+    bounce.STUDY,
+    linear_vs_nonlinear.STUDY,
+    chapter6_core.STUDY,
 )
 """Every study, in the order of the thesis."""
 
