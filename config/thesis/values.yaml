@@ -4,7 +4,10 @@
 # Units as printed in the thesis (mm, N, kg, Hz, deg, ...); every entry says its unit.
 # Read through lar_sim_node.studies.thesis.thesis_value(table, "row.col").
 # "printed": the string as it appears in the seed text near the table's "anchor"
-# (checked by tests/lar_sim_node/studies/test_thesis_values.py).
+# (checked by tests/lar_sim_node/studies/test_thesis_values.py). An entry the text does not print
+# (read off a figure, derived) has no "printed" and a "note" saying so; one printed in another
+# unit keeps the printed string with its unit ("12 cm/s") and a note;
+# when "printed" states the number ("0.17", "10^{6}", "a \pm bi", "peak at 2 Hz") the test checks it equals "value".
 
 # --- S2: Tables 3.2, 4.1, 4.2, 4.4, 4.6, 4.7; Figures 3.7, 4.6 (studies added-mass, passive-statics, wind)
 table_3_2:
@@ -366,188 +369,224 @@ figure_4_6:
 
 
 # ---- S3: bounce, linear-vs-nonlinear, chapter6-core (Tables 5.4, 6.1, 6.2, 6.4, 6.5; Figures 3.8, 5.1, 6.6, 6.8)
-# Eigenvector entries of Table 5.4 are printed as "a ± bi" (the conjugate pair); re = a, im = b.
+# Eigenvector entries of Table 5.4 are printed as "a ± bi" (the conjugate pair); re = a, im = b;
+# "printed" is then the whole pair as the seed text writes it ("a \pm bi"), shared by re and im.
 table_5_4:
   caption: "Table 5.4: Characteristics of vertical bounce mode (theta_ze = 0 deg, complete model, 186 states)"
+  anchor: "Table 5.4:"
   values:
-    eigenvalue: {real: {value: -0.145, unit: 1/s}, imag: {value: 0.850, unit: rad/s}}
-    frequency: {value: 0.137, unit: Hz, note: "damped natural frequency omega_d"}
-    damping_ratio: {value: 0.17, unit: "-"}
-    zp_over_zA: {value: 0.76, unit: "-", note: "text below the table: 0.0829/0.1093"}
-    zA_magnitude: {value: 0.1093, unit: "-", note: "text below the table"}
+    eigenvalue:
+      real: {value: -0.145, unit: 1/s, printed: "-0.145 \\pm 0.850i"}
+      imag: {value: 0.850, unit: rad/s, printed: "-0.145 \\pm 0.850i"}
+    frequency: {value: 0.137, unit: Hz, printed: "0.137", note: "printed as the damped natural frequency omega_d; numerically |lambda|/2pi = 0.1372 Hz (undamped), while Im(lambda)/2pi = 0.1353 Hz"}
+    damping_ratio: {value: 0.17, unit: "-", printed: "0.17"}
+    zp_over_zA: {value: 0.76, unit: "-", printed: "0.76", note: "text below the table: 0.0829/0.1093"}
+    zA_magnitude: {value: 0.1093, unit: "-", printed: "0.1093", note: "text below the table (|z_A| of the table's -0.11 +- 0.0068i is 0.110)"}
     eigenvector:
       platform:
-        xdot: {re: {value: 0.001, unit: "-"}, im: {value: 0.0001, unit: "-"}}
-        x: {re: {value: 0.011, unit: "-"}, im: {value: 0.0003, unit: "-"}}
-        ydot: {re: {value: -0.001, unit: "-"}, im: {value: 0.0004, unit: "-"}}
-        y: {re: {value: 0.005, unit: "-"}, im: {value: 0.0, unit: "-"}}
-        zdot: {re: {value: 0.012, unit: "-"}, im: {value: 0.070, unit: "-"}}
-        z: {re: {value: -0.0829, unit: "-"}, im: {value: 0.0002, unit: "-"}}
+        xdot:
+          re: {value: 0.001, unit: "-", printed: "0.001 \\pm 0.0001i"}
+          im: {value: 0.0001, unit: "-", printed: "0.001 \\pm 0.0001i"}
+        x:
+          re: {value: 0.011, unit: "-", printed: "0.011 \\pm 0.0003i"}
+          im: {value: 0.0003, unit: "-", printed: "0.011 \\pm 0.0003i"}
+        ydot:
+          re: {value: -0.001, unit: "-", printed: "-0.001 \\pm 0.0004i"}
+          im: {value: 0.0004, unit: "-", printed: "-0.001 \\pm 0.0004i"}
+        y:
+          re: {value: 0.005, unit: "-", printed: "0.005"}
+          im: {value: 0.0, unit: "-", note: "not printed: the table gives the real 0.005"}
+        zdot:
+          re: {value: 0.012, unit: "-", printed: "0.012\\pm 0.070i"}
+          im: {value: 0.070, unit: "-", printed: "0.012\\pm 0.070i"}
+        z:
+          re: {value: -0.0829, unit: "-", printed: "-0.0829 \\pm 0.0002i"}
+          im: {value: 0.0002, unit: "-", printed: "-0.0829 \\pm 0.0002i"}
       aerostat:
-        xdot: {re: {value: 0.0034, unit: "-"}, im: {value: 0.0005, unit: "-"}}
-        x: {re: {value: -0.0001, unit: "-"}, im: {value: 0.0040, unit: "-"}}
-        ydot: {re: {value: 0.0, unit: "-"}, im: {value: 0.0, unit: "-"}}
-        y: {re: {value: 0.0, unit: "-"}, im: {value: 0.0, unit: "-"}}
-        zdot: {re: {value: 0.010, unit: "-"}, im: {value: 0.094, unit: "-"}}
-        z: {re: {value: -0.11, unit: "-"}, im: {value: 0.0068, unit: "-"}}
+        xdot:
+          re: {value: 0.0034, unit: "-", printed: "0.0034 \\pm 0.0005 i"}
+          im: {value: 0.0005, unit: "-", printed: "0.0034 \\pm 0.0005 i"}
+        x:
+          re: {value: -0.0001, unit: "-", printed: "-0.0001 \\pm 0.0040i"}
+          im: {value: 0.0040, unit: "-", printed: "-0.0001 \\pm 0.0040i"}
+        ydot:
+          re: {value: 0.0, unit: "-", printed: "0"}
+          im: {value: 0.0, unit: "-", note: "not printed: the table gives the real 0"}
+        y:
+          re: {value: 0.0, unit: "-", printed: "0"}
+          im: {value: 0.0, unit: "-", note: "not printed: the table gives the real 0"}
+        zdot:
+          re: {value: 0.010, unit: "-", printed: "0.010\\pm 0.094i"}
+          im: {value: 0.094, unit: "-", printed: "0.010\\pm 0.094i"}
+        z:
+          re: {value: -0.11, unit: "-", printed: "-0.11 \\pm 0.0068i"}
+          im: {value: 0.0068, unit: "-", printed: "-0.11 \\pm 0.0068i"}
     leash_5GPa:   # section 5.3, text after Table 5.4
-      youngs_modulus: {value: 5.0e9, unit: Pa}
-      damping_ratio: {value: 0.19, unit: "-"}
-      zp_over_zA: {value: 0.49, unit: "-"}
+      youngs_modulus: {value: 5.0e9, unit: Pa, printed: "E = 5 GPa", note: "printed in GPa"}
+      damping_ratio: {value: 0.19, unit: "-", printed: "0.19"}
+      zp_over_zA: {value: 0.49, unit: "-", printed: "0.49"}
     observed_band:   # section 5.3: "observed at 0.13 - 0.2 Hz"
-      low: {value: 0.13, unit: Hz}
-      high: {value: 0.2, unit: Hz}
+      low: {value: 0.13, unit: Hz, printed: "0.13"}
+      high: {value: 0.2, unit: Hz, printed: "0.2"}
 figure_5_1:
   caption: "Figure 5.1: Bode plot, winch 1 -> payload position, theta_ze = 0 deg (section 5.2)"
+  anchor: "Figure 5.1:"
   values:
-    vertical_bounce_peak_measured: {value: 0.13, unit: Hz, note: "open-loop flight data, 'a peak near 0.13 Hz in the vertical Bode plot'"}
-    vertical_high_peak_model: {value: 2.0, unit: Hz, note: "'the peak at 2 Hz, which crosses the 0-dB line' (model, overstated)"}
-    highest_tested_frequency: {value: 2.5, unit: Hz}
+    vertical_bounce_peak_measured: {value: 0.13, unit: Hz, printed: "peak near 0.13 Hz", note: "open-loop flight data, 'a peak near 0.13 Hz in the vertical Bode plot'"}
+    vertical_high_peak_model: {value: 2.0, unit: Hz, printed: "peak at 2 Hz", note: "'the peak at 2 Hz, which crosses the 0-dB line' (model, overstated)"}
+    highest_tested_frequency: {value: 2.5, unit: Hz, printed: "2.5 Hz"}
 figure_3_8:
   caption: "Figure 3.8: linear vs nonlinear zero-input response of the platform (section 3.8.1)"
+  anchor: "Figure 3.8:"
   values:
-    wind_speed: {value: 5.0, unit: m/s, note: "symmetric configuration, theta_ze = 0"}
-    initial_offset: {value: 0.05, unit: m, note: "x0 of the platform position states 164, 166, 168"}
+    wind_speed: {value: 5.0, unit: m/s, printed: "U = 5 m/s", note: "symmetric configuration, theta_ze = 0"}
+    initial_offset: {value: 0.05, unit: m, printed: "0.05 m", note: "x0 of the platform position states 164, 166, 168"}
 figure_6_6:
   caption: "Figure 6.6: nonlinear vs linear platform position, no control, May 27 leash force (section 6.2)"
+  anchor: "Figure 6.6:"
   values:
-    wind_speed: {value: 4.0, unit: m/s, note: "May 27, 2005: 'high wind speed (approx. 4 m/s)'"}
+    wind_speed: {value: 4.0, unit: m/s, printed: "\\approx 4 \\text{ m/s}", note: "May 27, 2005: 'high wind speed (approx. 4 m/s)'"}
 figure_6_8:
   caption: "Figure 6.8: nonlinear vs linear platform position with the LQR, May 27 leash force (section 6.3.2)"
+  anchor: "Figure 6.8:"
   values:
-    q_output_weight: {value: 1.0e6, unit: 1/m^2}
-    max_winch_speed: {value: 0.12, unit: m/s, note: "'the winch velocities were below 12 cm/s'"}
+    q_output_weight: {value: 1.0e6, unit: 1/m^2, printed: "10^{6}", note: "Q diagonal with identical entries; the text gives no unit"}
+    max_winch_speed: {value: 0.12, unit: m/s, printed: "12 cm/s", note: "'the winch velocities were below 12 cm/s' (printed in cm/s)"}
 table_6_1:
   caption: "Table 6.1: sigma and maximum displacement (mm), discrete LQG regulator, no measurement noise"
+  anchor: "Table 6.1:"
   values:
     none:
-      sigma_x: {value: 4.2, unit: mm}
-      sigma_y: {value: 9.7, unit: mm}
-      sigma_z: {value: 66.1, unit: mm}
-      max_x: {value: 14.3, unit: mm}
-      max_y: {value: 26.3, unit: mm}
-      max_z: {value: 189.1, unit: mm}
+      sigma_x: {value: 4.2, unit: mm, printed: "4.2"}
+      sigma_y: {value: 9.7, unit: mm, printed: "9.7"}
+      sigma_z: {value: 66.1, unit: mm, printed: "66.1"}
+      max_x: {value: 14.3, unit: mm, printed: "14.3"}
+      max_y: {value: 26.3, unit: mm, printed: "26.3"}
+      max_z: {value: 189.1, unit: mm, printed: "189.1"}
     lqg_10hz:
-      sigma_x: {value: 3.6, unit: mm}
-      sigma_y: {value: 8.1, unit: mm}
-      sigma_z: {value: 19.1, unit: mm}
-      max_x: {value: 11.9, unit: mm}
-      max_y: {value: 21.5, unit: mm}
-      max_z: {value: 55.9, unit: mm}
+      sigma_x: {value: 3.6, unit: mm, printed: "3.6"}
+      sigma_y: {value: 8.1, unit: mm, printed: "8.1"}
+      sigma_z: {value: 19.1, unit: mm, printed: "19.1"}
+      max_x: {value: 11.9, unit: mm, printed: "11.9"}
+      max_y: {value: 21.5, unit: mm, printed: "21.5"}
+      max_z: {value: 55.9, unit: mm, printed: "55.9"}
     lqg_100hz:
-      sigma_x: {value: 0.8, unit: mm}
-      sigma_y: {value: 1.9, unit: mm}
-      sigma_z: {value: 5.0, unit: mm}
-      max_x: {value: 2.8, unit: mm}
-      max_y: {value: 5.0, unit: mm}
-      max_z: {value: 14.7, unit: mm}
+      sigma_x: {value: 0.8, unit: mm, printed: "0.8"}
+      sigma_y: {value: 1.9, unit: mm, printed: "1.9"}
+      sigma_z: {value: 5.0, unit: mm, printed: "5.0"}
+      max_x: {value: 2.8, unit: mm, printed: "2.8"}
+      max_y: {value: 5.0, unit: mm, printed: "5.0"}
+      max_z: {value: 14.7, unit: mm, printed: "14.7"}
     lqg_2000hz:
-      sigma_x: {value: 0.7, unit: mm}
-      sigma_y: {value: 1.6, unit: mm}
-      sigma_z: {value: 4.4, unit: mm}
-      max_x: {value: 2.4, unit: mm}
-      max_y: {value: 4.3, unit: mm}
-      max_z: {value: 13.0, unit: mm}
+      sigma_x: {value: 0.7, unit: mm, printed: "0.7"}
+      sigma_y: {value: 1.6, unit: mm, printed: "1.6"}
+      sigma_z: {value: 4.4, unit: mm, printed: "4.4"}
+      max_x: {value: 2.4, unit: mm, printed: "2.4"}
+      max_y: {value: 4.3, unit: mm, printed: "4.3"}
+      max_z: {value: 13.0, unit: mm, printed: "13.0"}
 table_6_2:
   caption: "Table 6.2: sigma and maximum displacement (mm), 10 Hz LQG and PID, no measurement noise"
+  anchor: "Table 6.2:"
   values:
     lqg_10hz:
-      sigma_x: {value: 3.6, unit: mm}
-      sigma_y: {value: 8.1, unit: mm}
-      sigma_z: {value: 19.1, unit: mm}
-      max_x: {value: 11.9, unit: mm}
-      max_y: {value: 21.5, unit: mm}
-      max_z: {value: 55.9, unit: mm}
+      sigma_x: {value: 3.6, unit: mm, printed: "3.6"}
+      sigma_y: {value: 8.1, unit: mm, printed: "8.1"}
+      sigma_z: {value: 19.1, unit: mm, printed: "19.1"}
+      max_x: {value: 11.9, unit: mm, printed: "11.9"}
+      max_y: {value: 21.5, unit: mm, printed: "21.5"}
+      max_z: {value: 55.9, unit: mm, printed: "55.9"}
     pid_10hz:
-      sigma_x: {value: 1.5, unit: mm}
-      sigma_y: {value: 3.1, unit: mm}
-      sigma_z: {value: 37.3, unit: mm}
-      max_x: {value: 4.7, unit: mm}
-      max_y: {value: 5.9, unit: mm}
-      max_z: {value: 93.5, unit: mm, note: "Table 6.4's bracket prints 92.4 for the same run"}
+      sigma_x: {value: 1.5, unit: mm, printed: "1.5"}
+      sigma_y: {value: 3.1, unit: mm, printed: "3.1"}
+      sigma_z: {value: 37.3, unit: mm, printed: "37.3"}
+      max_x: {value: 4.7, unit: mm, printed: "4.7"}
+      max_y: {value: 5.9, unit: mm, printed: "5.9"}
+      max_z: {value: 93.5, unit: mm, printed: "93.5", note: "Table 6.4's bracket prints 92.4 for the same run"}
 table_6_4:
   caption: "Table 6.4: sigma and maximum displacement (mm) with measurement noise (noise-free in brackets)"
+  anchor: "Table 6.4:"
   values:
     lqg_10hz:
       noisy:
-        sigma_x: {value: 3.4, unit: mm}
-        sigma_y: {value: 7.9, unit: mm}
-        sigma_z: {value: 19.9, unit: mm}
-        max_x: {value: 11.7, unit: mm}
-        max_y: {value: 21.3, unit: mm}
-        max_z: {value: 57.9, unit: mm}
+        sigma_x: {value: 3.4, unit: mm, printed: "3.4"}
+        sigma_y: {value: 7.9, unit: mm, printed: "7.9"}
+        sigma_z: {value: 19.9, unit: mm, printed: "19.9"}
+        max_x: {value: 11.7, unit: mm, printed: "11.7"}
+        max_y: {value: 21.3, unit: mm, printed: "21.3"}
+        max_z: {value: 57.9, unit: mm, printed: "57.9"}
       noise_free:
-        sigma_x: {value: 3.6, unit: mm}
-        sigma_y: {value: 8.1, unit: mm}
-        sigma_z: {value: 19.1, unit: mm}
-        max_x: {value: 11.9, unit: mm}
-        max_y: {value: 21.5, unit: mm}
-        max_z: {value: 55.9, unit: mm}
+        sigma_x: {value: 3.6, unit: mm, printed: "3.6"}
+        sigma_y: {value: 8.1, unit: mm, printed: "8.1"}
+        sigma_z: {value: 19.1, unit: mm, printed: "19.1"}
+        max_x: {value: 11.9, unit: mm, printed: "11.9"}
+        max_y: {value: 21.5, unit: mm, printed: "21.5"}
+        max_z: {value: 55.9, unit: mm, printed: "55.9"}
     lqg_2000hz:
       noisy:
-        sigma_x: {value: 1.4, unit: mm}
-        sigma_y: {value: 2.5, unit: mm}
-        sigma_z: {value: 6.9, unit: mm}
-        max_x: {value: 4.5, unit: mm}
-        max_y: {value: 7.2, unit: mm}
-        max_z: {value: 19.9, unit: mm}
+        sigma_x: {value: 1.4, unit: mm, printed: "1.4"}
+        sigma_y: {value: 2.5, unit: mm, printed: "2.5"}
+        sigma_z: {value: 6.9, unit: mm, printed: "6.9"}
+        max_x: {value: 4.5, unit: mm, printed: "4.5"}
+        max_y: {value: 7.2, unit: mm, printed: "7.2"}
+        max_z: {value: 19.9, unit: mm, printed: "19.9"}
       noise_free:
-        sigma_x: {value: 0.7, unit: mm}
-        sigma_y: {value: 1.6, unit: mm}
-        sigma_z: {value: 4.4, unit: mm}
-        max_x: {value: 2.4, unit: mm}
-        max_y: {value: 4.3, unit: mm}
-        max_z: {value: 13.0, unit: mm}
+        sigma_x: {value: 0.7, unit: mm, printed: "0.7"}
+        sigma_y: {value: 1.6, unit: mm, printed: "1.6"}
+        sigma_z: {value: 4.4, unit: mm, printed: "4.4"}
+        max_x: {value: 2.4, unit: mm, printed: "2.4"}
+        max_y: {value: 4.3, unit: mm, printed: "4.3"}
+        max_z: {value: 13.0, unit: mm, printed: "13.0"}
     pid_10hz:
       noisy:
-        sigma_x: {value: 1.8, unit: mm}
-        sigma_y: {value: 3.3, unit: mm}
-        sigma_z: {value: 37.7, unit: mm}
-        max_x: {value: 5.3, unit: mm}
-        max_y: {value: 7.7, unit: mm}
-        max_z: {value: 93.5, unit: mm}
+        sigma_x: {value: 1.8, unit: mm, printed: "1.8"}
+        sigma_y: {value: 3.3, unit: mm, printed: "3.3"}
+        sigma_z: {value: 37.7, unit: mm, printed: "37.7"}
+        max_x: {value: 5.3, unit: mm, printed: "5.3"}
+        max_y: {value: 7.7, unit: mm, printed: "7.7"}
+        max_z: {value: 93.5, unit: mm, printed: "93.5"}
       noise_free:
-        sigma_x: {value: 1.5, unit: mm}
-        sigma_y: {value: 3.1, unit: mm}
-        sigma_z: {value: 37.3, unit: mm}
-        max_x: {value: 4.7, unit: mm}
-        max_y: {value: 5.9, unit: mm}
-        max_z: {value: 92.4, unit: mm}
+        sigma_x: {value: 1.5, unit: mm, printed: "1.5"}
+        sigma_y: {value: 3.1, unit: mm, printed: "3.1"}
+        sigma_z: {value: 37.3, unit: mm, printed: "37.3"}
+        max_x: {value: 4.7, unit: mm, printed: "4.7"}
+        max_y: {value: 5.9, unit: mm, printed: "5.9"}
+        max_z: {value: 92.4, unit: mm, printed: "92.4", note: "Table 6.2 prints 93.5 for the same noise-free run"}
 table_6_5:
   caption: "Table 6.5: sigma and maximum displacement (mm), 10 Hz feedforward + feedback controllers"
+  anchor: "Table 6.5:"
   values:
     ff_lqr:   # v = 0
-      sigma_x: {value: 0.06, unit: mm}
-      sigma_y: {value: 0.1, unit: mm}
-      sigma_z: {value: 1.6, unit: mm}
-      max_x: {value: 0.2, unit: mm}
-      max_y: {value: 0.2, unit: mm}
-      max_z: {value: 5.6, unit: mm}
+      sigma_x: {value: 0.06, unit: mm, printed: "0.06"}
+      sigma_y: {value: 0.1, unit: mm, printed: "0.1"}
+      sigma_z: {value: 1.6, unit: mm, printed: "1.6"}
+      max_x: {value: 0.2, unit: mm, printed: "0.2"}
+      max_y: {value: 0.2, unit: mm, printed: "0.2"}
+      max_z: {value: 5.6, unit: mm, printed: "5.6"}
     lqg:
-      sigma_x: {value: 3.4, unit: mm}
-      sigma_y: {value: 7.9, unit: mm}
-      sigma_z: {value: 19.9, unit: mm}
-      max_x: {value: 11.7, unit: mm}
-      max_y: {value: 21.3, unit: mm}
-      max_z: {value: 57.9, unit: mm}
+      sigma_x: {value: 3.4, unit: mm, printed: "3.4"}
+      sigma_y: {value: 7.9, unit: mm, printed: "7.9"}
+      sigma_z: {value: 19.9, unit: mm, printed: "19.9"}
+      max_x: {value: 11.7, unit: mm, printed: "11.7"}
+      max_y: {value: 21.3, unit: mm, printed: "21.3"}
+      max_z: {value: 57.9, unit: mm, printed: "57.9"}
     ff_lqg:
-      sigma_x: {value: 0.4, unit: mm}
-      sigma_y: {value: 0.5, unit: mm}
-      sigma_z: {value: 1.7, unit: mm}
-      max_x: {value: 1.3, unit: mm}
-      max_y: {value: 1.3, unit: mm}
-      max_z: {value: 6.7, unit: mm}
+      sigma_x: {value: 0.4, unit: mm, printed: "0.4"}
+      sigma_y: {value: 0.5, unit: mm, printed: "0.5"}
+      sigma_z: {value: 1.7, unit: mm, printed: "1.7"}
+      max_x: {value: 1.3, unit: mm, printed: "1.3"}
+      max_y: {value: 1.3, unit: mm, printed: "1.3"}
+      max_z: {value: 6.7, unit: mm, printed: "6.7"}
     pid:
-      sigma_x: {value: 1.8, unit: mm}
-      sigma_y: {value: 3.3, unit: mm}
-      sigma_z: {value: 37.7, unit: mm}
-      max_x: {value: 5.3, unit: mm}
-      max_y: {value: 7.7, unit: mm}
-      max_z: {value: 92.4, unit: mm}
+      sigma_x: {value: 1.8, unit: mm, printed: "1.8"}
+      sigma_y: {value: 3.3, unit: mm, printed: "3.3"}
+      sigma_z: {value: 37.7, unit: mm, printed: "37.7"}
+      max_x: {value: 5.3, unit: mm, printed: "5.3"}
+      max_y: {value: 7.7, unit: mm, printed: "7.7"}
+      max_z: {value: 92.4, unit: mm, printed: "92.4", note: "as printed for the noisy PID (v = No); Table 6.4 prints 93.5 with noise and 92.4 without"}
     ff_pid:
-      sigma_x: {value: 0.8, unit: mm}
-      sigma_y: {value: 1.1, unit: mm}
-      sigma_z: {value: 6.8, unit: mm}
-      max_x: {value: 2.9, unit: mm}
-      max_y: {value: 3.3, unit: mm}
-      max_z: {value: 20.3, unit: mm}
+      sigma_x: {value: 0.8, unit: mm, printed: "0.8"}
+      sigma_y: {value: 1.1, unit: mm, printed: "1.1"}
+      sigma_z: {value: 6.8, unit: mm, printed: "6.8"}
+      max_x: {value: 2.9, unit: mm, printed: "2.9"}
+      max_y: {value: 3.3, unit: mm, printed: "3.3"}
+      max_z: {value: 20.3, unit: mm, printed: "20.3"}

@@ -14,6 +14,7 @@ from lar_controller.design.pipeline import design_gains
 from lar_controller.errors import DesignError
 from lar_controller.interface import ControllerContext
 from lar_controller.registry import make_controller
+from lar_sim_node.studies.thesis import thesis_value
 
 MODEL = toy_tether_model(k=500.0, c=10.0)
 FREE = ControllerContext(WINCHES, SETPOINT, 10.0, 1e9, 1e9)  # limits out of the way
@@ -97,10 +98,11 @@ def test_pid_gain_limits_stability() -> None:
 
 
 def test_discrete_modes_recover_frequency_and_damping() -> None:
-    wn, zeta, fs = 2 * np.pi * 0.137, 0.17, 10.0  # the bounce mode of Table 5.4
+    f_table = thesis_value("table_5_4", "frequency").value  # the bounce mode of Table 5.4
+    wn, zeta, fs = 2 * np.pi * f_table, thesis_value("table_5_4", "damping_ratio").value, 10.0
     Ad = scipy.linalg.expm(np.array([[-2 * zeta * wn, -wn**2], [1.0, 0.0]]) / fs)
     z, f, d = discrete_modes(Ad, fs)
-    np.testing.assert_allclose(f, [0.137, 0.137], rtol=1e-10)
+    np.testing.assert_allclose(f, [f_table, f_table], rtol=1e-10)
     np.testing.assert_allclose(d, [zeta, zeta], rtol=1e-10)
     assert np.all(np.abs(z) < 1.0)
 

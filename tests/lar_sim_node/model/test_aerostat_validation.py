@@ -358,9 +358,11 @@ def test_vertical_bounce_mode_table_5_4():
     15 % in frequency and 10 % in amplitude ratio; the damping is aerodynamic (it grows
     with the wind) and brackets the thesis' 0.17 between calm and 3 m/s (the thesis does
     not state its wind)."""
+    f_d, zeta, ratio = (thesis_value("table_5_4", k).value
+                        for k in ("frequency", "damping_ratio", "zp_over_zA"))
     calm, m3, m5 = bounce_mode(0.5), bounce_mode(3.0), bounce_mode(5.0)
     assert m5["n"] == 186
     for m in (calm, m3, m5):
-        assert m["freq_hz"] == pytest.approx(0.137, rel=0.15)
-        assert m["ratio"] == pytest.approx(0.76, rel=0.10)
-    assert calm["zeta"] < 0.17 < m3["zeta"] < m5["zeta"]
+        assert m["freq_hz"] == pytest.approx(f_d, rel=0.15)
+        assert m["ratio"] == pytest.approx(ratio, rel=0.10)
+    assert calm["zeta"] < zeta < m3["zeta"] < m5["zeta"]

@@ -24,6 +24,43 @@ def seed_text() -> str | None:
     return None
 
 
+NUMBER = r"-?\d+(?:\.\d+)?"
+
+
+def printed_number(key: str, printed: str, unit: str = "") -> float | None:
+    """The number a ``printed`` string states for entry ``key`` (in ``unit``), or None when it
+    cannot say.
+
+    A plain number; ``10^{n}``; one number followed by the entry's unit ("peak at 2 Hz");
+    a complex pair ``a \\pm bi`` gives ``a`` to a ``re``/``real`` key, ``b`` to ``im``/``imag``.
+    Anything else ("-5/3", "E = 5 GPa" for a value in Pa) is only searched for in the seed.
+    """
+    if re.fullmatch(NUMBER, printed):
+        return float(printed)
+    if m := re.fullmatch(r"10\^\{(-?\d+)\}", printed):
+        return 10.0 ** int(m.group(1))
+    if unit and (m := re.fullmatch(rf"(?:.*\s)?({NUMBER})\s*{re.escape(unit)}", printed)) \
+            and len(re.findall(NUMBER, printed)) == 1:
+        return float(m.group(1))
+    if m := re.fullmatch(rf"({NUMBER})\s*\\pm\s*({NUMBER})\s*i", printed):
+        part = key.rsplit(".", 1)[-1]
+        return float(m.group(1) if part in ("re", "real") else m.group(2)) \
+            if part in ("re", "real", "im", "imag") else None
+    return None
+
+
+def test_printed_number_forms():
+    assert printed_number("a", "-0.145") == -0.145
+    assert printed_number("q", "10^{6}") == 1e6
+    assert printed_number("eigenvalue.real", "-0.145 \\pm 0.850i") == -0.145
+    assert printed_number("x.im", "0.0034 \\pm 0.0005 i") == 0.0005
+    assert printed_number("x", "0.0034 \\pm 0.0005 i") is None
+    assert printed_number("slope", "-5/3") is None
+    assert printed_number("f", "peak at 2 Hz", "Hz") == 2.0
+    assert printed_number("v", "12 cm/s", "m/s") is None
+    assert printed_number("E", "E = 5 GPa", "Pa") is None
+
+
 DATA = yaml.safe_load(values_path().read_text(encoding="utf-8"))
 TABLES = sorted(DATA)
 
@@ -37,8 +74,11 @@ def test_every_entry_has_a_finite_value_and_a_unit(table):
     for key, tv in rows.items():
         assert math.isfinite(tv.value), key
         assert isinstance(tv.unit, str) and tv.unit.strip(), key
-        if tv.printed and re.fullmatch(r"-?\d+(\.\d+)?", tv.printed):
-            assert float(tv.printed) == tv.value, key
+        if not tv.printed:
+            assert tv.note, f"{key}: neither printed nor a note saying why not"
+        printed = printed_number(key, tv.printed, tv.unit)
+        if printed is not None:
+            assert printed == tv.value, key
 
 
 @pytest.mark.parametrize("table", TABLES)
