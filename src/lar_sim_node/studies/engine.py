@@ -8,17 +8,20 @@ run the same wrapper:
 ``local`` (the default)
     :class:`concurrent.futures.ProcessPoolExecutor` with the ``forkserver`` start method
     (never ``fork``: numba's threading layer and the progress bar's thread do not survive
-    a fork; ``forkserver`` starts workers as fast as ``fork`` after the first and as
-    cleanly as ``spawn``, see ``lar bench studies``) over ``workers`` processes (default:
-    every core this process may use). At most ``workers`` cases are in flight, so when a
+    a fork; the fork server imports the engine and the study's module once and forks
+    clean single-threaded workers from it, where ``spawn`` re-imports them in every
+    worker; ``lar bench studies`` times both) over ``workers`` processes (default: every
+    core this process may use). At most ``workers`` cases are in flight, so when a
     worker dies (killed, ``os._exit``: :class:`~concurrent.futures.process.BrokenProcessPool`)
     the suspects are those in flight; each is then rerun alone in a fresh pool, and the
     one that breaks it alone is recorded as failed. The others go on.
 ``ray``
     ``ray.remote`` tasks and ``ray.wait`` / ``ray.get``: ``ray.init()`` starts a local
-    Ray with ``num_cpus=workers`` (no dashboard), or ``address`` joins an existing
-    cluster (its workers receive our packages through ``runtime_env["py_modules"]``; their
-    other dependencies must be installed there). Ray is stopped at the end if this call
+    Ray with ``num_cpus=workers`` (no dashboard, on 127.0.0.1; its workers inherit this
+    process's environment, with our ``src`` on ``PYTHONPATH``, so the workers Ray
+    prestarts serve), or ``address`` joins an existing cluster (its workers receive our
+    packages through ``runtime_env["py_modules"]``; their other dependencies must be
+    installed there). Ray is stopped at the end if this call (or :func:`ray_session`)
     started it. A task whose worker dies is a failed case (``max_retries=0``).
 
 The same cases give identical numbers on either engine and with any worker count: a
@@ -208,9 +211,13 @@ def run_cases(run_case: RunCase, cases: Sequence[Case], options: EngineOptions, 
 
 
 # ------------------------------------------------------------------ local process pool
-def _pool(workers: int, start_method: str) -> ProcessPoolExecutor:
-    return ProcessPoolExecutor(max_workers=workers,
-                               mp_context=multiprocessing.get_context(start_method))
+def _pool(workers: int, start_method: str, run_case: RunCase) -> ProcessPoolExecutor:
+    """A pool; a new forkserver first imports the engine and the study's module, so each
+    worker forked from it starts with NumPy, numba and the study's imports loaded."""
+    ctx = multiprocessing.get_context(start_method)
+    if start_method == "forkserver":  # used when the (per-process) server first starts
+        ctx.set_forkserver_preload([__name__, getattr(run_case, "__module__", __name__)])
+    return ProcessPoolExecutor(max_workers=workers, mp_context=ctx)
 
 
 def _run_local(run_case: RunCase, cases: Sequence[Case], options: EngineOptions,
@@ -220,7 +227,7 @@ def _run_local(run_case: RunCase, cases: Sequence[Case], options: EngineOptions,
     pending: deque[Case] = deque(cases)
     solo: deque[Case] = deque()  # suspects of a broken pool, each rerun alone
     in_flight: dict[Future[CaseResult], tuple[Case, bool]] = {}
-    pool = _pool(workers, options.start_method)
+    pool = _pool(workers, options.start_method, run_case)
     try:
         while pending or solo or in_flight:
             if solo:
@@ -239,7 +246,7 @@ def _run_local(run_case: RunCase, cases: Sequence[Case], options: EngineOptions,
                 for f in wait(in_flight).done:
                     _collect(f, in_flight.pop(f), solo, record)
                 pool.shutdown(wait=True, cancel_futures=True)
-                pool = _pool(workers, options.start_method)
+                pool = _pool(workers, options.start_method, run_case)
     except BaseException:  # Ctrl-C: drop what has not started, keep what has finished
         pool.shutdown(wait=False, cancel_futures=True)
         raise
@@ -296,11 +303,13 @@ def _start_ray(options: EngineOptions) -> bool:
         _check_reachable(options.address)
         kwargs["address"] = options.address
         kwargs["runtime_env"] = {"py_modules": [str(root / p) for p in PACKAGES]}
-    else:
-        path = os.pathsep.join(p for p in (str(root), os.environ.get("PYTHONPATH", "")) if p)
+    else:  # the local raylet and its workers inherit this environment (PYTHONPATH, ROS_*),
+        # so the default runtime env serves: the workers Ray prestarts at init are used
+        if str(root) not in os.environ.get("PYTHONPATH", "").split(os.pathsep):
+            os.environ["PYTHONPATH"] = os.pathsep.join(
+                p for p in (str(root), os.environ.get("PYTHONPATH", "")) if p)
         kwargs.update(num_cpus=options.n_workers, object_store_memory=200 * 2**20,
-                      _node_ip_address="127.0.0.1",  # a local Ray stays on loopback
-                      runtime_env={"env_vars": {"PYTHONPATH": path}})
+                      _node_ip_address="127.0.0.1")  # a local Ray stays on loopback
     try:
         ray.init(**kwargs)
     except (ConnectionError, RuntimeError, ValueError) as exc:

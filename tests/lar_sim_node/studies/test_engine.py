@@ -71,7 +71,6 @@ def test_raising_and_killed_cases_leave_the_others(tmp_path, workers) -> None:
     assert "sample σ" in md  # the aggregation still ran on the three good cases
 
 
-@pytest.mark.slow
 def test_ray_local_equals_the_local_pool_and_records_a_dead_worker() -> None:
     ray = pytest.importorskip("ray")
     opts = EngineOptions(EngineKind.RAY, workers=2)
