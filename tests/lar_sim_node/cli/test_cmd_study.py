@@ -78,3 +78,19 @@ def test_an_unreachable_ray_cluster_exits_2(with_toy, tmp_path, capsys) -> None:
     _one_line_error(capsys, ["study", "run", "toy", "--engine", "ray", "--address",
                              f"127.0.0.1:{_closed_port()}", "--out", str(tmp_path)],
                     "is not reachable")
+
+
+@pytest.mark.slow
+def test_run_all_fast_of_the_catalog_within_five_minutes(tmp_path, capsys) -> None:
+    """Must show of issue 11: every fast study of the real catalog, < 5 min on 2 cores."""
+    import time
+
+    t0 = time.perf_counter()
+    assert main(["study", "run", "--all", "--fast", "--out", str(tmp_path)]) == 0
+    wall = time.perf_counter() - t0
+    out, err = capsys.readouterr()
+    assert "case(s) failed" not in err, out + err
+    assert wall < 300.0, f"lar study run --all --fast took {wall:.0f} s"
+    for s in catalog.STUDIES:
+        if s.fast:
+            assert (tmp_path / s.id / "report.md").is_file()
