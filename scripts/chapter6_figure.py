@@ -22,10 +22,10 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import scipy.signal
 
-from lar_sim_node.studies.chapter6 import read_force_record, simulate_linear
+from lar_sim_node.analysis.linearize import linearize
 from lar_sim_node.config.loader import load_scenario
 from lar_sim_node.design.gain_design import DesignOptions, design_for_scenario
-from lar_sim_node.analysis.linearize import linearize
+from lar_sim_node.studies.chapter6 import read_force_record, simulate_linear
 
 ROOT = Path(__file__).resolve().parents[1]
 REF = ROOT / "config" / "scenarios" / "chapter6_may27.yaml"

@@ -27,8 +27,8 @@ from pathlib import Path
 import numpy as np
 
 from lar_controller.design.gauss_markov import TABLE_6_3
-from lar_sim_node.studies.chapter6 import ForceRecord, gauss_markov_record, write_force_record
 from lar_sim_node.config.loader import load_scenario
+from lar_sim_node.studies.chapter6 import ForceRecord, gauss_markov_record, write_force_record
 
 ROOT = Path(__file__).resolve().parents[1]
 DATA = ROOT / "data"

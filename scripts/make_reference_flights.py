@@ -38,12 +38,12 @@ from pathlib import Path
 
 import numpy as np
 
-from lar_sim_node.model import aerostat as aero_model
-from lar_sim_node.model import layout
 from lar_sim_node.config.loader import load_scenario
 from lar_sim_node.io.flight import FlightRecord, flight_from_histories, write_flight_csv
-from lar_sim_node.sim.loop import run_in_process
+from lar_sim_node.model import aerostat as aero_model
+from lar_sim_node.model import layout
 from lar_sim_node.model.scenario import Scenario
+from lar_sim_node.sim.loop import run_in_process
 
 ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / "data" / "flights"

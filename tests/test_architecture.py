@@ -314,7 +314,7 @@ def test_tests_mirror_src() -> None:
 
 
 
-#: the longest a node module may be (issue 10: nodes are thin shells over core modules)
+#: the longest a node module may be (docs/architecture.md: nodes are thin shells over core modules)
 NODE_MAX_LINES = 150
 
 

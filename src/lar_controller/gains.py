@@ -201,7 +201,7 @@ def geometry_hash(winch_positions: np.ndarray, platform_position: np.ndarray,
     """A short, stable hash of a geometry (winches, operating point, extra numbers).
 
     Values are rounded to the millimetre so that re-solving the same equilibrium gives
-    the same hash. The lead may use any other string (e.g. a hash of the scenario's
+    the same hash. A gain set may carry any other string (e.g. a hash of the scenario's
     geometry block); only equality matters.
     """
     values = np.concatenate([np.ravel(winch_positions), np.ravel(platform_position),

@@ -203,7 +203,7 @@ PID_PARAMS: tuple[ParamSpec, ...] = (
               "bound on the integral term K_I*int(e)dt (also limited to max_speed)",
               non_negative),
 )
-"""Parameters of the field PID (:class:`lar_controller.pid.PidController`)."""
+"""Parameters of the field PID (:class:`lar_controller.laws.pid.PidController`)."""
 
 LQG_PARAMS: tuple[ParamSpec, ...] = (
     ParamSpec("gains", object, None, "-",

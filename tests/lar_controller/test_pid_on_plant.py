@@ -1,4 +1,4 @@
-"""The field PID against the lead's nonlinear plant (calm scenario): sign and convergence.
+"""The field PID against the simulator's nonlinear plant (calm scenario): sign and convergence.
 
 Integration test through the fixed Plant API (perfect winches: the payout integrates the
 command over each 1 ms step). A 0.3 m north / 0.2 m down set-point step must be reached.

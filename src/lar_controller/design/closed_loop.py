@@ -176,7 +176,7 @@ def pid_closed_loop(
 
     About the operating point ``e_i ≈ −n_iᵀ Δr`` with ``n_i`` the unit vector winch →
     platform. State ``[x̃; I; d; e_prev]`` (integral term [m/s], filtered derivative
-    [m/s], previous error [m]), the update of :class:`~lar_controller.pid.PidController`::
+    [m/s], previous error [m]), the update of :class:`~lar_controller.laws.pid.PidController`::
 
         e_k = −N C x̃_k,   d_k = α d_{k−1} + (1−α)(e_k − e_{k−1})/T_s
         u̇_k = K_P e_k + K_D d_k + I_k,   I_{k+1} = I_k + K_I T_s e_k

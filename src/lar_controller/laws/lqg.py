@@ -1,6 +1,6 @@
 """Discrete LQG controller: Kalman estimator with shaping filter + LQR on the augmented model.
 
-The gains come from :func:`lar_controller.design.design_gains` as a
+The gains come from :func:`lar_controller.design.pipeline.design_gains` as a
 :class:`~lar_controller.gains.GainSet` (``params["gains"]``, a GainSet or the path of its
 ``.npz``). The controller works on deviations from the design operating point stored in
 the set: ``z = [r_GPS − r_eq; u]`` (payouts are already deviations, eq. 3.25). At each
@@ -13,7 +13,7 @@ tick (current-estimator form of the stationary filter, eqs. 6.11, 6.14, 6.21)::
 
 ``K`` acts on the winch-augmented states ``x̃`` (its first ``n_aug`` columns) and,
 for an ``lqg`` design with disturbance feedback (the default of
-:func:`~lar_controller.design.design_gains`), also on the estimated shaping-filter
+:func:`~lar_controller.design.pipeline.design_gains`), also on the estimated shaping-filter
 states ``ŝ`` of eq. 6.21.
 
 Using the current measurement (rather than the one-step predictor) removes a sample of

@@ -18,7 +18,7 @@ Two models:
 
 ``u`` is the change of each bottom element's unstretched length (eq. 3.25), the input of
 eq. 3.31; the winch dynamics and velocity input of eqs. 6.3–6.8 are added by
-:func:`lar_controller.design.augment_winch`.
+:func:`lar_controller.design.augment.augment_winch`.
 """
 
 from __future__ import annotations

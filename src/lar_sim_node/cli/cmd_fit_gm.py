@@ -5,7 +5,7 @@ The record (CSV ``t_s,wx_N,wy_N,wz_N``, or ``.npz`` with ``t`` and ``w`` or
 (block averages of faster records), its mean removed and divided by the platform mass
 (eq. 6.2: ``w`` in m/s²); each component is then fitted by a first- or second-order
 Gauss–Markov autocorrelation (eqs. 6.17–6.20, Figure 6.19) with
-:func:`lar_controller.gauss_markov.fit_disturbance`. The output has Table 6.3's columns:
+:func:`lar_controller.design.gauss_markov.fit_disturbance`. The output has Table 6.3's columns:
 σ², τ and Q = 2σ²/τ (first order); σ², a, c, ζ, ω_n and Q = 1 (second order).
 """
 

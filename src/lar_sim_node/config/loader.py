@@ -1,4 +1,4 @@
-"""Load and validate the YAML configuration into :class:`~lar_sim_node.scenario.Scenario` records.
+"""Load and validate YAML configuration into :class:`~lar_sim_node.model.scenario.Scenario` records.
 
 A scenario file (``config/scenarios/*.yaml``) names its parts (``tether: plasma_6mm``,
 ``aerostat: bob``), which live in the parts files of the ``config/`` directory next to the

@@ -420,7 +420,7 @@ SIMULATION = {
     "payout_sigma_m": real(0.001, ge=0.0, le=10.0, unit="m"),
 }
 #: the loop's keys of a ``controller`` section; the others are the named controller's
-#: parameters (``lar_controller.params``), checked by :func:`lar_sim_node.config._controller`
+#: parameters (``lar_controller.params``), checked by :func:`lar_sim_node.config.loader._controller`
 CONTROLLER = {
     "name": text("none"),
     "rate_hz": real(10.0, gt=0.0, le=10000.0, unit="Hz"),

@@ -2,9 +2,9 @@
 
 ``lar design`` and the automatic gains of ``lar simulate`` both come through here:
 
-1. :func:`lar_sim_node.linearize.linearize` — the tether-only model of eq. 6.1 about the
+1. :func:`lar_sim_node.analysis.linearize.linearize` — the tether-only model of eq. 6.1 about the
    scenario's static equilibrium (168 states for 3×10 tethers);
-2. :func:`lar_controller.design.design_gains` — winch augmentation (6.3–6.8), ZOH at the
+2. :func:`lar_controller.design.pipeline.design_gains` — winch augmentation (6.3–6.8), ZOH at the
    control rate (6.15), LQR with output weighting (6.9), Kalman filter with the
    Gauss–Markov shaping filter (6.16–6.23), Friedland feedforward (6.33);
 3. a :class:`~lar_controller.gains.GainSet` that records the scenario, its geometry hash,
@@ -99,7 +99,7 @@ class DesignOptions:
         0 up to 10 Hz, 0.3 above (keeps faster designs within the 5 m/s² limit).
     payout_noise : float
         Fictitious process noise on the payout states of the Kalman model [m²/s]
-        (``lar_controller.design.design_gains``); 10⁻⁶ here.
+        (``lar_controller.design.pipeline.design_gains``); 10⁻⁶ here.
     shaping : tuple of GaussMarkov or None
         Shaping filter of the disturbance (``None`` = Table 6.3).
     sigma_gps, sigma_u : float or None
@@ -117,7 +117,7 @@ class DesignOptions:
         (docs/chapter6.md). ``lar design --sigma-gps 0.005`` gives the thesis'.
     disturbance_feedback : bool
         ``lqg``: the LQR also acts on the Kalman filter's estimate of the shaping-filter
-        states (``K = [K_x K_s]``, see ``lar_controller.design.design_gains``); True
+        states (``K = [K_x K_s]``, see ``lar_controller.design.pipeline.design_gains``); True
         here. ``lar design --no-disturbance-feedback`` gives the plant-only ``K``.
     """
 
@@ -166,7 +166,7 @@ def _rate_of(sc: Scenario, rate_hz: float | None) -> float:
 
 
 def design_model(lm: LinearModel) -> dict[str, np.ndarray]:
-    """The matrices in the units of :func:`lar_controller.design.design_gains`.
+    """The matrices in the units of :func:`lar_controller.design.pipeline.design_gains`.
 
     The linear model's ``G`` takes the leash force in N (1/m_lumped on the platform
     velocity rows); the design takes ``w = F/m_p`` [m/s²] (eq. 6.2), so ``G·m_p``.
@@ -194,7 +194,7 @@ def auto_detune(
     For a candidate ``σ_design = F·σ_GPS`` the command statistics under the scenario's
     true measurement noise (eq. 6.16) and the design's shaping-filter disturbance (Table
     6.3 by default) come from the closed-loop Lyapunov equation
-    (:func:`lar_controller.closed_loop.lqg_command_std`); a factor passes when
+    (:func:`lar_controller.design.closed_loop.lqg_command_std`); a factor passes when
     ``σ(u̇_c) ≤ NOISE_BUDGET[0]·max_speed`` [m/s] and the σ of the command's change over
     0.1 s ≤ ``NOISE_BUDGET[1]·max_accel`` [m/s²] on every winch. Bisection over
     :data:`_DETUNE_FACTORS` (four designs), assuming larger factors are quieter (they

@@ -113,8 +113,8 @@ class TetherSystem:
               rho: float) -> TetherSystem:
         """Build the element table for given tether unstretched lengths [m].
 
-        ``tether``/``leash`` are :class:`~lar_sim_node.scenario.LineParams`,
-        ``platform`` a :class:`~lar_sim_node.scenario.PlatformParams`.
+        ``tether``/``leash`` are :class:`~lar_sim_node.model.scenario.LineParams`,
+        ``platform`` a :class:`~lar_sim_node.model.scenario.PlatformParams`.
         """
         if mode is Mode.PLATFORM:
             n_leash_el = 0

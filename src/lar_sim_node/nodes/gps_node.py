@@ -1,6 +1,6 @@
 """GPS node: 10 Hz fixes of the platform and aerostat antennas (RTKnav on PC #2).
 
-Thin shell over :class:`~lar_sim_node.gps.GpsEmulator`: it pairs the plant's truth poses
+Thin shell over :class:`~lar_sim_node.devices.gps.GpsEmulator`: it pairs the plant's truth poses
 by stamp, feeds them to the emulator and publishes the released fixes, stamped with
 their measurement time. Driven by the truth stream in both clock modes (the truth is the
 sky the receivers see), so lockstep and in-process runs draw the same noise.

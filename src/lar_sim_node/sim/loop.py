@@ -5,9 +5,9 @@ loop message for message):
 
 * plant: 1 kHz (``scenario.simulation.dt``), advanced one control period (100 steps) at
   a time with :meth:`Plant.advance`;
-* winch drives: 500 Hz (:class:`~lar_sim_node.winch.WinchBank`). Drive sample ``j`` is
+* winch drives: 500 Hz (:class:`~lar_sim_node.devices.winch.WinchBank`). Drive sample ``j`` is
   held over the two plant steps that start inside its tick
-  (:func:`~lar_sim_node.winch.drive_rows`);
+  (:func:`~lar_sim_node.devices.winch.drive_rows`);
 * GPS: 10 Hz fixes measured at ``t_m = m / 10`` s, released ``gps_latency`` later (the
   truth is sampled at 100 Hz, so the latency counts in 10 ms); the controller at ``t_m``
   uses the newest released fix, measured ``fix_lag`` earlier; ticks before the first fix

@@ -365,7 +365,7 @@ def simulate_linear(
     Parameters
     ----------
     lm : LinearModel
-        Tether-only model (:func:`lar_sim_node.linearize.linearize`).
+        Tether-only model (:func:`lar_sim_node.analysis.linearize.linearize`).
     controller : str
         ``none``, ``pid``, ``lqg``, ``ff_lqg``, ``ff_pid`` (the registry's classes), or
         ``lqr``/``ff_lqr``: the gain set's ``K`` (and ``K_ff``) on the true state, no
@@ -497,9 +497,9 @@ def closed_loop_spectral_radius(
 ) -> float:
     """Largest |eigenvalue| of the discrete closed loop on ``lm`` (< 1: stable).
 
-    ``lqg``/``ff_lqg`` use :func:`~lar_controller.closed_loop.lqg_closed_loop` (the
+    ``lqg``/``ff_lqg`` use :func:`~lar_controller.design.closed_loop.lqg_closed_loop` (the
     feedforward does not change the loop); ``pid``/``ff_pid`` the linearised field PID
-    (:func:`~lar_controller.closed_loop.pid_closed_loop`; the FF+PID feedforward acts on
+    (:func:`~lar_controller.design.closed_loop.pid_closed_loop`; the FF+PID feedforward acts on
     the measured ``w`` only); ``lqr``/``ff_lqr`` ``A_D − B_D K``; ``none`` the plant.
     The drive limits are left out (section 6.3.1).
     """

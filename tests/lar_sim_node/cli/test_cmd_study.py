@@ -82,7 +82,7 @@ def test_an_unreachable_ray_cluster_exits_2(with_toy, tmp_path, capsys) -> None:
 
 @pytest.mark.slow
 def test_run_all_fast_of_the_catalog_within_five_minutes(tmp_path, capsys) -> None:
-    """Must show of issue 11: every fast study of the real catalog, < 5 min on 2 cores."""
+    """`lar study run --all --fast`: every fast study of the real catalog, < 5 min on 2 cores."""
     import time
 
     t0 = time.perf_counter()

@@ -281,7 +281,7 @@ def test_controller_switch_through_the_parameter_service(tmp_path: Path) -> None
 
 
 def test_switch_pid_to_ff_lqg_mid_run(tmp_path: Path) -> None:
-    """Issue 6: PID → FF+LQG at the next tick, bumplessly, on the chapter-6 case."""
+    """Run-time switch: PID → FF+LQG at the next tick, bumplessly, on the chapter-6 case."""
     from lar_sim_node.design.gain_design import resolve_controller_params
 
     sc = load_scenario("chapter6_may27")

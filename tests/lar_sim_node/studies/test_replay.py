@@ -126,7 +126,7 @@ def test_replay_of_the_bag_equals_the_csv(short_record: FlightRecord,
 
 @pytest.mark.slow
 def test_replay_reproduces_the_platform_motion_within_10_percent() -> None:
-    """Issue 7: the tether-only model driven by the record's leash force gives the
+    """Replay (docs/recording.md): tether-only model driven by the record's leash force gives the
     platform standard deviations of the complete-model flight within 10 % (Table 4.3).
 
     March 23 is the most sensitive 2004 flight (tether 3 nearly slack, σ ≈ 1 m); with the

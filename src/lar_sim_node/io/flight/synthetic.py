@@ -25,7 +25,7 @@ def flight_from_histories(
     """A flight record as the field rig would have logged a simulated run.
 
     Rows are the 10 Hz controller instants ``control_t`` of a run (``RunResult.histories``
-    of :func:`lar_sim_node.loop.run_in_process` or ``lar run``): GPS fixes
+    of :func:`lar_sim_node.sim.loop.run_in_process` or ``lar run``): GPS fixes
     ``gps_platform`` / ``gps_aerostat`` (or the true positions with ``use_truth``), the
     load cells ``tether_tension_top`` and ``leash_tension``, the anemometer
     ``wind_platform`` and the encoder payouts ``measured_payout``, the 1 kHz plant rows

@@ -4,7 +4,7 @@ The aerostat is replaced by the measured leash force of eq. 4.2, w(t) = T_L (r_a
 ‖r_a − r_p‖, applied at the top leash node (Figure 4.4; ``aerostat.model: prescribed``,
 ``leash_force.mode: top``). The structure starts from its static equilibrium under the
 record's first leash force and runs the in-process multi-rate loop
-(:func:`lar_sim_node.loop.run_in_process`) under the controller that flew, or the
+(:func:`lar_sim_node.sim.loop.run_in_process`) under the controller that flew, or the
 opposite scheme (no control ↔ the scenario's PID, as the thesis compares in Tables 5.2
 and 5.3). The predicted platform motion and tether tensions are then compared with the
 measured ones by their standard deviations (Table 4.3); :mod:`~lar_sim_node.studies.replay.report`
