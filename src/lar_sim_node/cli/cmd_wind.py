@@ -41,6 +41,7 @@ from pathlib import Path
 
 import numpy as np
 
+from lar_msgs.errors import UserError
 from lar_sim_node.cli.args import positive_seconds, run_seed
 from lar_sim_node.errors import LarConfigError, LarError
 
@@ -49,8 +50,8 @@ __all__ = ["register"]
 DEFAULT_HEIGHTS = (25.0, 50.0, 100.0, 150.0, 200.0, 250.0, 300.0, 350.0)
 
 
-class WindCommandError(LarError, ValueError):
-    """A ``lar wind`` input (file, option) is unusable."""
+class WindCommandError(LarError, UserError, ValueError):
+    """A ``lar wind`` input (file, option) is unusable: a user error (exit 2)."""
 
 
 def _wind_errors(fn: Callable[[argparse.Namespace], int]) -> Callable[[argparse.Namespace], int]:

@@ -81,6 +81,7 @@ push_cache_dir(KERNEL_SOURCES)
 __all__ = [
     "advance",
     "element_tensions",
+    "loading",
     "node_forces",
     "rhs",
     "stability_bound",
@@ -110,8 +111,11 @@ def _angle(sn: float, c: float) -> float:
 
 
 @njit(cache=True, inline="always", fastmath=_FM, error_model="numpy")
-def _loading(c: float, sn: float) -> tuple[float, float]:
+def loading(c: float, sn: float) -> tuple[float, float]:
     """Loading functions f_p, f_q of eq. 3.2 from c = cos η and sn = sin η (0 ≤ η ≤ π/2).
+
+    Public: the replay's leash-drag estimate (:mod:`lar_sim_node.studies.replay.run`)
+    uses the same functions as the force loop.
 
     cos 2η and sin 2η are expanded (2c² − 1, 2 sn c) so only one inverse trig call
     (η for the polynomial f_q) remains on the hot path.
@@ -215,7 +219,7 @@ def _node_forces(t, x, u, udot, EI, E, C, wind_el, wind_p, w_force, P_aero, pos,
             ny = vy - vq * qy
             nz = vz - vq * qz
             vn = math.sqrt(nx * nx + ny * ny + nz * nz)
-            fp, fq = _loading(abs(vq) * inv_v, vn * inv_v)
+            fp, fq = loading(abs(vq) * inv_v, vn * inv_v)
             K = 0.5 * rho * E[e, E_CD] * E[e, E_D] * lu * v2
             dxn = 0.0
             dyn = 0.0

@@ -13,7 +13,7 @@ import time
 from collections.abc import Callable, Mapping
 from typing import Any
 
-from lar_sim_node.sim.summary import Event
+from lar_sim_node.sim.summary import Event, EventLevel
 
 __all__ = ["LauncherNode"]
 
@@ -65,7 +65,8 @@ class LauncherNode:
 
     def _on_diag(self, msg: Any) -> None:
         t, statuses = self.cv.diagnostics_from_msg(msg)
-        self.diagnostics.extend(Event(t, s.level.name, s.name, s.message) for s in statuses)
+        self.diagnostics.extend(Event(t, EventLevel(int(s.level)), s.name, s.message)
+                                for s in statuses)
 
     def _on_clock(self, msg: Any) -> None:
         self.sim_t = self.cv.clock_from_msg(msg)

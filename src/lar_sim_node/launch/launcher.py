@@ -33,7 +33,7 @@ from lar_sim_node.launch.processes import Children, node_commands
 from lar_sim_node.launch.results import collect, graph_summary
 from lar_sim_node.ros.env import graph_env
 from lar_sim_node.sim.loop import RunResult
-from lar_sim_node.sim.summary import Event
+from lar_sim_node.sim.summary import Event, EventLevel
 
 __all__ = ["GraphRun", "NodeDiedError", "launch", "run_graph"]
 
@@ -111,7 +111,7 @@ def _watch(plan: Plan, graph: LauncherNode, children: Children,
             if opts.respawn and role != "plant" and respawns.get(role, 0) < opts.respawn:
                 respawns[role] = respawns.get(role, 0) + 1
                 graph.diagnostics.append(Event(
-                    graph.sim_t, "WARN", "launcher: respawn",
+                    graph.sim_t, EventLevel.WARN, "launcher: respawn",
                     f"node {role!r} died (exit {rc}): respawned "
                     f"({respawns[role]}/{opts.respawn})"))
                 children.spawn(role)

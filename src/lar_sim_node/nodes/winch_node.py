@@ -74,12 +74,12 @@ class WinchNode(LarNode):
     def _send(self, batch: DriveBatch) -> None:
         for e in batch.events:  # the controller lost, before its batch
             if e.name == "controller":
-                self.diag(e.t, cv.DiagLevel[e.level], e.name, e.message, e.values)
+                self.diag(e.t, cv.DiagLevel(int(e.level)), e.name, e.message, e.values)
         self._pubs[tp.WINCH_STATE].publish(cv.winch_state_to_msg(batch.t0, batch.payout,
                                                                  batch.payout_rate))
         for e in batch.events:
             if e.name != "controller":
-                self.diag(e.t, cv.DiagLevel[e.level], e.name, e.message, e.values)
+                self.diag(e.t, cv.DiagLevel(int(e.level)), e.name, e.message, e.values)
 
 
 def main(args: list[str] | None = None) -> int:

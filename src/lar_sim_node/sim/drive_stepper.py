@@ -30,7 +30,7 @@ from lar_msgs.inbox import Inbox
 from lar_sim_node.devices.winch import WinchBank
 from lar_sim_node.model.scenario import Scenario
 from lar_sim_node.sim.loop import loop_timing
-from lar_sim_node.sim.summary import Event
+from lar_sim_node.sim.summary import Event, EventLevel
 
 __all__ = ["DriveBatch", "DriveStepper"]
 
@@ -109,7 +109,7 @@ class DriveStepper:
                 if now - self.wait_since < self.timeout:
                     return
                 self.controller_lost, self.wait_since = True, None
-                events.append(Event(self.bank.t, "ERROR", "controller",
+                events.append(Event(self.bank.t, EventLevel.ERROR, "controller",
                                     f"no command for tick t = {self.bank.t:.3f} s within "
                                     f"{self.timeout} s of wall time: running on without "
                                     "commands"))
@@ -133,9 +133,9 @@ class DriveStepper:
         u, ud = self.bank.step_many(t0, cmd, n)
         if self.bank.tripped and not was:
             t = float(self.bank.tripped_at or t0)
-            events.append(Event(t, "WARN", "watchdog",
+            events.append(Event(t, EventLevel.WARN, "watchdog",
                                 f"no command for {self.bank.params.watchdog_s} s: drives ramp "
                                 "to zero speed", (("tripped_at_s", f"{t:.3f}"),)))
         elif was and not self.bank.tripped:
-            events.append(Event(t0, "OK", "watchdog", "commands again: watchdog cleared"))
+            events.append(Event(t0, EventLevel.OK, "watchdog", "commands again: watchdog cleared"))
         return DriveBatch(t0 + self.bank.period, u, ud, tuple(events))

@@ -31,18 +31,22 @@ import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from lar_controller.interface import ControllerContext
 from lar_controller.manager import ControllerManager, ControlLog
-from lar_sim_node.devices.gps import GpsEmulator, fix_lag
+from lar_sim_node.devices.gps import GpsEmulator, GpsFix, fix_lag
 from lar_sim_node.devices.sensors import sample_sensors
 from lar_sim_node.devices.winch import WinchBank, drive_rows
 from lar_sim_node.errors import LarConfigError
 from lar_sim_node.model.scenario import Scenario
 from lar_sim_node.seeds import rng_for
-from lar_sim_node.sim.summary import Event
+from lar_sim_node.sim.summary import Event, EventLevel
+
+if TYPE_CHECKING:
+    from lar_sim_node.plant import PlantOutputs
 
 __all__ = ["History", "LoopTiming", "RunResult", "controller_context", "controller_params",
            "loop_timing", "run_in_process"]
@@ -234,9 +238,9 @@ def run_in_process(scenario: Scenario, *, duration: float | None = None,
     rec = History()
     events: list[Event] = []
     lag = fix_lag(gps_latency, tm.control_rate_hz)
-    fixes: dict[int, object] = {}
+    fixes: dict[int, GpsFix] = {}
     u_last, ud_last = np.zeros(n), np.zeros(n)
-    out = None
+    out: PlantOutputs | None = None
     wall0 = time.perf_counter()
     for m in range(tm.n_periods):
         t_m = m / tm.control_rate_hz
@@ -246,14 +250,15 @@ def run_in_process(scenario: Scenario, *, duration: float | None = None,
         elif m > 0 and out is not None:
             s = sample_sensors(out, len(out.t) - 1)
             fix = fixes.pop(round((t_m - lag) * tm.control_rate_hz), None)
-            fp = fix.platform if fix is not None else np.full(3, np.nan)  # type: ignore[attr-defined]
-            fa = fix.aerostat if fix is not None else np.full(3, np.nan)  # type: ignore[attr-defined]
+            fp = fix.platform if fix is not None else np.full(3, np.nan)
+            fa = fix.aerostat if fix is not None else np.full(3, np.nan)
             cmd = manager.tick(t_m, fp, fa, u_last, ud_last, s.tether_tension, s.leash_tension,
                                s.leash_force)
         tripped_before = bank.tripped
         u_new, ud_new = bank.step_many(bank.t, cmd, tm.ticks_per_period)
         if bank.tripped and not tripped_before:
-            events.append(Event(float(bank.tripped_at), "WARN", "winch: watchdog",  # type: ignore[arg-type]
+            t_trip = bank.tripped_at if bank.tripped_at is not None else bank.t
+            events.append(Event(float(t_trip), EventLevel.WARN, "winch: watchdog",
                                 "no command for 0.5 s: ramping to zero speed"))
         samples_u = np.vstack([u_last[None, :], u_new[:-1]])
         samples_ud = np.vstack([ud_last[None, :], ud_new[:-1]])
@@ -280,18 +285,18 @@ def _params_for(scenario: Scenario, name: str,
     return resolve_controller_params(scenario, name, controller_params(scenario, name, extra))
 
 
-def _feed_gps(gps: GpsEmulator, out: object, tm: LoopTiming, fixes: dict[int, object]) -> None:
+def _feed_gps(gps: GpsEmulator, out: PlantOutputs, tm: LoopTiming,
+              fixes: dict[int, GpsFix]) -> None:
     """Feed the 100 Hz truth samples of a window to the GPS emulator (as the node does)."""
-    t = out.t  # type: ignore[attr-defined]
+    t = out.t
     for i in range(tm.truth_every - 1, len(t), tm.truth_every):
-        for f in gps.push(float(t[i]), out.platform_position[i],  # type: ignore[attr-defined]
-                          out.aerostat_position[i]):  # type: ignore[attr-defined]
+        for f in gps.push(float(t[i]), out.platform_position[i], out.aerostat_position[i]):
             fixes[round(f.t * tm.control_rate_hz)] = f
 
 
-def _slack_events(out: object, events: list[Event]) -> None:
-    slack = np.asarray(out.slack)  # type: ignore[attr-defined]
+def _slack_events(out: PlantOutputs, events: list[Event]) -> None:
+    slack = np.asarray(out.slack)
     if slack.size and slack.max() > 0:
         i = int(np.argmax(slack > 0))
-        events.append(Event(float(out.t[i]), "WARN", "plant: slack",  # type: ignore[attr-defined]
+        events.append(Event(float(out.t[i]), EventLevel.WARN, "plant: slack",
                             f"{int(slack.max())} slack elements"))

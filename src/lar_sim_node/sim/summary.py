@@ -4,12 +4,29 @@ run's event record."""
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass
+from enum import IntEnum
 
 import numpy as np
 
-__all__ = ["Event", "histories_of", "summarize"]
+__all__ = ["Event", "EventLevel", "histories_of", "horizontal_sigma", "summarize"]
+
+
+class EventLevel(IntEnum):
+    """Severity of an :class:`Event`: the ``diagnostic_msgs/DiagnosticStatus`` levels.
+
+    The same names and numbers as :class:`lar_msgs.convert.DiagLevel` (which this core
+    module cannot import: ``lar_msgs.convert`` loads the ROS message packages), so a level
+    crosses ``/diagnostics`` as ``DiagLevel(int(level))`` and back as
+    ``EventLevel(int(level))``.
+    """
+
+    OK = 0
+    WARN = 1
+    ERROR = 2
+    STALE = 3
 
 
 @dataclass(frozen=True)
@@ -21,7 +38,7 @@ class Event:
     Attributes
     ----------
     t : float  Sim time [s].
-    level : str  ``"OK"``, ``"WARN"``, ``"ERROR"`` or ``"STALE"``.
+    level : EventLevel  ``OK``, ``WARN``, ``ERROR`` or ``STALE`` (its name in JSON).
     name : str  ``"<role>: <check>"``, e.g. ``"winch: watchdog"`` (a node's own events
         name the check only; it prefixes its role when it publishes them).
     message : str  What happened.
@@ -29,7 +46,7 @@ class Event:
     """
 
     t: float
-    level: str
+    level: EventLevel
     name: str
     message: str
     values: tuple[tuple[str, str], ...] = ()
@@ -37,15 +54,38 @@ class Event:
     @property
     def is_warning(self) -> bool:
         """True unless the level is ``OK``."""
-        return self.level != "OK"
+        return self.level is not EventLevel.OK
 
     def as_dict(self) -> dict[str, object]:
-        """``{"t", "level", "name", "message"}`` (the JSON form)."""
-        return {"t": self.t, "level": self.level, "name": self.name, "message": self.message}
+        """``{"t", "level", "name", "message"}`` (the JSON form; ``level`` is its name)."""
+        return {"t": self.t, "level": self.level.name, "name": self.name,
+                "message": self.message}
 
     def line(self) -> str:
         """One line for a summary: ``"t=1.234 s winch: watchdog: no command ..."``."""
         return f"t={self.t:.3f} s {self.name}: {self.message}"
+
+
+def horizontal_sigma(sx: float, sy: float) -> float:
+    r"""Horizontal σ, the project's one definition (``docs/definitions.md``).
+
+    .. math:: \sigma_h = \sqrt{(\sigma_x^2 + \sigma_y^2) / 2}
+
+    the per-axis RMS of the x and y standard deviations ("Horiz. position" of Tables 4.2
+    and 4.3), not the magnitude √(σx² + σy²), which is √2 larger.
+
+    Parameters
+    ----------
+    sx, sy : float
+        Standard deviations of x and y, each about its own mean [any length unit, m in
+        this project].
+
+    Returns
+    -------
+    float
+        σ_h, in the unit of ``sx`` and ``sy``.
+    """
+    return math.hypot(float(sx), float(sy)) / math.sqrt(2.0)
 
 
 def histories_of(obj: object) -> dict[str, np.ndarray]:

@@ -47,12 +47,18 @@ class RowKind(Enum):
 
 
 class Verdict(Enum):
-    """How ours compares with the reference."""
+    """How ours compares with the reference.
+
+    ``SELF_CONSISTENT`` is only a study's overall verdict (:attr:`StudyReport.verdict`):
+    every row is self-consistency and every one of them agrees within its tolerance.
+    It is not a reproduction of the thesis.
+    """
 
     REPRODUCED = "REPRODUCED"
     PARTIAL = "PARTIAL"
     DIFFERS = "DIFFERS"
     MISSING_INPUT = "MISSING INPUT"
+    SELF_CONSISTENT = "SELF-CONSISTENT"
 
 
 @dataclass(frozen=True)
@@ -181,11 +187,23 @@ class StudyReport:
 
     @property
     def verdict(self) -> Verdict:
-        """The study's overall verdict: REPRODUCED only if every compared row is."""
+        """The study's overall verdict: REPRODUCED only if every compared row is.
+
+        Self-consistency rows never count as reproduction. A study with no row compared
+        against the thesis but self-consistency rows reads SELF_CONSISTENT when every one
+        of those agrees (REPRODUCED), else their PARTIAL / DIFFERS / MISSING_INPUT; a study
+        without rows reads MISSING_INPUT.
+        """
         verdicts = {r.verdict for t in self.tables for r in t.rows
                     if r.kind is not RowKind.SELF_CONSISTENCY}
         if not verdicts:
-            return Verdict.MISSING_INPUT
+            own = {r.verdict for t in self.tables for r in t.rows}
+            if own == {Verdict.REPRODUCED}:
+                return Verdict.SELF_CONSISTENT
+            if not own or own == {Verdict.MISSING_INPUT}:
+                return Verdict.MISSING_INPUT
+            return Verdict.PARTIAL if Verdict.REPRODUCED in own or Verdict.PARTIAL in own \
+                else Verdict.DIFFERS
         if verdicts == {Verdict.REPRODUCED}:
             return Verdict.REPRODUCED
         if Verdict.REPRODUCED in verdicts or Verdict.PARTIAL in verdicts:

@@ -9,6 +9,7 @@ from pathlib import Path
 import pytest
 
 from lar_sim_node.cli import main
+from lar_sim_node.studies.thesis import thesis_value
 
 
 def test_lar_config_json_shows_resolved_values_and_overrides(
@@ -21,7 +22,9 @@ def test_lar_config_json_shows_resolved_values_and_overrides(
     assert data["aerostat"]["model"] == "streamlined"
     assert data["tether_EA_N"] == pytest.approx(38e9 * math.pi * 0.003**2)
     assert len(data["winch_positions_m"]) == 3
-    assert data["platform_target_m"][2] == pytest.approx(155.7, abs=0.05)
+    # Table 4.1, flight 2 (March 23, 2004): platform height
+    height = thesis_value("table_4_1", "flight_2.platform_height").value
+    assert data["platform_target_m"][2] == pytest.approx(height, abs=0.05)
 
 
 def test_lar_config_text_and_list(capsys: pytest.CaptureFixture[str]) -> None:

@@ -33,7 +33,7 @@ def test_list_names_the_studies(with_toy, capsys) -> None:
 def test_run_writes_a_report_and_resume_uses_the_cache(with_toy, tmp_path, capsys) -> None:
     argv = ["study", "run", "toy", "--seeds", "3", "--workers", "1", "--out", str(tmp_path)]
     assert main(argv) == 0
-    assert "toy: MISSING INPUT (3 cases, 0 cached, 0 failed" in capsys.readouterr().out
+    assert "toy: SELF-CONSISTENT (3 cases, 0 cached, 0 failed" in capsys.readouterr().out
     assert main([*argv, "--resume"]) == 0
     assert "(3 cases, 3 cached, 0 failed" in capsys.readouterr().out
     assert (tmp_path / "report.md").is_file() and (tmp_path / "result.json").is_file()

@@ -1,7 +1,8 @@
 """Every user error of the ``lar`` command exits 2 with one stderr line naming the cause.
 
 Each case runs ``python -m lar_sim_node.cli`` in a subprocess, as a user would, with one
-bad input: a controller name, a seed, a duration, a scenario or a ``--set`` override.
+bad input: a controller name, a seed, a duration, a scenario, a ``--set`` override or a
+missing input file (flight record, bag, wind file).
 All of them must fail while the command line and the scenario are read, before a plant,
 a node or a design is built (each case takes about the interpreter's start-up time).
 """
@@ -62,6 +63,13 @@ CASES = [
      "configuration error", r"geometry.n_tethers: must be in \[3, 6\], got 9"),
     (["linearize", "nosuch"], "configuration error", r"nosuch: no such scenario file or name"),
     (["linearize", "calm", "--set", "wind.sped_mps=3"], "configuration error", UNKNOWN_KEY),
+    # a missing input file (relative to the empty working folder)
+    (["replay", "nosuch.csv", "--scenario", "flight_2004_03_11"], "configuration error",
+     r"flight record nosuch.csv does not exist$"),
+    (["play", "nosuch_bag"], "configuration error", r"bag nosuch_bag does not exist$"),
+    (["bag", "info", "nosuch_bag"], "configuration error", r"bag nosuch_bag does not exist$"),
+    (["wind", "psd", "nosuch.npz"], "configuration error",
+     r"nosuch.npz: not a readable wind .npz file \(.*No such file"),
     # a malformed command line is a user error too
     (["simulate", "calm", "--seed"], "usage error", r"argument --seed: expected one argument"),
 ]

@@ -30,6 +30,7 @@ from lar_sim_node.config.loader import (
 )
 from lar_sim_node.errors import LarConfigError
 from lar_sim_node.model.scenario import AerostatModel, LeashForceMode
+from lar_sim_node.studies.thesis import thesis_value
 
 CONFIG = default_config_dir()
 SCENARIOS = CONFIG / "scenarios"
@@ -39,17 +40,39 @@ EXPECTED_SCENARIOS = [
     "flight_2005_05_06", "flight_2005_05_27", "symmetric",
 ]
 
+SPRING_2004 = {"flight_2004_03_11": 1, "flight_2004_03_23": 2, "flight_2004_04_21": 3,
+               "flight_2004_06_15": 4}
+"""The Spring 2004 scenarios and their flight number in Tables 4.1 and 4.2."""
+
+
+def _spring_2004(name: str, focal: float) -> tuple[object, ...]:
+    """A row of FLIGHTS from Tables 4.1 (geometry, net lift) and 4.2 (wind) of the thesis.
+
+    ``focal`` is not printed by the thesis: the scenario's input, chosen so that
+    focal·cos(zenith) gives Table 4.1's platform height (checked below)."""
+    k = SPRING_2004[name]
+
+    def t41(key: str) -> float:
+        return thesis_value("table_4_1", f"flight_{k}.{key}").value
+
+    def t42(key: str) -> float:
+        return thesis_value("table_4_2", f"flight_{k}.{key}").value
+
+    return (name, "plasma_6mm", t41("base_radius"), t41("zenith"), t41("azimuth"), focal,
+            t41("net_lift"), t42("wind_speed"), t42("wind_direction"),
+            t42("turbulence_intensity"), ("none", 0, 0, 0))
+
+
 # file, tether, R_B [m], zenith [deg], azimuth [deg], focal [m], net lift [N], U [m/s],
-# direction [deg], turbulence intensity, controller (name, kp, ki, kd)
+# direction [deg], turbulence intensity, controller (name, kp, ki, kd). The 2004 flights
+# from the thesis' tables; the 2005 flights, symmetric and calm echo their scenario files
+# (configuration inputs: the thesis gives R_B, zenith and the field gains in the text of
+# chapter 5, and the net lift, focal length and direction are assumed; see the YAML).
 FLIGHTS = [
-    ("flight_2004_03_11", "plasma_6mm", 250, 2, -101, 175.5, 1913, 4.94, 185, 0.14,
-     ("none", 0, 0, 0)),
-    ("flight_2004_03_23", "plasma_6mm", 250, 29, -40, 178.0, 1717, 4.49, 203, 0.06,
-     ("none", 0, 0, 0)),
-    ("flight_2004_04_21", "plasma_6mm", 400, 29, -40, 171.7, 1825, 3.15, 174, 0.10,
-     ("none", 0, 0, 0)),
-    ("flight_2004_06_15", "plasma_6mm", 400, 2, -101, 172.9, 2325, 3.75, 185, 0.16,
-     ("none", 0, 0, 0)),
+    _spring_2004("flight_2004_03_11", 175.5),
+    _spring_2004("flight_2004_03_23", 178.0),
+    _spring_2004("flight_2004_04_21", 171.7),
+    _spring_2004("flight_2004_06_15", 172.9),
     ("flight_2005_05_06", "plasma_5mm", 364, 0, 0, 175.0, 2178.2, 1.2, 180, 0.21,
      ("pid", 0.3, 0.05, 0.05)),
     ("flight_2005_05_27", "plasma_5mm", 364, 50, -40, 175.0, 2178.2, 4.0, 180, 0.23,
@@ -60,8 +83,8 @@ FLIGHTS = [
 ]
 
 # Table 4.1 platform heights: focal_length * cos(zenith) must give them back
-PLATFORM_HEIGHT = {"flight_2004_03_11": 175.4, "flight_2004_03_23": 155.7,
-                   "flight_2004_04_21": 150.2, "flight_2004_06_15": 172.8}
+PLATFORM_HEIGHT = {name: thesis_value("table_4_1", f"flight_{k}.platform_height").value
+                   for name, k in SPRING_2004.items()}
 
 
 @pytest.fixture

@@ -136,7 +136,7 @@ def test_loading_functions_match() -> None:
     eta = np.random.default_rng(5).uniform(0.0, np.pi / 2, 200)
     fp, fq = loading_functions(eta)
     for k in range(len(eta)):
-        kp, kq = kn._loading(np.cos(eta[k]), np.sin(eta[k]))
+        kp, kq = kn.loading(np.cos(eta[k]), np.sin(eta[k]))
         assert kp == pytest.approx(fp[k], abs=1e-12)
         assert abs(kq - fq[k]) <= FQ_SLOPE * ETA_ERR
 

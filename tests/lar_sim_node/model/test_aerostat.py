@@ -235,15 +235,21 @@ def test_trim_rotates_with_the_wind(P_bob):
 
 
 def test_trim_blow_down_in_flight_1_wind_is_in_the_range_of_table_4_4():
-    """Flight 1: 4.94 m/s at the platform (175.4 m), aerostat near 337 m, net lift 1913 N.
-    Table 4.4: leash angle 6.9 deg measured, 5.7 deg simulated."""
-    P = A.pack_params(params("bob", net_lift_N=1913.0), ENV, CABLE_CD)
-    U = 4.94 * (337.0 / 175.4) ** 0.30
+    """Flight 1: the Table 4.2 wind at the platform (Table 4.1 height), the aerostat at
+    Table 4.4's measured height, Table 4.1's net lift. Table 4.4: leash angle 6.9 deg
+    measured, 5.7 deg simulated."""
+    from lar_sim_node.studies.thesis import thesis_value
+
+    lift = thesis_value("table_4_1", "flight_1.net_lift").value
+    h_p = thesis_value("table_4_1", "flight_1.platform_height").value
+    z_a = thesis_value("table_4_4", "flight_1.z_a.exp").value
+    P = A.pack_params(params("bob", net_lift_N=lift), ENV, CABLE_CD)
+    U = thesis_value("table_4_2", "flight_1.wind_speed").value * (z_a / h_p) ** 0.30
     tr = A.aerostat_trim(np.array([-U, 0.0, 0.0]), P)
     gamma = math.degrees(tr.leash_angle)
     assert 5.0 < gamma < 9.0  # ours: 7.9 deg at the aerostat end of the leash
     assert math.degrees(tr.euler[1]) == pytest.approx(-6.6, abs=0.5)  # nose up 6.6 deg
-    assert tr.force[2] > 1913.0  # the pitched hull adds aerodynamic lift
+    assert tr.force[2] > lift  # the pitched hull adds aerodynamic lift
 
 
 def test_trim_sphere(P_sphere):

@@ -23,6 +23,7 @@ from lar_sim_node.model.environment import Environment
 from lar_sim_node.model.scenario import AerostatModel, AerostatParams, Scenario
 from lar_sim_node.plant import Plant, build_scenario_wind
 from lar_sim_node.seeds import rng_for
+from lar_sim_node.sim.summary import horizontal_sigma
 from lar_sim_node.statics.equilibrium import StaticSolution, solve_static
 from lar_sim_node.studies.thesis import thesis_value
 from lar_wind.field import WindField, build_wind_field
@@ -262,7 +263,7 @@ class FlightStats:
     @staticmethod
     def horizontal(std: np.ndarray) -> float:
         """Per-axis RMS of the x and y standard deviations (Table 4.2's 'horiz.')."""
-        return float(np.sqrt(0.5 * (std[0] ** 2 + std[1] ** 2)))
+        return horizontal_sigma(std[0], std[1])
 
     @property
     def reduction_h(self) -> float:

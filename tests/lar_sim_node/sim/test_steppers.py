@@ -9,6 +9,7 @@ from lar_sim_node.config.loader import load_scenario
 from lar_sim_node.sim.drive_stepper import DriveStepper
 from lar_sim_node.sim.loop import run_in_process
 from lar_sim_node.sim.plant_stepper import Lateness, PlantStepper
+from lar_sim_node.sim.summary import EventLevel
 
 STEADY = ["wind.turbulence_intensity=0.0"]
 
@@ -76,13 +77,13 @@ def test_drives_wait_for_the_command_then_run_on_without(scenario) -> None:  # t
     assert list(d.lockstep(now=1.0)) == []  # waits (1 s < 2 s) for command 1
     assert list(d.lockstep(now=2.5)) == []  # 2 s are counted from the first wait (1 s)
     (b1,) = d.lockstep(now=3.5)  # gave up: running on without commands
-    assert [(e.level, e.name) for e in b1.events] == [("ERROR", "controller")]
+    assert [(e.level, e.name) for e in b1.events] == [(EventLevel.ERROR, "controller")]
     assert "no command for tick t = 0.100 s within 2.0 s" in b1.events[0].message
     d.on_clock(0.6, wall=0.0)
     later = list(d.lockstep(now=4.0))  # lost: no more waiting, the watchdog trips
     assert len(later) == 5
     trips = [e for b in later for e in b.events]
-    assert [(e.level, e.name) for e in trips] == [("WARN", "watchdog")]
+    assert [(e.level, e.name) for e in trips] == [(EventLevel.WARN, "watchdog")]
     assert trips[0].values == (("tripped_at_s", f"{trips[0].t:.3f}"),)
     assert d.on_command(np.full(3, 0.01)) is True  # back: this command is for the next tick
     assert d.inbox.keys("command") == [d.inbox.window]

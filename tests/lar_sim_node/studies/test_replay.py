@@ -197,7 +197,7 @@ def test_cli_replay_errors_are_one_line(tmp_path: Path,
 
     cut = tmp_path / "cut.csv"
     cut.write_text((FLIGHTS / "flight_2005_05_06_synthetic.csv").read_text()[:4000])
-    assert main(["replay", str(cut), "--scenario", "flight_2005_05_06"]) == 1
+    assert main(["replay", str(cut), "--scenario", "flight_2005_05_06"]) == 2  # a user error
     err = capsys.readouterr().err.strip()
     assert "\n" not in err and "file cut off?" in err and err.startswith("lar replay: ")
     ok = tmp_path / "ok.csv"

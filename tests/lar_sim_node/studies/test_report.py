@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import json
 
-from lar_sim_node.studies.base import ReportTable, Row, RowKind, Verdict
+from lar_sim_node.studies.base import ReportTable, Row, RowKind, StudyReport, Verdict
 from lar_sim_node.studies.catalog import toy
 from lar_sim_node.studies.engine import EngineOptions
 from lar_sim_node.studies.report import format_row, render_table, write_index
@@ -38,6 +38,24 @@ def test_an_asymmetric_interval_and_missing_reference() -> None:
     assert format_row(row)[2:5] == ["1 [0.5, 2]", "—", "—"]
 
 
+def test_the_study_verdict_never_counts_self_consistency_as_reproduction() -> None:
+    def report(*rows: Row) -> StudyReport:
+        return StudyReport((ReportTable("t", rows),))
+
+    def self_row(verdict: Verdict) -> Row:
+        return Row("s", "-", 1.0, RowKind.SELF_CONSISTENCY, verdict)
+
+    sim_ok = Row("f", "Hz", 0.1, RowKind.THESIS_SIMULATION, Verdict.REPRODUCED, reference=0.1)
+    assert report(sim_ok, self_row(Verdict.DIFFERS)).verdict is Verdict.REPRODUCED
+    assert report(SIM, SELF).verdict is Verdict.PARTIAL
+    assert report(SELF, self_row(Verdict.REPRODUCED)).verdict is Verdict.SELF_CONSISTENT
+    assert report(SELF, self_row(Verdict.DIFFERS)).verdict is Verdict.PARTIAL
+    assert report(self_row(Verdict.DIFFERS)).verdict is Verdict.DIFFERS
+    assert report(self_row(Verdict.MISSING_INPUT)).verdict is Verdict.MISSING_INPUT
+    assert StudyReport(()).verdict is Verdict.MISSING_INPUT
+    assert Verdict.SELF_CONSISTENT.value == "SELF-CONSISTENT"
+
+
 def test_result_json_carries_rows_and_provenance(tmp_path) -> None:
     cases = [toy.make_case(s, 500) for s in range(3)]
     run_study(toy.STUDY, RunOptions(tmp_path, seeds=3, engine=EngineOptions(workers=1)),
@@ -61,6 +79,6 @@ def test_the_index_has_one_line_per_study(tmp_path) -> None:
     target = tmp_path / "docs" / "studies.md"
     text = write_index(tmp_path / "runs", (toy.STUDY,), target)
     lines = [line for line in text.splitlines() if line.startswith("| `")]
-    assert len(lines) == 1 and lines[0].startswith("| `toy` | — | MISSING INPUT |")
+    assert len(lines) == 1 and lines[0].startswith("| `toy` | — | SELF-CONSISTENT |")
     assert "](../runs/toy/report.md)" in lines[0]
     assert target.read_text() == text

@@ -37,6 +37,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from lar_msgs.errors import UserError
 from lar_sim_node.errors import LarError
 from lar_sim_node.model.leash_force import leash_force as _eq_4_2
 
@@ -46,8 +47,13 @@ POS_COLS = ("x", "y", "z")
 """Axis suffixes of the position columns (``platform_x_m`` ...)."""
 
 
-class FlightDataError(LarError, ValueError):
-    """A flight CSV (or a bag being exported) does not follow the schema."""
+class FlightDataError(LarError, UserError, ValueError):
+    """A flight CSV (or a bag being exported) does not follow the schema.
+
+    A user error (exit 2): the record the user gave is missing, unreadable or malformed
+    (missing columns, a cut-off line, too few samples); the message names the file and what
+    is wrong with it.
+    """
 
 
 def leash_force(

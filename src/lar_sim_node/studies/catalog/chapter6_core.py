@@ -18,8 +18,10 @@ statistics after the first 30 s. One case per (controller, rate, preset):
 * ``noisy`` — PID, FF+LQG and FF+PID with the measurement noise.
 
 The record: seed 0 is the shipped ``data/chapter6_may27_synthetic.csv``; seed k > 0 a new
-realisation of the same Table 6.3 Gauss–Markov processes (``--seeds N`` gives an
-ensemble over disturbance realisations). Neither is the May 27, 2005 measurement.
+realisation of the same Table 6.3 Gauss–Markov processes, drawn from its own stream
+(independent of the other seeds' and of the run's measurement noise). ``--seeds N``
+(default 3, also with ``--fast``) gives an ensemble over disturbance realisations and each
+σ row its 95 % interval. None is the May 27, 2005 measurement.
 """
 
 from __future__ import annotations
@@ -49,8 +51,13 @@ __all__ = ["STUDY", "aggregate", "cases", "run_case"]
 SCENARIO = "chapter6_may27"
 SKIP_S = 30.0
 TOL = 0.2
-"""σ of one record: a 600-s σ of one realisation of the Table 6.3 processes scatters by
-±10–20 % (issue 11), and the thesis' May 27 record is one realisation."""
+"""σ of one record: the 600-s σ of one realisation of the Table 6.3 processes scatters by
+±10–20 % from one realisation to the next (the spread over seeds that motivated the
+studies' seed ensembles), and the thesis' May 27 record is one realisation."""
+RECORD_STREAM = 63
+"""Second entropy word of a seed's leash-force record (``SeedSequence([seed, 63])``), so
+that the record of seed k is independent of the measurement noise, which
+:func:`~lar_sim_node.studies.chapter6.simulate_linear` draws from ``default_rng(k)``."""
 
 # (controller, rate [Hz], preset) → the thesis rows it stands beside
 CASES: dict[tuple[str, float, str], tuple[str, ...]] = {
@@ -114,9 +121,10 @@ def _record(sc: Any, seed: int, duration: float) -> Any:
 
     if seed == 0:
         return read_force_record(str(sc.leash_force.series_file))
+    rng = np.random.default_rng(np.random.SeedSequence([seed, RECORD_STREAM]))
     return gauss_markov_record(TABLE_6_3, duration=duration + 10.0, rate_hz=10.0,
                                mass=sc.platform.mass, mean_N=sc.leash_force.steady,
-                               rng=np.random.default_rng(seed), fade_in_s=20.0)
+                               rng=rng, fade_in_s=20.0)
 
 
 def run_case(case: Case) -> dict[str, Any]:
@@ -231,6 +239,6 @@ STUDY = Study(
     run_case=run_case,
     aggregate=aggregate,
     fast=False,
-    default_seeds=1,
+    default_seeds=3,
     tags=("linear", "control"),
 )

@@ -21,10 +21,14 @@ eq. 3.33) and of the nonlinear plant (:class:`lar_sim_node.plant.Plant`, 1 ms st
   noise, and noise-free measurements. It is the same controller in both loops, not the
   thesis' controller.
 
-Rows: RMS(linear − nonlinear) / RMS(nonlinear) per axis, and σ_linear/σ_nonlinear.
-Where the thesis states its own agreement (Figures 3.8, 6.6, 6.8) the row is *thesis
-simulation* against perfect agreement (0) with a tolerance read from its words; the
-tether-only zero-input case is *self-consistency*.
+Rows: RMS(linear − nonlinear) / RMS(nonlinear) per axis (target 0), and
+σ_linear/σ_nonlinear (target 1). Every row is *self-consistency* (docs/definitions.md: our
+model against itself), with no reference and no Δ: the thesis prints no number for these
+comparisons. For Figure 3.8 it states only that its own two models agree ("excellent
+agreement", quoted in the row note) without a criterion; Figures 6.6 and 6.8 run here on
+the synthetic Table 6.3 record, not the May 27 measurement. The verdict of a row says
+whether our two models agree within the tolerance in its note (ours, guided by the thesis'
+words); the study's verdict is SELF-CONSISTENT when all do.
 """
 
 from __future__ import annotations
@@ -56,16 +60,20 @@ SAMPLE_S = 0.05
 KG_SIGMA_GPS_M = 0.02
 """σ_GPS assumed by the Kalman filter of ``fig6_8`` [m] (noise-free measurements)."""
 
-TOLERANCES: dict[str, tuple[float, RowKind, str]] = {
-    "fig3_8_full": (0.10, RowKind.THESIS_SIMULATION,
-                    "thesis: 'excellent agreement' (curves overlay): 10 % of the response RMS"),
-    "fig3_8_tether": (0.10, RowKind.SELF_CONSISTENCY,
-                      "not in the thesis; same 10 % as Figure 3.8"),
-    "fig6_6": (0.25, RowKind.THESIS_SIMULATION,
-               "thesis: linear 'slightly' under (x, y) / over (z), 'not significant': 25 %"),
-    "fig6_8": (0.25, RowKind.THESIS_SIMULATION,
-               "thesis: 'consistent with the uncontrolled case' (Figure 6.6): 25 %"),
+TOLERANCES: dict[str, tuple[float, str]] = {
+    "fig3_8_full": (0.10, "our linear vs our nonlinear model; section 3.8.1 says only 'The "
+                          "results show excellent agreement between the zero-input response "
+                          "of the nonlinear and linear models' (no criterion): 10 % is ours"),
+    "fig3_8_tether": (0.10, "our linear vs our nonlinear model; not in the thesis; same 10 % "
+                            "as Figure 3.8"),
+    "fig6_6": (0.25, "our linear vs our nonlinear model on the synthetic Table 6.3 record; "
+                     "the thesis: linear 'slightly' under (x, y) / over (z), 'not "
+                     "significant' (no number): 25 % is ours"),
+    "fig6_8": (0.25, "our linear vs our nonlinear model on the synthetic Table 6.3 record; "
+                     "the thesis: 'consistent with the uncontrolled case' (no number): 25 % "
+                     "is ours"),
 }
+"""Relative tolerance [-] of each case's rows and where it comes from (the row note)."""
 
 
 def cases(seeds: int, fast: bool) -> list[Case]:
@@ -188,16 +196,16 @@ def aggregate(results: Mapping[str, CaseResult], out_dir: Path) -> StudyReport:
         if r is None or not r.ok:
             continue
         v = r.values or {}
-        tol, kind, why = TOLERANCES[key]
+        tol, why = TOLERANCES[key]
         rows = []
         for k, ax in enumerate("xyz"):
-            rows.append(Row(f"RMS(lin − nonlin)/RMS(nonlin), {ax}", "-", v["rel_rms_diff"][k],
-                            kind, relative_verdict(v["rel_rms_diff"][k], 0.0, tol),
-                            reference=0.0, note=why))
+            rows.append(Row(f"RMS(lin − nonlin)/RMS(nonlin), {ax} (target 0)", "-",
+                            v["rel_rms_diff"][k], RowKind.SELF_CONSISTENCY,
+                            relative_verdict(v["rel_rms_diff"][k], 0.0, tol), note=why))
         for k, ax in enumerate("xyz"):
-            rows.append(Row(f"σ_linear/σ_nonlinear, {ax}", "-", v["sigma_ratio"][k],
-                            kind, relative_verdict(v["sigma_ratio"][k], 1.0, tol),
-                            reference=1.0,
+            rows.append(Row(f"σ_linear/σ_nonlinear, {ax} (target 1)", "-", v["sigma_ratio"][k],
+                            RowKind.SELF_CONSISTENCY,
+                            relative_verdict(v["sigma_ratio"][k], 1.0, tol),
                             note=f"{why}; σ_nonlinear = {v['sigma_nonlinear_mm'][k]:.1f} mm"))
         cap = ("synthetic Table 6.3 record, not the May 27 measurement" if "6_" in key else
                "steady 5 m/s wind, platform displaced 0.05 m in x, y, z")

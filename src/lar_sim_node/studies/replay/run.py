@@ -49,6 +49,7 @@ import numpy as np
 from lar_sim_node.errors import LarConfigError, LarError
 from lar_sim_node.io.flight import FlightDataError, FlightRecord, bag_to_flight, read_flight_csv
 from lar_sim_node.model.scenario import Scenario
+from lar_sim_node.sim.summary import horizontal_sigma
 
 __all__ = [
     "ControllerChoice",
@@ -243,7 +244,7 @@ class LeashDirection(StrEnum):
 def _leash_drag(c: np.ndarray, mid: np.ndarray, scenario: Scenario) -> np.ndarray:
     """Drag [N] (k, 3) of the whole leash, at rest along ``c``, in the mean wind at
     ``mid`` (eqs. 3.1–3.2 with the kernel's loading functions)."""
-    from lar_sim_node.kernels.tethers import _loading
+    from lar_sim_node.kernels.tethers import loading
     from lar_sim_node.plant import build_scenario_wind
 
     wind = build_scenario_wind(scenario, duration=1.0, steady=True)
@@ -259,7 +260,7 @@ def _leash_drag(c: np.ndarray, mid: np.ndarray, scenario: Scenario) -> np.ndarra
         vq = float(v @ q)
         n = v - vq * q
         vn = float(np.linalg.norm(n))
-        fp, fq = _loading(abs(vq) / math.sqrt(v2), vn / math.sqrt(v2))
+        fp, fq = loading(abs(vq) / math.sqrt(v2), vn / math.sqrt(v2))
         K = 0.5 * scenario.environment.rho_air * ln.drag_coefficient * ln.diameter \
             * scenario.leash_length * v2
         out[k] = (-K * fp / vn * n if vn > 1e-12 else 0.0) - K * fq * math.copysign(1.0, vq) * q
@@ -345,10 +346,9 @@ def _statistics(t: np.ndarray, sel: np.ndarray, meas_p: np.ndarray, sim_p: np.nd
             f"platform_{ax}", "m", _std(tw, meas_p[sel, j], dz), _std(tw, sim_p[sel, j], dz),
             _std(tw, truth_p[sel, j], dz), float(np.mean(meas_p[sel, j])),
             float(np.mean(sim_p[sel, j]))))
-    # σ_horizontal = √((σx² + σy²)/2), the project's one definition (docs/definitions.md)
-    hm = math.hypot(out[0].measured_std, out[1].measured_std) / math.sqrt(2.0)
-    hs = math.hypot(out[0].simulated_std, out[1].simulated_std) / math.sqrt(2.0)
-    ht = math.hypot(out[0].simulated_truth_std, out[1].simulated_truth_std) / math.sqrt(2.0)
+    hm = horizontal_sigma(out[0].measured_std, out[1].measured_std)
+    hs = horizontal_sigma(out[0].simulated_std, out[1].simulated_std)
+    ht = horizontal_sigma(out[0].simulated_truth_std, out[1].simulated_truth_std)
     out.insert(3, Statistic("platform_horizontal", "m", hm, hs, ht, math.nan, math.nan))
     for i in range(meas_T.shape[1]):
         sm = _std(tw, sim_T[sel, i], False)

@@ -86,7 +86,7 @@ def test_cli_import_and_export(tmp_path: Path, capsys: pytest.CaptureFixture[str
         text=True,
         check=False,
     )
-    assert out.returncode == 1
+    assert out.returncode == 2  # a malformed input record is a user error
     assert "no tether load-cell columns" in out.stderr and "Traceback" not in out.stderr
     assert not (tmp_path / "b2").exists()
 

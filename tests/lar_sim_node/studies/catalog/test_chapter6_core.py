@@ -54,12 +54,39 @@ def test_none_and_pid_rows_and_honest_labels(tmp_path):
 
 
 def test_seed_gives_a_new_realisation_of_table_6_3():
+    import numpy as np
+
+    from lar_controller.design.gauss_markov import TABLE_6_3
     from lar_sim_node.config.loader import load_scenario
+    from lar_sim_node.studies.chapter6 import gauss_markov_record
 
     sc = load_scenario(chapter6_core.SCENARIO)
-    a, b = chapter6_core._record(sc, 0, 60.0), chapter6_core._record(sc, 1, 60.0)
+    a, b, c = (chapter6_core._record(sc, k, 60.0) for k in range(3))
     assert abs(a.w[:, 2].mean() - b.w[:, 2].mean()) < 50.0  # same mean force [N]
     assert not (len(a.t) == len(b.t) and (a.w == b.w).all())
+    assert not np.allclose(b.w, c.w)
+    # not the stream of the run's measurement noise (simulate_linear: default_rng(seed))
+    same_stream = gauss_markov_record(TABLE_6_3, duration=70.0, rate_hz=10.0,
+                                      mass=sc.platform.mass, mean_N=sc.leash_force.steady,
+                                      rng=np.random.default_rng(1), fade_in_s=20.0)
+    assert same_stream.w.shape == b.w.shape and not np.allclose(same_stream.w, b.w)
+
+
+def test_default_ensemble_gives_sigma_rows_an_interval(tmp_path):
+    assert STUDY.default_seeds == 3
+    assert len(STUDY.cases(STUDY.default_seeds, True)) == 3 * len(STUDY.cases(1, True))
+    stub = {"sigma_mm": [2.0, 3.0, 40.0], "max_command_mps": 0.0,
+            "closed_loop_max_abs_eig": None}
+    results = {}
+    for seed, sz in enumerate((38.0, 40.0, 42.0)):
+        c = _case("none_10hz_v0", 60.0, seed=seed)
+        results[c.key] = CaseResult(c, {**stub, "sigma_mm": [2.0, 3.0, sz]})
+    report = STUDY.aggregate(results, tmp_path)
+    r = next(r for t in report.tables for r in t.rows if r.label == "σ_z, none 10 Hz (v0)")
+    assert r.ours == pytest.approx(40.0) and r.ci95 is not None
+    lo, hi = r.ci95
+    assert lo < 38.0 and hi > 42.0  # t(2) = 4.30: half-width 4.30 · 2/√3 ≈ 4.97 mm
+    assert hi - lo == pytest.approx(2 * 4.302653 * 2.0 / 3 ** 0.5, rel=1e-5)
 
 
 @pytest.mark.slow

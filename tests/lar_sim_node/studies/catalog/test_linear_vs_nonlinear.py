@@ -39,12 +39,34 @@ def test_zero_input_and_uncontrolled_agree_and_failure_is_named(tmp_path):
     results["fig6_8"] = CaseResult(broken, None, "LarError: diverged")
     report = STUDY.aggregate(results, tmp_path)
     assert any("fig6_8" in n and "diverged" in n for n in report.notes)
-    kinds = {t.title.split(":")[0]: t.rows[0].kind for t in report.tables}
-    assert kinds["Figure 6.6"] is RowKind.THESIS_SIMULATION
-    assert kinds["Zero-input response, tether-only model (not in the thesis)"] is \
-        RowKind.SELF_CONSISTENCY
-    assert all(r.verdict is Verdict.REPRODUCED for t in report.tables for r in t.rows)
+    # our model against itself: self-consistency, no thesis reference, no Δ
+    rows = [r for t in report.tables for r in t.rows]
+    assert len(rows) == 12
+    assert all(r.kind is RowKind.SELF_CONSISTENCY and r.reference is None and r.delta is None
+               for r in rows)
+    assert all(r.verdict is Verdict.REPRODUCED for r in rows)
+    assert report.verdict is Verdict.SELF_CONSISTENT
+    f66 = next(t for t in report.tables if t.title.startswith("Figure 6.6"))
+    assert all("synthetic Table 6.3 record" in r.note and "25 % is ours" in r.note
+               for r in f66.rows)
     assert len(report.figures) == 2 and all(p.exists() for p in report.figures)
+
+
+def test_figure_3_8_rows_quote_the_thesis_and_a_disagreement_is_not_hidden(tmp_path):
+    t = [0.0, 1.0]
+    good = {"t": t, "linear_m": [[0.0] * 3] * 2, "nonlinear_m": [[0.0] * 3] * 2,
+            "rel_rms_diff": [0.02, 0.03, 0.04], "sigma_ratio": [1.0, 0.99, 1.01],
+            "sigma_nonlinear_mm": [5.0, 5.0, 5.0]}
+    bad = {**good, "rel_rms_diff": [0.02, 0.5, 0.04]}
+    c = _short("fig3_8_full", 1.0)
+    report = STUDY.aggregate({c.key: CaseResult(c, good)}, tmp_path)
+    assert report.verdict is Verdict.SELF_CONSISTENT
+    note = report.tables[0].rows[0].note
+    assert "'The results show excellent agreement between the zero-input response" in note
+    assert "no criterion" in note and "10 % is ours" in note
+    report = STUDY.aggregate({c.key: CaseResult(c, bad)}, tmp_path)
+    assert report.tables[0].rows[1].verdict is Verdict.DIFFERS
+    assert report.verdict is Verdict.PARTIAL  # five rows agree, one does not
 
 
 @pytest.mark.slow

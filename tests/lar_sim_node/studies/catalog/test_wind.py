@@ -9,6 +9,7 @@ import pytest
 
 from lar_sim_node.studies.base import CaseResult, RowKind, Verdict
 from lar_sim_node.studies.catalog.wind import STUDY, printed_eq_3_27
+from lar_sim_node.studies.thesis import thesis_value
 from lar_wind.statistics import intensity_esdu, intensity_ratios
 
 
@@ -39,8 +40,9 @@ def test_rows_figures_and_kinds(results, tmp_path):
     sc = rows["flight_1 σ_u/U at the platform"]
     assert sc.kind is RowKind.SELF_CONSISTENCY and sc.delta is None
     # the shipped ratios are not eq. 3.27: reported as DIFFERS beside the printed values
-    ship = rows["flight_1 σ_v/σ_u at the aerostat (Table 4.4 z_a), 337.36 m, shipped"]
-    assert ship.ours == 1.0 and ship.reference == pytest.approx(0.8 + 337.36 / 100)
+    z_a = thesis_value("table_4_4", "flight_1.z_a.exp")
+    ship = rows[f"flight_1 σ_v/σ_u at the aerostat (Table 4.4 z_a), {z_a.value:g} m, shipped"]
+    assert ship.ours == 1.0 and ship.reference == pytest.approx(0.8 + z_a.value / 100)
     assert ship.verdict is Verdict.DIFFERS and "in-sample" in ship.note
 
 
