@@ -84,12 +84,14 @@ def _heights(text: str | None, h_ref: float) -> np.ndarray:
 
 
 def _generate(args: argparse.Namespace) -> int:
+    from lar_sim_node.cli.common import output_file
     from lar_sim_node.config.loader import scenario_from_args
     from lar_sim_node.plant import build_scenario_wind
     from lar_wind.statistics import scale_lengths
 
     sc = scenario_from_args(args)
     seed = sc.simulation.seed if args.seed is None else args.seed
+    out = output_file(args.out if args.out else f"wind_{sc.name}_seed{seed}.npz")
     field = build_scenario_wind(sc, duration=args.duration, seed=seed)
     w = sc.wind
     heights = _heights(args.heights, w.reference_height)
@@ -106,7 +108,6 @@ def _generate(args: argparse.Namespace) -> int:
     else:
         sig = np.zeros((heights.size, 3))
     L = np.column_stack(scale_lengths(heights, w.boundary_layer_height))
-    out = Path(args.out) if args.out else Path(f"wind_{sc.name}_seed{seed}.npz")
     meta = {
         "scenario": sc.name, "source": sc.source_path, "seed": int(seed),
         "duration_s": float(args.duration), "dt_s": float(args.dt),
@@ -146,10 +147,12 @@ def _load_npz(path: str) -> dict[str, np.ndarray]:
 def _psd(args: argparse.Namespace) -> int:
     from scipy import signal
 
+    from lar_sim_node.cli.common import output_file
     from lar_sim_node.studies.figures import gust_psd_figure, inertial_slope
     from lar_wind.spectra import psd
 
     d = _load_npz(args.file)
+    out = output_file(args.out if args.out else Path(args.file).with_suffix(".png"))
     heights = d["heights"]
     if args.height is None:
         k = int(d["reference_index"]) if "reference_index" in d else heights.size // 2
@@ -176,7 +179,6 @@ def _psd(args: argparse.Namespace) -> int:
     fig = gust_psd_figure(f, S, X, targets, sig, band,
                           f"Gust PSD at {heights[k]:g} m — {meta.get('scenario', '')} "
                           f"(seed {meta.get('seed', '?')}, {t[-1] - t[0]:g} s)")
-    out = Path(args.out) if args.out else Path(args.file).with_suffix(".png")
     fig.savefig(out, dpi=110)
     print(f"wrote {out}: height {heights[k]:g} m, inertial-range slopes "
           f"u {slopes[0]:.3f}, v {slopes[1]:.3f}, w {slopes[2]:.3f} (von Kármán -1.667)")

@@ -8,10 +8,12 @@ import logging
 import sys
 import time
 from collections.abc import Mapping
+from pathlib import Path
 
+from lar_sim_node.errors import LarConfigError
 from lar_sim_node.io.jsonable import to_jsonable
 
-__all__ = ["Progress", "configure_logging", "emit"]
+__all__ = ["Progress", "configure_logging", "emit", "output_file"]
 
 
 def configure_logging(level: int = logging.INFO) -> None:
@@ -34,6 +36,27 @@ class _StderrHandler(logging.StreamHandler):  # type: ignore[type-arg]
     def emit(self, record: logging.LogRecord) -> None:
         self.stream = sys.stderr
         super().emit(record)
+
+
+def output_file(path: str | Path, option: str = "--out") -> Path:
+    """``path`` ready to be written: its folder created, checked before any work is done.
+
+    Raises :class:`LarConfigError` (exit 2, one line) naming ``option`` when the folder
+    cannot be created or written, or ``path`` is a directory.
+    """
+    out = Path(path)
+    try:
+        out.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise LarConfigError(f"{option} {out}: cannot create its folder "
+                             f"({exc.strerror or exc})") from None
+    if out.is_dir():
+        raise LarConfigError(f"{option} {out}: is a directory, expected a file name")
+    import os
+
+    if not os.access(out.parent, os.W_OK):
+        raise LarConfigError(f"{option} {out}: folder {out.parent} is not writable")
+    return out
 
 
 def _fmt(v: object) -> str:

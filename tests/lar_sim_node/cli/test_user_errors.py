@@ -68,6 +68,8 @@ CASES = [
      r"flight record nosuch.csv does not exist$"),
     (["play", "nosuch_bag"], "configuration error", r"bag nosuch_bag does not exist$"),
     (["bag", "info", "nosuch_bag"], "configuration error", r"bag nosuch_bag does not exist$"),
+    (["wind", "generate", "calm", "--duration", "5", "--out", str(REPO / "README.md" / "w.npz")],
+     "configuration error", r"README.md/w.npz: cannot create its folder"),
     (["wind", "psd", "nosuch.npz"], "configuration error",
      r"nosuch.npz: not a readable wind .npz file \(.*No such file"),
     # a malformed command line is a user error too
