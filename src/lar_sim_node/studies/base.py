@@ -277,9 +277,11 @@ def relative_verdict(ours: float, reference: float | None, tol: float, *,
                      partial_factor: float = 2.0) -> Verdict:
     """Verdict of ``ours`` against ``reference`` with a relative tolerance.
 
-    REPRODUCED when the band ``reference·(1 ± tol)`` meets our value, or our 95 %
-    interval when there is one; PARTIAL within ``partial_factor·tol``; else DIFFERS.
-    MISSING_INPUT when there is no reference or our value is not finite.
+    REPRODUCED when our value (the ensemble mean) lies in the band
+    ``reference·(1 ± tol)``; PARTIAL when only our 95 % interval reaches that band, or
+    the value lies within ``partial_factor·tol``; else DIFFERS. The interval can lift a
+    row to PARTIAL but never to REPRODUCED, so a wide ensemble is not taken for
+    agreement. MISSING_INPUT when there is no reference or our value is not finite.
 
     Parameters
     ----------
@@ -299,11 +301,11 @@ def relative_verdict(ours: float, reference: float | None, tol: float, *,
     ref = float(reference)
     scale = abs(ref) if ref != 0.0 else 1.0
 
-    def gap(t: float) -> bool:
-        return hi >= ref - t * scale and lo <= ref + t * scale
+    def meets(a: float, b: float, t: float) -> bool:
+        return b >= ref - t * scale and a <= ref + t * scale
 
-    if gap(tol):
+    if meets(ours, ours, tol):
         return Verdict.REPRODUCED
-    if gap(partial_factor * tol):
+    if meets(lo, hi, tol) or meets(ours, ours, partial_factor * tol):
         return Verdict.PARTIAL
     return Verdict.DIFFERS
