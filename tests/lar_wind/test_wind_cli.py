@@ -72,7 +72,7 @@ def test_psd_png_and_fit_round_trip(tmp_path: Path, capsys: pytest.CaptureFixtur
         (["wind", "generate", "flight_2004_03_11", "--duration", "5", "--set",
           "wind.turbulence_intensity=-1"], 2, r"wind.turbulence_intensity: must be in \[0, 1\]"),
         (["wind", "fit", "nowhere.csv"], 2, r"wind record nowhere.csv: cannot read"),
-        (["wind", "psd", "nowhere.npz"], 1, r"nowhere.npz: not a readable wind .npz file"),
+        (["wind", "psd", "nowhere.npz"], 2, r"nowhere.npz: not a readable wind .npz file"),
     ],
 )
 def test_cli_errors_are_one_line(argv: list[str], status: int, match: str,
@@ -91,5 +91,5 @@ def test_psd_of_steady_wind_is_an_error(tmp_path: Path, capsys: pytest.CaptureFi
     out = tmp_path / "calm.npz"
     assert main(["wind", "generate", "symmetric", "--duration", "60", "--out", str(out),
                  "--set", "wind.turbulence_intensity=0"]) == 0
-    assert main(["wind", "psd", str(out)]) == 1
+    assert main(["wind", "psd", str(out)]) == 2  # the user's input: exit 2
     assert "steady wind (no turbulence) has no gust PSD" in capsys.readouterr().err
