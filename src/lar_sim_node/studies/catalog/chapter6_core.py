@@ -196,6 +196,8 @@ def aggregate(results: Mapping[str, CaseResult], out_dir: Path) -> StudyReport:
                     relative_verdict(mean, thesis, TOL, ci95=ci), ci95=ci, reference=thesis,
                     note=f"{NOTES[preset]}; ±{100 * TOL:.0f} %: one record's σ scatters "
                          "±10–20 %; synthetic Table 6.3 record, not May 27"))
+        if preset == "df":  # not the thesis' controller: no thesis bar beside it
+            label, bar_ref = label + " *", float("nan")
         bars.append((label, float(sig[:, 2].mean()), bar_ref))
     captions = {"table_6_1": "Table 6.1: discrete LQG, no measurement noise",
                 "table_6_2": "Table 6.2: 10 Hz LQG and PID, no measurement noise",
@@ -224,6 +226,9 @@ def _bar_figure(bars: list[tuple[str, float, float]], out_dir: Path) -> Path:
     ax.set_ylabel("platform σ_z [mm]")
     ax.legend(fontsize=8)
     ax.grid(True, axis="y", alpha=0.3)
+    if any(b[0].endswith(" *") for b in bars):
+        fig.text(0.01, 0.01, "* not the thesis' controller (LQG with disturbance feedback): "
+                 "no thesis bar", fontsize=7)
     fig.suptitle("Chapter 6 controllers on the linear tether-only model (σ_z)")
     fig.tight_layout()
     path = out_dir / "chapter6_sigma_z.png"
