@@ -39,7 +39,7 @@ __all__ = [
 
 
 class RowKind(Enum):
-    """What a row's reference is (issue of honest comparisons)."""
+    """What a row's reference is: measured data, the thesis' model, or our own data."""
 
     VALIDATION = "validation"  # against measured flight data (the thesis' experiments)
     THESIS_SIMULATION = "thesis simulation"  # against the thesis' own model

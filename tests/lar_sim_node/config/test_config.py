@@ -176,7 +176,7 @@ def test_degrees_are_converted_to_radians() -> None:
 
 
 def test_winches_stand_at_20_minus100_and_140_deg() -> None:
-    """Lead's convention: winch i at first_winch_bearing - i*360/n (README, Table 4.2)."""
+    """The convention: winch i at first_winch_bearing - i*360/n (README, Table 4.2)."""
     w = load_scenario(SCENARIOS / "flight_2004_03_23.yaml").geometry.winch_positions()
     bearings = np.degrees(np.arctan2(w[:, 1], w[:, 0]))
     np.testing.assert_allclose(bearings, [20.0, -100.0, 140.0], atol=1e-9)
@@ -635,7 +635,7 @@ def test_every_error_is_a_single_line() -> None:
 
 
 def test_every_key_is_documented_in_config_readme() -> None:
-    """config/README.md names every key the loader accepts (issue: "document every key")."""
+    """config/README.md names every key the loader accepts."""
     from lar_sim_node.config import schema as cs
     readme = (CONFIG / "README.md").read_text(encoding="utf-8")
     tables = [cs.MATERIAL, cs.LINE, cs.PLATFORM, cs.WINCH, cs.ENVIRONMENT, cs.AEROSTAT,
