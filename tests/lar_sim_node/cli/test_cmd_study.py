@@ -74,7 +74,7 @@ def test_an_unwritable_out_exits_2(with_toy, tmp_path, capsys) -> None:
 
 
 def test_an_unreachable_ray_cluster_exits_2(with_toy, tmp_path, capsys) -> None:
-    pytest.importorskip("ray")
+    import ray  # noqa: F401  (an install requirement: missing, the test fails)
     _one_line_error(capsys, ["study", "run", "toy", "--engine", "ray", "--address",
                              f"127.0.0.1:{_closed_port()}", "--out", str(tmp_path)],
                     "is not reachable")

@@ -72,7 +72,7 @@ def test_raising_and_killed_cases_leave_the_others(tmp_path, workers) -> None:
 
 
 def test_ray_local_equals_the_local_pool_and_records_a_dead_worker() -> None:
-    ray = pytest.importorskip("ray")
+    import ray  # an install requirement: a missing ray fails here, it is not skipped
     opts = EngineOptions(EngineKind.RAY, workers=2)
     local = run_cases(toy.run_case, CASES, EngineOptions(workers=2))
     with ray_session(opts):

@@ -84,8 +84,9 @@ def test_every_entry_has_a_finite_value_and_a_unit(table):
 @pytest.mark.parametrize("table", TABLES)
 def test_printed_values_appear_near_their_anchor_in_the_seed(table):
     text = seed_text()
-    if text is None:
-        pytest.skip(f"seed text shared/seed/{SEED_NAME} not found beside the checkout")
+    assert text is not None, (
+        f"the thesis text shared/seed/{SEED_NAME} must sit beside the checkout (CI lays "
+        "shared/ next to the clone); without it no transcribed value can be checked")
     anchor = DATA[table].get("anchor")
     lines = text.splitlines()
     assert anchor, f"{table}: no anchor"

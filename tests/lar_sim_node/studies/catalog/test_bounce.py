@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 
+import numpy as np
 import pytest
 
 from lar_sim_node.studies.base import CaseResult, RowKind
@@ -53,7 +54,15 @@ def test_mode_bode_and_a_failed_case_named(tmp_path):
     assert ref["damping_ratio"] > results[bounce._key(2.0, 400.0)].values["damping_ratio"]
     b = ref["bode"]
     assert abs(b["peak_low_z_hz"] - ref["freq_hz"]) < 0.02  # the Bode peak is the mode
-    assert 1.5 < b["peak_high_z_hz"] < 2.5
+    # the high vertical peak is a true interior maximum of the 1-3 Hz search band (not its
+    # edge) and lies within the study's ±25 % of the thesis' model peak (Figure 5.1: 2 Hz)
+    f, mag_z = np.asarray(b["f_hz"]), np.asarray(b["mag"][2])
+    k = int(np.argmin(np.abs(f - b["peak_high_z_hz"])))
+    assert f[k - 1] > 1.0 and f[k + 1] < f[-1]
+    assert mag_z[k] > mag_z[k - 1] and mag_z[k] > mag_z[k + 1]
+    assert mag_z[k] > 2.0 * mag_z[np.argmin(np.abs(f - 1.0))]  # a resonance, not a slope
+    f_high = thesis_value("figure_5_1", "vertical_high_peak_model").value
+    assert abs(b["peak_high_z_hz"] / f_high - 1.0) < 0.25
     t54 = report.tables[0]
     assert all(r.kind is RowKind.THESIS_SIMULATION and r.reference is not None
                for r in t54.rows if "phase" not in r.label)
