@@ -8,6 +8,7 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
+from leash_pendulum import leash_pendulum_rhs
 
 from lar_sim_node.config.loader import default_config_dir, load_parts
 from lar_sim_node.errors import LarConfigError, StaticSolveError
@@ -306,21 +307,7 @@ def test_pinned_aerostat_returns_to_its_trim_after_a_disturbance(P_bob):
     in a 6 m/s wind, a 3° pitch, 5° yaw, 2° roll disturbance dies out to the trim."""
     wind = np.array([-6.0, 0.0, 0.0])
     tr = A.aerostat_trim(wind, P_bob)
-    EA, L = 6.7e5, 160.0
-    T0 = np.linalg.norm(tr.force)
-    base = -L * tr.force / T0
-    Lu = L / (1.0 + T0 / EA)
-
-    def f(t, s):
-        o6 = np.zeros(6)
-        ak.attachment_kinematics(s, P_bob, o6)
-        d = o6[:3] - base
-        ln = np.linalg.norm(d)
-        e = d / ln
-        T = max(EA * (ln - Lu) / Lu + 2000.0 / Lu * (o6[3:] @ e), 0.0)
-        out = np.zeros(12)
-        ak.body_rhs(t, s, -T * e, wind, P_bob, out)
-        return out
+    f = leash_pendulum_rhs(tr, P_bob, wind)
 
     s0 = tr.state(np.zeros(3))
     s = s0.copy()

@@ -14,9 +14,9 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 import pytest
+from leash_pendulum import leash_pendulum_rhs
 
 from lar_sim_node.config.loader import default_config_dir, load_parts, load_scenario
-from lar_sim_node.kernels import aerostat as ak
 from lar_sim_node.model import aerostat as A
 from lar_sim_node.model.assembly import Mode
 from lar_sim_node.model.environment import Environment
@@ -205,20 +205,7 @@ def test_sphere_vortex_shedding_reaches_its_target_amplitude():
     info = A.set_vortex_shedding(P, U)
     wind = np.array([-U, 0.0, 0.0])
     tr = A.aerostat_trim(wind, P)
-    EA, L = 6.7e5, 160.0
-    base = -L * tr.force / np.linalg.norm(tr.force)
-    Lu = L / (1.0 + np.linalg.norm(tr.force) / EA)
-
-    def f(t, s):
-        o6 = np.zeros(6)
-        ak.attachment_kinematics(s, P, o6)
-        d = o6[:3] - base
-        ln = np.linalg.norm(d)
-        e = d / ln
-        T = max(EA * (ln - Lu) / Lu + 2000.0 / Lu * (o6[3:] @ e), 0.0)
-        out = np.zeros(12)
-        ak.body_rhs(t, s, -T * e, wind, P, out)
-        return out
+    f = leash_pendulum_rhs(tr, P, wind)
 
     s, t, dt, ys = tr.state(np.zeros(3)), 0.0, 0.05, []
     for _ in range(int(450 / dt)):
