@@ -7,19 +7,26 @@ topic and type, the publishers' QoS profiles in the metadata.
 
 Time stamps (bag log time)
 --------------------------
-``StampPolicy.AUTO`` (default): if ``/clock`` is recorded, every message is stamped with
-the latest sim time received on ``/clock`` -- the time of the lockstep or realtime
-graph, so a bag of a lockstep run is the same whatever the machine's speed. Messages
-that arrive before the first ``/clock`` (the graph handshake, for instance) are held and
-stamped with the first sim time. The recorder keeps waiting as long as the graph has a
-``/clock`` publisher; if there is none for ``hold_s`` (10 s) after the first held
-message, it falls back to wall-clock receive times for the rest of the bag.
-``StampPolicy.SIM`` always waits for ``/clock``; ``StampPolicy.RECEIVE`` uses the wall
-clock (ns since the epoch) at reception, like ``ros2 bag record``. ``StampPolicy.HEADER``
-uses each message's own ``header.stamp`` (exact sim times in a lockstep graph, so playback
-and analysis see the true sample times) and AUTO for header-less types (``/clock``,
-commands, strings); log times are then not monotonic across topics, which indexed MCAP
-files (and ``lar bag repair``) handle.
+``StampPolicy.HEADER`` (what ``lar run --record`` uses): every message with a
+``std_msgs/Header`` is logged at its own ``header.stamp`` rounded to 1 ms (in a graph
+run the exact sim time of the sample: the 100 Hz truth gets ten distinct times per
+100 ms window); a message without a header (``/clock``, commands, strings) at the
+latest sim time the recorder knows -- the largest ``/clock`` value or header stamp
+received so far -- rounded to 1 ms. Messages that arrive before any sim time is known
+(the graph handshake) are held and get the first one. This policy never falls back to
+the wall clock: a cold first run, whose plant spends 10-20 s compiling before it
+creates ``/clock``, is in sim time from the first message. Log times are then not
+monotonic across topics (a GPS fix is stamped at its measurement time), which indexed
+MCAP files (and ``lar bag repair``) handle.
+
+``StampPolicy.AUTO`` (``lar record``'s default): if ``/clock`` is recorded, every
+message is stamped with the latest sim time received on ``/clock``; messages that
+arrive before the first ``/clock`` are held and stamped with the first sim time. The
+recorder keeps waiting as long as the graph has a ``/clock`` publisher; if there is none
+for ``hold_s`` (10 s) after the first held message, it falls back to wall-clock receive
+times for the rest of the bag. ``StampPolicy.SIM`` always waits for ``/clock``;
+``StampPolicy.RECEIVE`` uses the wall clock (ns since the epoch) at reception, like
+``ros2 bag record``.
 """
 
 from __future__ import annotations
@@ -44,6 +51,7 @@ __all__ = [
     "has_header",
     "header_stamp_ns",
     "recorder_command",
+    "to_ms_grid",
 ]
 
 #: What ``lar record`` records without ``--topics``: every ``/lar`` topic, the clock
@@ -79,6 +87,11 @@ def header_stamp_ns(data: bytes) -> int:
     order = "little" if data[1] & 1 else "big"
     sec = int.from_bytes(data[4:8], order, signed=True)
     return sec * 1_000_000_000 + int.from_bytes(data[8:12], order)
+
+
+def to_ms_grid(t_ns: int) -> int:
+    """``t_ns`` [ns] rounded to the nearest whole millisecond (the plant step) [ns]."""
+    return (int(t_ns) + 500_000) // 1_000_000 * 1_000_000
 
 
 @dataclass(frozen=True)
@@ -153,8 +166,9 @@ class Stamper:
     _first_held: float | None = None  # wall time [s] of the first held message
 
     def __post_init__(self) -> None:
-        if self.policy is StampPolicy.HEADER:  # header-less types follow AUTO
-            self.policy = StampPolicy.AUTO
+        if self.policy is StampPolicy.HEADER:  # header-less types: latest sim time, 1 ms
+            self.mode = StampPolicy.SIM
+            return
         if self.policy is StampPolicy.RECEIVE or (
             self.policy is StampPolicy.AUTO and not self.clock_recorded
         ):
@@ -173,7 +187,7 @@ class Stamper:
         if self.mode is StampPolicy.RECEIVE:
             return receive_ns
         if self.sim_ns is not None:
-            return self.sim_ns
+            return to_ms_grid(self.sim_ns) if self.policy is StampPolicy.HEADER else self.sim_ns
         if self.mode is None:
             now = time.monotonic()
             if self._first_held is None:
@@ -206,6 +220,7 @@ def recorder_command(
     flush_period_s: float = 1.0,
     wait_publishers: Sequence[str] = (),
     graph_roles: Sequence[str] | None = None,
+    metadata_file: str | Path | None = None,
     python: str | None = None,
 ) -> list[str]:
     """Command line that starts the recorder node as its own process (for ``lar run``).
@@ -235,6 +250,9 @@ def recorder_command(
         Roles present in the graph (ROS parameter ``graph_roles``, as for every LAR node):
         the recorder is then ready only once it matched the publisher of every selected
         table topic whose publisher role is present.
+    metadata_file : str or Path, optional
+        JSON file ``{name: {key: value}}`` (the run's provenance,
+        :mod:`lar_sim_node.io.provenance`) stored in the bag.
     python : str, optional
         Interpreter (default ``sys.executable``): runs ``-m lar_sim_node.nodes.recorder_node``
         so no console script needs to be on ``PATH``.
@@ -259,6 +277,8 @@ def recorder_command(
     cmd += ["--flush-period", repr(float(flush_period_s))]
     if wait_publishers:
         cmd += ["--wait-publishers", *wait_publishers]
+    if metadata_file is not None:
+        cmd += ["--metadata", str(metadata_file)]
     cmd += ["--node-name", node_name]
     if graph_roles:
         cmd += ["--ros-args", "-p", f"graph_roles:=[{','.join(graph_roles)}]"]

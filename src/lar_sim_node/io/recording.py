@@ -16,7 +16,14 @@ from pathlib import Path
 
 from lar_msgs.topics import CLOCK, TOPIC_BY_NAME
 from lar_sim_node.io.bag import BagWriter, StorageFormat
-from lar_sim_node.io.recorder import Stamper, StampPolicy, TopicFilter, has_header, header_stamp_ns
+from lar_sim_node.io.recorder import (
+    Stamper,
+    StampPolicy,
+    TopicFilter,
+    has_header,
+    header_stamp_ns,
+    to_ms_grid,
+)
 
 __all__ = ["Recording", "clock_cdr_ns", "parse_recorder_args", "ready_topics"]
 
@@ -57,8 +64,11 @@ class Recording:
         """The recording of a parsed command line (:func:`parse_recorder_args`); opens the
         bag (raises ``LarConfigError`` for a bad topic selection, ``BagError``)."""
         selection = TopicFilter.from_args(args.topics)
+        meta_file = getattr(args, "metadata", None)
+        metadata = json.loads(Path(meta_file).read_text()) if meta_file else None
         writer = BagWriter(args.out, storage=StorageFormat(args.storage),
-                           flush_period_s=getattr(args, "flush_period", 1.0)).open()
+                           flush_period_s=getattr(args, "flush_period", 1.0),
+                           metadata=metadata).open()
         return cls(writer, selection, StampPolicy(args.stamp))
 
     def write_stats(self, path: Path, bag: Path) -> None:
@@ -82,7 +92,11 @@ class Recording:
         if topic == CLOCK:
             self.stamper.on_clock(clock_cdr_ns(data))
         if self._use_header and msgtype in self._header_types:
-            self.writer.write(topic, msgtype, header_stamp_ns(data), data)
+            t_ns = to_ms_grid(header_stamp_ns(data))
+            self.stamper.on_clock(t_ns)  # the latest sim time known, for header-less types
+            if self._held:
+                self.release_held()
+            self.writer.write(topic, msgtype, t_ns, data)
             return
         t_ns = self.stamper.stamp(receive_ns)
         if t_ns is None:
@@ -138,5 +152,8 @@ def parse_recorder_args(argv: Sequence[str]) -> argparse.Namespace:
                    help="flush to disk at least every S s (a killed recorder loses at most S s)")
     p.add_argument("--wait-publishers", nargs="+", default=[], metavar="T",
                    help="announce readiness only once these topics have a matched publisher")
+    p.add_argument("--metadata", type=Path, default=None, metavar="JSON",
+                   help="store these named string maps ({name: {key: value}}) in the bag "
+                        "(MCAP metadata records and metadata.yaml custom_data)")
     p.add_argument("--node-name", default="lar_recorder")
     return p.parse_args(argv)

@@ -16,7 +16,7 @@ from typing import IO
 
 from lar_sim_node.launch.plan import Plan, node_command
 
-__all__ = ["Children", "node_commands", "stop_process"]
+__all__ = ["Children", "node_commands", "stop_process", "write_provenance"]
 
 
 def node_commands(plan: Plan) -> dict[str, list[str]]:
@@ -26,9 +26,30 @@ def node_commands(plan: Plan) -> dict[str, list[str]]:
     if plan.options.record is not None:
         from lar_sim_node.io.recorder import recorder_command
 
+        # header stamps (sim time from the first message, never the wall clock) and the
+        # run's provenance in the bag (docs/recording.md)
         cmds["recorder"] = recorder_command(plan.options.record,
-                                            stats_file=plan.run_dir / "recorder_stats.json")
+                                            stats_file=plan.run_dir / "recorder_stats.json",
+                                            stamp="header", graph_roles=plan.roles,
+                                            metadata_file=write_provenance(plan))
     return cmds
+
+
+def write_provenance(plan: Plan) -> Path:
+    """Write ``provenance.json`` (the bag's metadata records) into the run folder."""
+    import json
+
+    from lar_sim_node.io.provenance import PROVENANCE, provenance_of
+
+    o = plan.options
+    params = plan.run_dir / "params.yaml"
+    prov = provenance_of(plan.scenario, producer="lar run", overrides=o.overrides,
+                         seed=plan.seed, controller=plan.controller, duration_s=plan.duration,
+                         clock=o.clock.value,
+                         params_yaml=params.read_text() if params.is_file() else "")
+    out = plan.run_dir / "provenance.json"
+    out.write_text(json.dumps({PROVENANCE: prov.to_metadata()}, indent=1))
+    return out
 
 
 def stop_process(proc: subprocess.Popen[bytes], *, sigint_s: float = 5.0,

@@ -16,7 +16,13 @@ from lar_sim_node.io.bag.errors import (
     BagPathError,
 )
 from lar_sim_node.io.bag.info import BagInfo, TopicInfo, bag_info
-from lar_sim_node.io.bag.reader import BagMessage, bag_offered_qos, bag_topics, read_messages
+from lar_sim_node.io.bag.reader import (
+    BagMessage,
+    bag_metadata,
+    bag_offered_qos,
+    bag_topics,
+    read_messages,
+)
 from lar_sim_node.io.bag.repair import RepairReport, repair_bag
 from lar_sim_node.io.bag.storage import StorageFormat, default_typestore, serialize
 from lar_sim_node.io.bag.writer import BagWriter
@@ -34,6 +40,7 @@ __all__ = [
     "StorageFormat",
     "TopicInfo",
     "bag_info",
+    "bag_metadata",
     "bag_offered_qos",
     "bag_topics",
     "default_typestore",

@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from lar_sim_node.io.bag.reader import open_reader, read_messages
+from lar_sim_node.io.bag.reader import bag_metadata, open_reader, read_messages
 from lar_sim_node.io.bag.storage import storage_file
 
 __all__ = ["BagInfo", "TopicInfo", "bag_info"]
@@ -56,6 +56,11 @@ class BagInfo:
     start_ns, end_ns : int
         First and last message timestamp [ns].
     topics : tuple of TopicInfo
+    metadata : dict
+        Named string maps stored with the bag (:func:`~lar_sim_node.io.bag.bag_metadata`;
+        ``lar_provenance`` for a bag of ``lar run`` / ``lar simulate``).
+    compression : str
+        MCAP chunk compression(s), e.g. ``"zstd"`` (``""``: none, or sqlite3).
     """
 
     path: Path
@@ -64,6 +69,8 @@ class BagInfo:
     start_ns: int
     end_ns: int
     topics: tuple[TopicInfo, ...] = field(default_factory=tuple)
+    metadata: dict[str, dict[str, str]] = field(default_factory=dict)
+    compression: str = ""
 
     @property
     def duration_s(self) -> float:
@@ -90,14 +97,18 @@ class BagInfo:
                 }
                 for t in self.topics
             ],
+            "compression": self.compression,
+            "metadata": self.metadata,
         }
 
 
 
 def bag_info(path: str | Path) -> BagInfo:
-    """Summarise a bag: topics, types, counts, rates and duration (reads every timestamp)."""
+    """Summarise a bag (folder or bare ``.mcap`` file): topics, types, counts, rates,
+    duration (reads every timestamp), chunk compression and stored metadata."""
     reader = open_reader(path)
-    storage = "mcap" if storage_file(Path(path)).suffix == ".mcap" else "sqlite3"
+    sfile = storage_file(Path(path))
+    storage = "mcap" if sfile.suffix == ".mcap" else "sqlite3"
     types = {c.topic: c.msgtype for c in reader.connections}
     reader.close()
     first: dict[str, int] = {}
@@ -123,5 +134,21 @@ def bag_info(path: str | Path) -> BagInfo:
         min(first.values(), default=0),
         max(last.values(), default=0),
         tuple(infos),
+        bag_metadata(path),
+        _chunk_compression(sfile) if storage == "mcap" else "",
     )
+
+
+def _chunk_compression(sfile: Path) -> str:
+    """The compressions named by the chunk indexes of an MCAP file (``""`` if none)."""
+    from mcap.reader import make_reader
+
+    try:
+        with sfile.open("rb") as fh:
+            summary = make_reader(fh).get_summary()
+    except Exception:  # no usable summary: the rosbags reader already read the messages
+        return ""
+    if summary is None:
+        return ""
+    return ",".join(sorted({c.compression for c in summary.chunk_indexes}))
 

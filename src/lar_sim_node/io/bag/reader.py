@@ -19,7 +19,8 @@ from lar_sim_node.io.bag.errors import BagCorruptError, BagError, BagPathError
 if TYPE_CHECKING:
     from rosbags.interfaces import Qos
 
-__all__ = ["BagMessage", "bag_offered_qos", "bag_topics", "open_reader", "read_messages"]
+__all__ = ["BagMessage", "bag_metadata", "bag_offered_qos", "bag_topics", "open_reader",
+           "read_messages"]
 
 
 @dataclass(frozen=True)
@@ -33,14 +34,16 @@ class BagMessage:
 
 
 def open_reader(path: str | Path) -> Any:
+    """An open ``rosbags`` reader of a bag folder, or of a bare ``.mcap`` file (one storage
+    file without ``metadata.yaml``, e.g. the file of a bag folder copied alone)."""
     from rosbags.rosbag2 import Reader, ReaderError
 
     path = Path(path)
     if not path.exists():
         raise BagPathError(f"bag {path} does not exist")
-    if not path.is_dir():
-        raise BagCorruptError(f"bag {path} is not a rosbag2 folder")
-    if not (path / "metadata.yaml").is_file():
+    if path.is_file() and path.suffix != ".mcap":
+        raise BagCorruptError(f"bag {path} is neither a rosbag2 folder nor an .mcap file")
+    if path.is_dir() and not (path / "metadata.yaml").is_file():
         raise BagCorruptError(
             f"bag {path} has no metadata.yaml (recorder killed?); run `lar bag repair {path}`"
         )
@@ -61,6 +64,37 @@ def bag_topics(path: str | Path) -> dict[str, str]:
         return {c.topic: c.msgtype for c in reader.connections}
     finally:
         reader.close()
+
+
+def bag_metadata(path: str | Path) -> dict[str, dict[str, str]]:
+    """Named string maps stored with a bag (its provenance, :mod:`lar_sim_node.io.provenance`).
+
+    MCAP: the file's Metadata records, read with the ``mcap`` package (``rosbags``' own
+    ``rosbag2`` record left out); otherwise (sqlite3, or an MCAP file without records)
+    the ``<name>.<key>`` entries of ``metadata.yaml``'s ``custom_data``. Empty for a bag
+    written before provenance existed.
+    """
+    from lar_sim_node.io.bag.mcap_meta import read_metadata
+    from lar_sim_node.io.bag.storage import storage_file
+
+    path = Path(path)
+    sfile = path if path.is_file() else storage_file(path)
+    out: dict[str, dict[str, str]] = {}
+    if sfile.suffix == ".mcap":
+        try:
+            out = {k: v for k, v in read_metadata(sfile).items() if k != "rosbag2"}
+        except Exception as exc:  # the mcap reader's errors have no common base
+            raise BagCorruptError(f"bag {path}: metadata unreadable: {exc}") from None
+    if not out and path.is_dir() and (path / "metadata.yaml").is_file():
+        import yaml
+
+        doc = yaml.safe_load((path / "metadata.yaml").read_text()) or {}
+        custom = (doc.get("rosbag2_bagfile_information") or {}).get("custom_data") or {}
+        for key, value in custom.items():
+            name, dot, sub = str(key).partition(".")
+            if dot and name.startswith("lar"):
+                out.setdefault(name, {})[sub] = str(value)
+    return out
 
 
 def bag_offered_qos(path: str | Path) -> dict[str, list[Qos]]:

@@ -66,8 +66,10 @@ def repair_bag(path: str | Path) -> RepairReport:
     """Make a bag left by a killed recorder (or a full disk) readable again, in place.
 
     MCAP: every complete record up to the first damaged or truncated one is kept, the
-    rest is cut off, and a summary section (schemas, channels, chunk indexes,
-    statistics) plus footer is appended. sqlite3: committed transactions are kept by
+    rest is cut off, and a summary section (schemas, channels, chunk indexes, metadata
+    indexes, statistics) plus footer is appended, so the bag's Metadata records (its
+    provenance) stay readable; ``metadata.yaml``'s ``custom_data`` is kept from the old
+    file, or restored from those records. sqlite3: committed transactions are kept by
     sqlite itself. In both cases ``metadata.yaml`` is rebuilt from the readable messages.
     A healthy bag is left unchanged (``metadata.yaml`` is written only if missing).
 
@@ -170,6 +172,7 @@ class _McapScan:
     schemas: dict[int, Any] = field(default_factory=dict)
     channels: dict[int, Any] = field(default_factory=dict)
     chunks: list[_ChunkScan] = field(default_factory=list)
+    metadata: list[tuple[int, int, str]] = field(default_factory=list)  # (offset, length, name)
     good_end: int = 8  # end of the last record that is kept [B]
 
 
@@ -193,6 +196,10 @@ def _scan_mcap(buf: memoryview) -> _McapScan:
                 raise ValueError("unchunked messages are not written by our recorder")
             elif opcode == 0x06:
                 scan.chunks.append(_scan_chunk(content, pos, end, scan))
+            elif opcode == 0x0C:  # a Metadata record (the provenance, written first)
+                (n,) = struct.unpack_from("<I", content, 0)
+                name = bytes(content[4 : 4 + n]).decode()
+                scan.metadata.append((pos, end - pos, name))
             elif opcode == 0x07:
                 if not scan.chunks:
                     raise ValueError("message index before any chunk")
@@ -222,6 +229,7 @@ def _repair_mcap(sfile: Path) -> tuple[int, bool]:
         Footer,
         Header,
         MessageIndex,
+        MetadataIndex,
         Statistics,
         SummaryOffset,
     )
@@ -268,6 +276,7 @@ def _repair_mcap(sfile: Path) -> tuple[int, bool]:
         (0x03, list(scan.schemas.values())),
         (0x04, list(scan.channels.values())),
         (0x08, chunk_index),
+        (0x0D, [MetadataIndex(offset=o, length=n, name=name) for o, n, name in scan.metadata]),
     )
     for opcode, group in records:
         start = builder.count
@@ -286,7 +295,7 @@ def _repair_mcap(sfile: Path) -> tuple[int, bool]:
         schema_count=len(scan.schemas),
         channel_count=len(scan.channels),
         attachment_count=0,
-        metadata_count=0,
+        metadata_count=len(scan.metadata),
         chunk_count=len(chunk_index),
         message_start_time=min(times, default=0),
         message_end_time=max(times, default=0),
@@ -316,6 +325,30 @@ def _type_hash(msgtype: str) -> str:
         return str(default_typestore().hash_rihs01(msgtype))
     except (BagError, KeyError):
         return ""
+
+
+def _custom_data(path: Path, sfile: Path) -> dict[str, str]:
+    """``custom_data`` to keep: the old ``metadata.yaml``'s, else ``<name>.<key>`` of the
+    storage file's own Metadata records (the provenance a killed recorder wrote first)."""
+    meta = path / "metadata.yaml"
+    if meta.is_file():
+        try:
+            doc = yaml.safe_load(meta.read_text()) or {}
+            old = (doc.get("rosbag2_bagfile_information") or {}).get("custom_data") or {}
+            if old:
+                return {str(k): str(v) for k, v in old.items() if k != "repaired_by"}
+        except yaml.YAMLError:
+            pass
+    if sfile.suffix != ".mcap":
+        return {}
+    from lar_sim_node.io.bag.mcap_meta import read_metadata
+
+    try:
+        records = read_metadata(sfile)
+    except Exception:  # an unreadable record: nothing to keep
+        return {}
+    return {f"{name}.{k}": v for name, values in records.items() if name != "rosbag2"
+            for k, v in values.items()}
 
 
 def _write_metadata(path: Path, sfile: Path) -> None:
@@ -374,7 +407,7 @@ def _write_metadata(path: Path, sfile: Path) -> None:
                 "message_count": total,
             }
         ],
-        "custom_data": {"repaired_by": "lar bag repair"},
+        "custom_data": {**_custom_data(path, sfile), "repaired_by": "lar bag repair"},
         "ros_distro": "rosbags",
     }
     tmp = path / "metadata.yaml.tmp"

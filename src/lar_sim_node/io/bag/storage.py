@@ -112,6 +112,9 @@ def release_reserve(path: Path) -> None:
 
 
 def storage_file(path: Path) -> Path:
+    """The one storage file of a bag folder (a bare ``.mcap`` file is its own)."""
+    if path.is_file():
+        return path
     files = sorted(path.glob("*.mcap")) + sorted(path.glob("*.db3"))
     if not files:
         raise BagCorruptError(f"bag {path} holds no .mcap or .db3 storage file")

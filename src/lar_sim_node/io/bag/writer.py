@@ -24,11 +24,12 @@ import io
 import os
 import sqlite3
 import time
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from lar_sim_node.io.bag.errors import BagDiskFullError, BagError, BagExistsError, BagPathError
+from lar_sim_node.io.bag.mcap_meta import MetadataRef, index_metadata, write_metadata_record
 from lar_sim_node.io.bag.repair import repair_bag
 from lar_sim_node.io.bag.storage import (
     RESERVE_BYTES,
@@ -72,6 +73,16 @@ class BagWriter:
         process loses at most this much (plus what the kernel has not yet written).
     typestore : rosbags Typestore, optional
         Source of message definitions and type hashes; default :func:`default_typestore`.
+    compression : str
+        MCAP chunk compression: ``"zstd"`` (default) or ``""`` (none). Chunks are
+        compressed one by one (MCAP ``Chunk.compression``; rosbag2's
+        ``compression_mode`` stays empty, as ``ros2 bag`` writes MCAP chunk
+        compression). Ignored for sqlite3.
+    metadata : mapping of str to mapping, optional
+        Named string maps stored with the bag: MCAP Metadata records written right
+        after the file header (so a killed recorder's bag keeps them) and indexed in the
+        summary on close (:mod:`~lar_sim_node.io.bag.mcap_meta`), and, for every storage,
+        ``metadata.yaml``'s ``custom_data`` as ``<name>.<key>``.
 
     Notes
     -----
@@ -87,8 +98,16 @@ class BagWriter:
         storage: StorageFormat = StorageFormat.MCAP,
         flush_period_s: float = 1.0,
         typestore: Typestore | None = None,
+        compression: str = "zstd",
+        metadata: Mapping[str, Mapping[str, str]] | None = None,
     ) -> None:
+        if compression not in ("zstd", ""):
+            raise BagError(f"bag {path}: unknown chunk compression {compression!r} (zstd or '')")
         self.path = Path(path)
+        self.compression = compression
+        self.metadata = {str(n): {str(k): str(v) for k, v in m.items()}
+                         for n, m in (metadata or {}).items()}
+        self._metadata_refs: list[MetadataRef] = []
         self.storage = storage
         self.flush_period_s = float(flush_period_s)
         self.typestore = typestore if typestore is not None else default_typestore()
@@ -103,7 +122,13 @@ class BagWriter:
     # -- life cycle -------------------------------------------------------------------
     def open(self) -> BagWriter:
         """Create the bag folder and storage file; returns ``self``."""
-        from rosbags.rosbag2 import StoragePlugin, Writer, WriterError
+        from rosbags.rosbag2 import (
+            CompressionFormat,
+            CompressionMode,
+            StoragePlugin,
+            Writer,
+            WriterError,
+        )
 
         if self.path.exists():
             raise BagExistsError(f"bag {self.path} exists already; not overwriting it")
@@ -118,8 +143,18 @@ class BagWriter:
             raise BagPathError(f"bag {self.path}: folder {parent} is not writable")
         plugin = StoragePlugin.MCAP if self.storage is StorageFormat.MCAP else StoragePlugin.SQLITE3
         writer = Writer(self.path, version=9, storage_plugin=plugin)
+        if self.compression and self.storage is StorageFormat.MCAP:
+            writer.set_compression(CompressionMode.STORAGE, CompressionFormat.ZSTD)
+        for name, values in self.metadata.items():
+            for key, value in values.items():
+                writer.set_custom_data(f"{name}.{key}", value)
         try:
             writer.open()
+            if self.storage is StorageFormat.MCAP:
+                bio: Any = writer.storage.bio  # type: ignore[union-attr]
+                self._metadata_refs = [write_metadata_record(bio, name, values)
+                                       for name, values in self.metadata.items()]
+                bio.flush()
         except WriterError as exc:
             raise BagExistsError(f"bag {self.path}: {exc}") from None
         except OSError as exc:
@@ -256,8 +291,11 @@ class BagWriter:
             return
         self._unlock()
         release_reserve(self.path)
+        sfile: Path | None = getattr(writer.storage, "path", None)
         try:
             writer.close()
+            if self._metadata_refs and sfile is not None:
+                index_metadata(sfile, self._metadata_refs)
         except (OSError, sqlite3.OperationalError) as exc:
             self._writer = writer
             err = exc if isinstance(exc, OSError) else OSError(errno.ENOSPC, str(exc))

@@ -78,11 +78,11 @@ def test_unwritable_path_is_a_clear_error(tmp_path: Path) -> None:
 
 FULL_DISK_SCRIPT = textwrap.dedent(
     """
-    import json, sys
+    import base64, json, os, sys
     sys.path.insert(0, {tests!r})
     from bag_samples import string_cdr
     from lar_sim_node.io.bag import BagDiskFullError, BagWriter, StorageFormat, read_messages
-    data = string_cdr("x" * 20000)
+    data = string_cdr(base64.b64encode(os.urandom(15000)).decode())  # zstd cannot shrink it
     w = BagWriter(sys.argv[1], storage=StorageFormat(sys.argv[2]), flush_period_s=0.0).open()
     n, err = 0, ""
     try:
