@@ -54,6 +54,8 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
                         "node ends the run)")
     p.add_argument("--gps-latency", type=nonnegative_float, default=0.0, metavar="S",
                    help="GPS latency [s], a multiple of 0.01 (default 0)")
+    p.add_argument("--no-plot", action="store_true",
+                   help="do not write RUN_DIR/summary.png")
     p.add_argument("--dry-run", action="store_true",
                    help="validate, write RUN_DIR/params.yaml for nodes started by hand and "
                         "print their command lines; start nothing")
@@ -79,6 +81,15 @@ def run(args: argparse.Namespace) -> int:
         return 0
     out = run_graph(opts)
     progress.close()
+    if not args.no_plot and out.result is not None and len(out.result.histories["t"]):
+        from lar_sim_node.cli.cmd_plot import save_summary_png
+        from lar_sim_node.studies.run_figure import series_from_histories
+
+        plan = out.plan
+        series = series_from_histories(
+            out.result.histories, plan.scenario.geometry.platform_target(),
+            f"lar run {plan.scenario.name}, {plan.controller}, seed {plan.seed}")
+        out.summary["summary_png"] = str(save_summary_png(series, plan.run_dir / "summary.png"))
     emit(out.summary, args.json)
     if out.message:
         print(f"lar run: error: {out.message}", file=sys.stderr)

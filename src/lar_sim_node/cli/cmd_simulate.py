@@ -8,6 +8,7 @@ import dataclasses
 import json
 import time
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -34,6 +35,13 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("--skip", type=nonnegative_float, default=0.0,
                    help="seconds at the start left out of the statistics")
     p.add_argument("--out", type=Path, help="save the full time histories (.npz)")
+    p.add_argument("--record", type=Path, default=None, metavar="OUT",
+                   help="also write the run as a bag (folder OUT): the topics, layout and "
+                        "log times of `lar run --record`, with the run's provenance")
+    p.add_argument("--run-dir", type=Path, default=None,
+                   help="folder for summary.png (and, with --record, params.yaml and "
+                        "provenance.json); default runs/<name>-<time>")
+    p.add_argument("--no-plot", action="store_true", help="do not write summary.png")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=run)
 
@@ -50,15 +58,22 @@ def run(args: argparse.Namespace) -> int:
     duration = sc.simulation.duration if args.duration is None else args.duration
     seed = sc.simulation.seed if args.seed is None else args.seed
     controller = args.controller or str(sc.controller.get("name", "none"))
+    run_dir = (args.run_dir or Path("runs") / f"{sc.name}-{time.strftime('%Y%m%d-%H%M%S')}")
+    recorder = _bag_recorder(args, sc, controller, seed, duration, run_dir) \
+        if args.record else None
     progress = Progress(duration, f"lar simulate {sc.name}")
     t0 = time.perf_counter()
-    if controller == "none":
+    if controller == "none" and recorder is None:
         hist = histories_of(run_passive(sc, duration=duration, seed=seed, progress=progress))
-    else:
+    else:  # the graph's composition (a recorded run with "none": zero commands, as lar run)
         from lar_sim_node.sim.loop import run_in_process
 
-        result = run_in_process(sc, duration=duration, seed=seed, controller=controller,
-                                progress=progress)
+        try:
+            result = run_in_process(sc, duration=duration, seed=seed, controller=controller,
+                                    progress=progress, observer=recorder)
+        finally:
+            if recorder is not None:
+                recorder.close()
         hist = histories_of(result.histories)
     wall = time.perf_counter() - t0
     progress.close()
@@ -71,5 +86,34 @@ def run(args: argparse.Namespace) -> int:
                                         "controller": controller,
                                         "scenario_record": dataclasses.asdict(sc)})
         summary["out"] = str(args.out)
+    if recorder is not None:
+        summary["bag"] = str(args.record)
+    if not args.no_plot:
+        from lar_sim_node.cli.cmd_plot import save_summary_png
+        from lar_sim_node.studies.run_figure import series_from_histories
+
+        series = series_from_histories(hist, sc.geometry.platform_target(),
+                                       f"lar simulate {sc.name}, {controller}, seed {seed}")
+        summary["summary_png"] = str(save_summary_png(series, run_dir / "summary.png"))
     emit(summary, args.json)
     return 0
+
+
+def _bag_recorder(args: argparse.Namespace, sc: object, controller: str, seed: int,
+                  duration: float, run_dir: Path) -> Any:
+    """The bag writer of ``--record``: the graph's ``params.yaml`` for this run written
+    into ``run_dir`` (as ``lar run --dry-run`` would) and the provenance stored."""
+    from lar_sim_node.io.provenance import PROVENANCE, provenance_of
+    from lar_sim_node.io.sim_bag import SimBagRecorder
+    from lar_sim_node.launch.plan import LaunchOptions, prepare
+
+    plan = prepare(LaunchOptions(args.scenario, overrides=tuple(args.overrides or ()),
+                                 controller=controller, duration=duration, seed=seed,
+                                 run_dir=run_dir, record=args.record))
+    prov = provenance_of(plan.scenario, producer="lar simulate",
+                         overrides=tuple(args.overrides or ()), seed=seed,
+                         controller=controller, duration_s=plan.duration, clock="in-process",
+                         params_yaml=(plan.run_dir / "params.yaml").read_text())
+    (plan.run_dir / "provenance.json").write_text(json.dumps({PROVENANCE: prov.to_metadata()},
+                                                             indent=1))
+    return SimBagRecorder(args.record, metadata={PROVENANCE: prov.to_metadata()})

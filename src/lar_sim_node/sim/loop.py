@@ -31,7 +31,7 @@ import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 
@@ -48,8 +48,8 @@ from lar_sim_node.sim.summary import Event, EventLevel
 if TYPE_CHECKING:
     from lar_sim_node.plant import PlantOutputs
 
-__all__ = ["History", "LoopTiming", "RunResult", "controller_context", "controller_params",
-           "loop_timing", "run_in_process"]
+__all__ = ["History", "LoopObserver", "LoopTiming", "RunResult", "controller_context",
+           "controller_params", "loop_timing", "run_in_process"]
 
 #: Controller keys of a scenario that are settings of the loop, not controller parameters.
 LOOP_KEYS = ("name", "rate_hz")
@@ -176,6 +176,34 @@ class RunResult:
         np.savez_compressed(path, **self.histories, **meta)
 
 
+class LoopObserver(Protocol):
+    """What the in-process loop shows an observer, in the order the graph's messages
+    are sent (``lar simulate --record``: :class:`lar_sim_node.io.sim_bag.SimBagRecorder`).
+
+    Per control period m: the controller's command at ``t_m`` (m ≥ 1), the drive batch,
+    the plant window (truth rows at 100 Hz, the sensors at its last row), the GPS
+    fixes it released, then the period's events.
+    """
+
+    def start(self) -> None:
+        """Sim time 0, before the first period (the plant's first ``/clock``)."""
+
+    def command(self, t: float, command: np.ndarray) -> None:
+        """The controller's payout-rate command [m/s] of the tick at ``t`` [s]."""
+
+    def drive_batch(self, t0: float, payout: np.ndarray, payout_rate: np.ndarray) -> None:
+        """Drive samples (k, n) [m], [m/s] of one period, the first at ``t0`` [s]."""
+
+    def window(self, out: PlantOutputs, truth_rows: range, sensor_row: int) -> None:
+        """One plant window: its truth rows and the row the sensors sample."""
+
+    def fix(self, fix: GpsFix) -> None:
+        """A released GPS fix."""
+
+    def event(self, event: Event) -> None:
+        """A warning of the run (slack tether, tripped watchdog)."""
+
+
 class History:
     """Collects the plant rows of a run (the controller rows are the manager's log)."""
 
@@ -203,7 +231,8 @@ def run_in_process(scenario: Scenario, *, duration: float | None = None,
                    seed: int | None = None, controller: str | None = None,
                    controller_params: Mapping[str, object] | None = None,
                    progress: Callable[[float, float], None] | None = None,
-                   gps_latency: float = 0.0) -> RunResult:
+                   gps_latency: float = 0.0,
+                   observer: LoopObserver | None = None) -> RunResult:
     """Run the multi-rate loop of the rig in this process.
 
     Parameters
@@ -215,6 +244,8 @@ def run_in_process(scenario: Scenario, *, duration: float | None = None,
     controller_params : mapping, optional  Parameters overriding the scenario's.
     progress : callable, optional  Called as ``progress(t, duration)`` each period.
     gps_latency : float  GPS latency [s] (0).
+    observer : LoopObserver, optional  Sees every message the graph would send (a bag
+        writer); it does not change the run.
 
     Returns
     -------
@@ -242,6 +273,8 @@ def run_in_process(scenario: Scenario, *, duration: float | None = None,
     u_last, ud_last = np.zeros(n), np.zeros(n)
     out: PlantOutputs | None = None
     wall0 = time.perf_counter()
+    if observer is not None:
+        observer.start()
     for m in range(tm.n_periods):
         t_m = m / tm.control_rate_hz
         cmd = None
@@ -254,7 +287,11 @@ def run_in_process(scenario: Scenario, *, duration: float | None = None,
             fa = fix.aerostat if fix is not None else np.full(3, np.nan)
             cmd = manager.tick(t_m, fp, fa, u_last, ud_last, s.tether_tension, s.leash_tension,
                                s.leash_force)
+        if observer is not None and cmd is not None:
+            observer.command(t_m, cmd)
+        n_events = len(events)
         tripped_before = bank.tripped
+        t_bank = bank.t
         u_new, ud_new = bank.step_many(bank.t, cmd, tm.ticks_per_period)
         if bank.tripped and not tripped_before:
             t_trip = bank.tripped_at if bank.tripped_at is not None else bank.t
@@ -265,8 +302,16 @@ def run_in_process(scenario: Scenario, *, duration: float | None = None,
         pay_rows, rate_rows = drive_rows(samples_u, samples_ud, tm.steps_per_tick, tm.dt)
         out = plant.advance(pay_rows, rate_rows)
         rec.plant(out, pay_rows, rate_rows)
-        _feed_gps(gps, out, tm, fixes)
+        released = _feed_gps(gps, out, tm, fixes)
+        if observer is not None:
+            observer.drive_batch(t_bank + bank.period, u_new, ud_new)
+            observer.window(out, range(tm.truth_every - 1, len(out.t), tm.truth_every),
+                            len(out.t) - 1)
+            for f in released:
+                observer.fix(f)
         _slack_events(out, events)
+        for e in events[n_events:] if observer is not None else ():
+            observer.event(e)
         u_last, ud_last = u_new[-1].copy(), ud_new[-1].copy()
         if progress is not None:
             progress((m + 1) / tm.control_rate_hz, T)
@@ -286,12 +331,16 @@ def _params_for(scenario: Scenario, name: str,
 
 
 def _feed_gps(gps: GpsEmulator, out: PlantOutputs, tm: LoopTiming,
-              fixes: dict[int, GpsFix]) -> None:
-    """Feed the 100 Hz truth samples of a window to the GPS emulator (as the node does)."""
+              fixes: dict[int, GpsFix]) -> list[GpsFix]:
+    """Feed the 100 Hz truth samples of a window to the GPS emulator (as the node does);
+    the fixes it released."""
     t = out.t
+    released = []
     for i in range(tm.truth_every - 1, len(t), tm.truth_every):
         for f in gps.push(float(t[i]), out.platform_position[i], out.aerostat_position[i]):
             fixes[round(f.t * tm.control_rate_hz)] = f
+            released.append(f)
+    return released
 
 
 def _slack_events(out: PlantOutputs, events: list[Event]) -> None:
