@@ -10,14 +10,17 @@ Time stamps (bag log time)
 ``StampPolicy.HEADER`` (what ``lar run --record`` uses): every message with a
 ``std_msgs/Header`` is logged at its own ``header.stamp`` rounded to 1 ms (in a graph
 run the exact sim time of the sample: the 100 Hz truth gets ten distinct times per
-100 ms window); a message without a header (``/clock``, commands, strings) at the
-latest sim time the recorder knows -- the largest ``/clock`` value or header stamp
-received so far -- rounded to 1 ms. Messages that arrive before any sim time is known
-(the graph handshake) are held and get the first one. This policy never falls back to
-the wall clock: a cold first run, whose plant spends 10-20 s compiling before it
-creates ``/clock``, is in sim time from the first message. Log times are then not
-monotonic across topics (a GPS fix is stamped at its measurement time), which indexed
-MCAP files (and ``lar bag repair``) handle.
+100 ms window) and ``/clock`` at the sim time it carries. Any other message without a
+header (commands, strings) is logged at the latest sim time known when it was *sent*:
+the value of the last ``/clock`` whose DDS source timestamp precedes the message's
+(the recorder holds it until a later ``/clock`` arrived, so the stamp does not depend
+on the order in which the recorder takes its topics; the command of tick t_m is logged
+at t_m); a message without a send time gets the largest ``/clock`` value or header stamp
+received so far. Messages sent before the first ``/clock`` (the graph handshake) get the
+first one. This policy never falls back to the wall clock: a cold first run, whose
+plant spends 10-20 s compiling before it creates ``/clock``, is in sim time from the
+first message. Log times are then not monotonic across topics (a GPS fix is stamped at
+its measurement time), which indexed MCAP files (and ``lar bag repair``) handle.
 
 ``StampPolicy.AUTO`` (``lar record``'s default): if ``/clock`` is recorded, every
 message is stamped with the latest sim time received on ``/clock``; messages that

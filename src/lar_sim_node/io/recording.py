@@ -10,6 +10,7 @@ the first ``/clock`` decides their stamp, periodic flushes of the
 from __future__ import annotations
 
 import argparse
+import bisect
 import json
 from collections.abc import Collection, Sequence
 from pathlib import Path
@@ -58,6 +59,10 @@ class Recording:
         self._use_header = stamp is StampPolicy.HEADER
         self._header_types: set[str] = set()
         self._held: list[tuple[str, str, int, bytes]] = []
+        # HEADER: header-less messages waiting for a later /clock; send times of /clock
+        self._held_src: list[tuple[int, str, str, int, bytes]] = []
+        self._clock_src: list[int] = []
+        self._clock_sim: list[int] = []
 
     @classmethod
     def open(cls, args: argparse.Namespace) -> Recording:
@@ -85,19 +90,17 @@ class Recording:
     @property
     def held(self) -> int:
         """Messages waiting for their stamp."""
-        return len(self._held)
+        return len(self._held) + len(self._held_src)
 
-    def on_message(self, topic: str, msgtype: str, data: bytes, receive_ns: int) -> None:
-        """Stamp and write (or hold) one serialized message received at ``receive_ns``."""
+    def on_message(self, topic: str, msgtype: str, data: bytes, receive_ns: int,
+                   source_ns: int | None = None) -> None:
+        """Stamp and write (or hold) one serialized message received at ``receive_ns``
+        [ns, wall], sent at ``source_ns`` [ns, the publisher's wall clock; optional]."""
+        if self._use_header:
+            self._on_message_header(topic, msgtype, data, receive_ns, source_ns)
+            return
         if topic == CLOCK:
             self.stamper.on_clock(clock_cdr_ns(data))
-        if self._use_header and msgtype in self._header_types:
-            t_ns = to_ms_grid(header_stamp_ns(data))
-            self.stamper.on_clock(t_ns)  # the latest sim time known, for header-less types
-            if self._held:
-                self.release_held()
-            self.writer.write(topic, msgtype, t_ns, data)
-            return
         t_ns = self.stamper.stamp(receive_ns)
         if t_ns is None:
             self._held.append((topic, msgtype, receive_ns, data))
@@ -105,6 +108,54 @@ class Recording:
         if self._held:
             self.release_held()
         self.writer.write(topic, msgtype, t_ns, data)
+
+    def _on_message_header(self, topic: str, msgtype: str, data: bytes, receive_ns: int,
+                           source_ns: int | None) -> None:
+        """``StampPolicy.HEADER`` (:mod:`lar_sim_node.io.recorder`): a header stamp, the
+        ``/clock`` value, or -- for other header-less messages that carry their send
+        time -- the last ``/clock`` *sent* before them (held until a later ``/clock``
+        arrived, so the stamp does not depend on the order the recorder takes its
+        topics in); without a send time, the latest sim time known."""
+        if msgtype in self._header_types or topic == CLOCK:
+            t_ns = to_ms_grid(header_stamp_ns(data) if topic != CLOCK else clock_cdr_ns(data))
+            self.stamper.on_clock(t_ns)
+            if topic == CLOCK and source_ns is not None:
+                self._clock_src.append(source_ns)
+                self._clock_sim.append(t_ns)
+            self.writer.write(topic, msgtype, t_ns, data)
+            if self._held:
+                self.release_held()
+            if self._held_src and topic == CLOCK:
+                self._release_by_source()
+            return
+        if source_ns is not None:
+            self._held_src.append((source_ns, topic, msgtype, receive_ns, data))
+            self._release_by_source()
+            return
+        t_ns = self.stamper.stamp(receive_ns)
+        if t_ns is None:
+            self._held.append((topic, msgtype, receive_ns, data))
+        else:
+            self.writer.write(topic, msgtype, t_ns, data)
+
+    def _release_by_source(self, *, final: bool = False) -> None:
+        """Write the held header-less messages sent before the newest ``/clock`` (all of
+        them if ``final``) at the sim time of the last ``/clock`` sent before each."""
+        newest = self._clock_src[-1] if self._clock_src else None
+        keep = []
+        for item in self._held_src:
+            src, topic, msgtype, receive_ns, data = item
+            if not final and (newest is None or src >= newest):
+                keep.append(item)
+                continue
+            i = bisect.bisect_right(self._clock_src, src) - 1
+            if self._clock_sim:
+                t_ns = self._clock_sim[max(i, 0)]
+            else:
+                t = self.stamper.stamp(receive_ns)
+                t_ns = receive_ns if t is None else t
+            self.writer.write(topic, msgtype, t_ns, data)
+        self._held_src = keep
 
     def release_held(self) -> None:
         """Write the held messages (with their receive time if still undecided)."""
@@ -124,6 +175,8 @@ class Recording:
         """Write held messages (unless ``flush_held`` is false) and close the bag."""
         if self._held and flush_held:
             self.release_held()
+        if self._held_src and flush_held:
+            self._release_by_source(final=True)
         self.writer.close()
 
 

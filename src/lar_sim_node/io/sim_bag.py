@@ -100,6 +100,7 @@ class SimBagRecorder:
         self.extra = tuple(extra)
         self._types = {t.name: t.msg_type for t in tp.TOPICS}
         self._added: set[tuple[str, str]] = set()
+        self._sent = 0
 
     def __enter__(self) -> SimBagRecorder:
         return self
@@ -124,7 +125,8 @@ class SimBagRecorder:
             self.rec.add_topic(topic, ty, [])
             self._added.add((topic, ty))
         data = serialize(to_rosbags(msg, ty, self.typestore), ty, self.typestore)
-        self.rec.on_message(topic, ty, data, 0)
+        self._sent += 1  # the send order of the graph stands for the DDS source time
+        self.rec.on_message(topic, ty, data, 0, self._sent)
 
     # -- LoopObserver ---------------------------------------------------------------
     def start(self) -> None:

@@ -90,11 +90,12 @@ class RecorderNode(GraphNode):
                    if i.topic_type == msgtype]
         self._guard(self.rec.add_topic, topic, msgtype, [to_rosbags(q) for q in offered])
         self._subs[(topic, msgtype)] = draining_subscription(
-            self, cls, topic, recording_qos(offered), lambda d: self._write(topic, msgtype, d))
+            self, cls, topic, recording_qos(offered),
+            lambda d, src: self._write(topic, msgtype, d, src), with_source_time=True)
 
-    def _write(self, topic: str, msgtype: str, data: bytes) -> None:
+    def _write(self, topic: str, msgtype: str, data: bytes, source_ns: int) -> None:
         if self.error is None:
-            self._guard(self.rec.on_message, topic, msgtype, data, time.time_ns())
+            self._guard(self.rec.on_message, topic, msgtype, data, time.time_ns(), source_ns)
 
     def _housekeeping(self) -> None:
         if self.rec.stamper.undecided and self.count_publishers(CLOCK) > 0:

@@ -22,19 +22,33 @@ DRAIN_MAX = 200
 
 
 def draining_subscription(node: Node, msg_class: Any, topic: str, qos: QoSProfile,
-                          on_data: Callable[[bytes], None], *,
-                          drain_max: int = DRAIN_MAX) -> Subscription:
-    """A raw subscription of ``node`` calling ``on_data(bytes)`` per message."""
+                          on_data: Callable[..., None], *,
+                          drain_max: int = DRAIN_MAX, with_source_time: bool = False,
+                          ) -> Subscription:
+    """A raw subscription of ``node`` calling ``on_data(bytes)`` per message, or
+    ``on_data(bytes, source_ns)`` with ``with_source_time`` (the publisher's DDS source
+    timestamp [ns], the wall clock of the sending process)."""
     sub: Any = None
 
-    def callback(data: bytes) -> None:
-        on_data(data)
+    def drain() -> None:
         for _ in range(drain_max):
             with sub.handle:
                 taken = sub.handle.take_message(sub.msg_type, True)
             if taken is None:
                 return
-            on_data(taken[0])
+            if with_source_time:
+                on_data(taken[0], int(taken[1]["source_timestamp"]))
+            else:
+                on_data(taken[0])
 
-    sub = node.create_subscription(msg_class, topic, callback, qos, raw=True)
+    def callback(data: bytes) -> None:
+        on_data(data)
+        drain()
+
+    def callback_info(data: bytes, info: Any) -> None:
+        on_data(data, int(info["source_timestamp"]))
+        drain()
+
+    sub = node.create_subscription(msg_class, topic, callback_info if with_source_time
+                                   else callback, qos, raw=True)
     return sub

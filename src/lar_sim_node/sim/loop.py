@@ -275,18 +275,24 @@ def run_in_process(scenario: Scenario, *, duration: float | None = None,
     wall0 = time.perf_counter()
     if observer is not None:
         observer.start()
-    for m in range(tm.n_periods):
+
+    def tick(m: int) -> np.ndarray | None:
+        """The command of the controller tick at t_m (None before the first)."""
         t_m = m / tm.control_rate_hz
-        cmd = None
         if m > 0 and out is not None and t_m - lag < 1.0 / tm.control_rate_hz - 1e-9:
-            cmd = np.zeros(n)  # no fix measured yet (GPS latency): hold the drives at rest
-        elif m > 0 and out is not None:
+            return np.zeros(n)  # no fix measured yet (GPS latency): hold the drives at rest
+        if m > 0 and out is not None:
             s = sample_sensors(out, len(out.t) - 1)
             fix = fixes.pop(round((t_m - lag) * tm.control_rate_hz), None)
             fp = fix.platform if fix is not None else np.full(3, np.nan)
             fa = fix.aerostat if fix is not None else np.full(3, np.nan)
-            cmd = manager.tick(t_m, fp, fa, u_last, ud_last, s.tether_tension, s.leash_tension,
-                               s.leash_force)
+            return manager.tick(t_m, fp, fa, u_last, ud_last, s.tether_tension,
+                                s.leash_tension, s.leash_force)
+        return None
+
+    for m in range(tm.n_periods):
+        t_m = m / tm.control_rate_hz
+        cmd = tick(m)
         if observer is not None and cmd is not None:
             observer.command(t_m, cmd)
         n_events = len(events)
@@ -317,6 +323,13 @@ def run_in_process(scenario: Scenario, *, duration: float | None = None,
             progress((m + 1) / tm.control_rate_hz, T)
     wall = time.perf_counter() - wall0
     hist = rec.histories() | manager.log.arrays(CONTROL_KEYS)
+    if observer is not None:  # the graph's last messages: the tick at T and its batch,
+        cmd = tick(tm.n_periods)  # for a period the plant never runs
+        if cmd is not None:
+            observer.command(tm.n_periods / tm.control_rate_hz, cmd)
+        t_bank = bank.t
+        u_new, ud_new = bank.step_many(bank.t, cmd, tm.ticks_per_period)
+        observer.drive_batch(t_bank + bank.period, u_new, ud_new)
     res = RunResult(scenario, name, seed, T, wall, hist, events)
     res.timing["rtf"] = res.rtf
     return res
