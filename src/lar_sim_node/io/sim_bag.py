@@ -18,7 +18,11 @@ Extra topics
 for every truth row of every plant window (``out`` a
 :class:`~lar_sim_node.plant.PlantOutputs`, ``row`` its index; ``message`` a ROS message
 object of :mod:`lar_msgs.convert`'s kind). This is the hook for pure builders such as
-``/tf`` or scene markers: what they return is recorded like any other message.
+``/tf`` or scene markers: what they return is recorded like any other message, under
+the same log-time rule (a header stamp; a header-less message, e.g.
+``tf2_msgs/TFMessage``, at the last ``/clock``, i.e. the window's start). A 4-tuple
+``(topic, msgtype, message, t_ns)`` is logged at ``t_ns`` [ns] instead (``/tf`` at the
+row's time ``round(out.t[row] * 1e9)``).
 """
 
 from __future__ import annotations
@@ -44,8 +48,8 @@ if TYPE_CHECKING:
 
 __all__ = ["ExtraTopics", "SimBagRecorder", "to_rosbags"]
 
-ExtraTopics = Callable[[Any, int], Iterable[tuple[str, str, Any]]]
-"""``f(plant window outputs, row) -> [(topic, msgtype, ROS message), ...]``."""
+ExtraTopics = Callable[[Any, int], Iterable[tuple[Any, ...]]]
+"""``f(plant window outputs, row) -> [(topic, msgtype, ROS message[, log time ns]), ...]``."""
 
 _DTYPES = {"float64": np.float64, "float32": np.float32, "int8": np.int8, "uint8": np.uint8,
            "int16": np.int16, "uint16": np.uint16, "int32": np.int32, "uint32": np.uint32,
@@ -118,13 +122,18 @@ class SimBagRecorder:
         """Messages written per topic."""
         return self.rec.writer.counts
 
-    def publish(self, topic: str, msg: Any, msgtype: str | None = None) -> None:
-        """Record one ROS message object on ``topic`` (type from the topic table)."""
+    def publish(self, topic: str, msg: Any, msgtype: str | None = None,
+                t_ns: int | None = None) -> None:
+        """Record one ROS message object on ``topic`` (type from the topic table), at the
+        log time of the recorder's rule, or at ``t_ns`` [ns] if given."""
         ty = msgtype or self._types[topic]
         if (topic, ty) not in self._added:
             self.rec.add_topic(topic, ty, [])
             self._added.add((topic, ty))
         data = serialize(to_rosbags(msg, ty, self.typestore), ty, self.typestore)
+        if t_ns is not None:
+            self.rec.writer.write(topic, ty, int(t_ns), data)
+            return
         self._sent += 1  # the send order of the graph stands for the DDS source time
         self.rec.on_message(topic, ty, data, 0, self._sent)
 
@@ -149,8 +158,8 @@ class SimBagRecorder:
             self.publish(tp.TRUTH_PLATFORM_TWIST, cv.twist_to_msg(t, out.platform_velocity[i]))
             self.publish(tp.TRUTH_AEROSTAT_TWIST, cv.twist_to_msg(t, out.aerostat_velocity[i]))
             for build in self.extra:
-                for topic, msgtype, msg in build(out, i):
-                    self.publish(topic, msg, msgtype)
+                for topic, msgtype, msg, *t_ns in build(out, i):
+                    self.publish(topic, msg, msgtype, t_ns[0] if t_ns else None)
         s = sample_sensors(out, sensor_row)
         self.publish(tp.LOAD_CELLS, cv.load_cells_to_msg(s.t, s.tether_tension, s.leash_tension))
         self.publish(tp.LEASH_FORCE, cv.vector3_to_msg(s.t, s.leash_force))

@@ -151,3 +151,81 @@ def test_bag_gaps_counts_missing_samples(tmp_path: Path) -> None:
             msgtype = "sensor_msgs/msg/JointState"
             w.write("/lar/winch/state", msgtype, t0, serialize(js, msgtype))
     assert bag_gaps(tmp_path / "bag") == {"/lar/truth/platform": 3, "/lar/winch/state": 50}
+
+
+def _clock_cdr(t_ns: int) -> bytes:
+    from lar_sim_node.io.bag import default_typestore, serialize
+
+    T = default_typestore().types
+    stamp = T["builtin_interfaces/msg/Time"](t_ns // 10**9, t_ns % 10**9)
+    return serialize(T["rosgraph_msgs/msg/Clock"](stamp), "rosgraph_msgs/msg/Clock")
+
+
+def _point_cdr(t_ns: int) -> bytes:
+    from lar_sim_node.io.bag import default_typestore, serialize
+
+    T = default_typestore().types
+    header = T["std_msgs/msg/Header"](
+        T["builtin_interfaces/msg/Time"](t_ns // 10**9, t_ns % 10**9), "lar_world")
+    msg = T["geometry_msgs/msg/PointStamped"](header, T["geometry_msgs/msg/Point"](1.0, 2.0, 3.0))
+    return serialize(msg, "geometry_msgs/msg/PointStamped")
+
+
+def test_header_policy_stamps_by_header_clock_and_send_time(tmp_path: Path) -> None:
+    """HEADER: header stamps at 1 ms, /clock at its value, a header-less message at the
+    last /clock *sent* before it, even when the recorder takes a later /clock first."""
+    from lar_sim_node.io.bag import BagWriter, read_messages
+    from lar_sim_node.io.recording import Recording
+
+    POINT, CLOCK, STRING = ("geometry_msgs/msg/PointStamped", "rosgraph_msgs/msg/Clock",
+                            "std_msgs/msg/String")
+    from lar_sim_node.io.bag import default_typestore, serialize
+
+    ts = default_typestore()
+    cmd = serialize(ts.types[STRING]("cmd"), STRING)
+    rec = Recording(BagWriter(tmp_path / "bag").open(), TopicFilter(), StampPolicy.HEADER)
+    rec.add_topic("/lar/gps/platform", POINT, [])
+    rec.add_topic("/clock", CLOCK, [])
+    rec.add_topic("/lar/x", STRING, [])
+    rec.on_message("/lar/x", STRING, cmd, receive_ns=10**18, source_ns=1)  # before any clock
+    assert rec.held == 1
+    rec.on_message("/clock", CLOCK, _clock_cdr(0), 10**18, source_ns=2)
+    for k in range(1, 11):  # ten 100 Hz samples of one 100 ms window, one float ns off
+        rec.on_message("/lar/gps/platform", POINT, _point_cdr(k * 10_000_000 - 1), 10**18, 10 + k)
+    # the command of tick 0.1 s is sent (source 31) after /clock 0.1 (source 30), but the
+    # recorder takes /clock 0.2 (source 40) and the next window's sample first
+    rec.on_message("/clock", CLOCK, _clock_cdr(100_000_000), 10**18, source_ns=30)
+    rec.on_message("/clock", CLOCK, _clock_cdr(200_000_000), 10**18, source_ns=40)
+    rec.on_message("/lar/gps/platform", POINT, _point_cdr(210_000_000), 10**18, 41)
+    rec.on_message("/lar/x", STRING, cmd, 10**18, source_ns=31)
+    rec.on_message("/lar/x", STRING, cmd, 10**18, source_ns=45)  # after the last clock
+    assert rec.held == 1  # waits for a later /clock
+    rec.finish()
+    got = [(m.topic, m.t_ns) for m in read_messages(tmp_path / "bag")]
+    gps = [t for topic, t in got if topic == "/lar/gps/platform"]
+    assert gps == [k * 10_000_000 for k in range(1, 11)] + [210_000_000]  # 1 ms grid, distinct
+    assert [t for topic, t in got if topic == "/clock"] == [0, 100_000_000, 200_000_000]
+    assert [t for topic, t in got if topic == "/lar/x"] == [0, 100_000_000, 200_000_000]
+
+
+def test_header_policy_never_falls_back_to_wall_time() -> None:
+    """A cold run: the plant compiles for longer than AUTO's hold before its first /clock;
+    HEADER keeps holding (sim time from the first message), AUTO would use the wall clock."""
+    s = Stamper(StampPolicy.HEADER, clock_recorded=True, hold_s=0.0)
+    assert s.stamp(1) is None
+    time.sleep(0.02)
+    assert s.stamp(2) is None and s.mode is StampPolicy.SIM
+    s.on_clock(1_000_000)
+    assert s.stamp(3) == 1_000_000
+    auto = Stamper(StampPolicy.AUTO, clock_recorded=True, hold_s=0.0)
+    assert auto.stamp(1) is None
+    time.sleep(0.02)
+    assert auto.stamp(7) == 7  # the fallback HEADER must not take
+
+
+def test_recorder_command_passes_the_metadata_file(tmp_path: Path) -> None:
+    from lar_sim_node.io.recording import parse_recorder_args
+
+    cmd = recorder_command(tmp_path / "bag", stamp="header", metadata_file=tmp_path / "p.json")
+    args = parse_recorder_args(cmd[3:])
+    assert args.stamp == "header" and args.metadata == tmp_path / "p.json"
