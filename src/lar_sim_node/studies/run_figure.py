@@ -62,9 +62,9 @@ class RunSeries:
 def series_from_histories(hist: Mapping[str, np.ndarray], setpoint: np.ndarray | None,
                           title: str, *, every: int = 10) -> RunSeries:
     """Series of a run's 1 kHz histories (:class:`~lar_sim_node.sim.loop.RunResult`),
-    every ``every``-th row (10: the 100 Hz of the truth topics)."""
-    t = np.asarray(hist["t"])[::every]
-    cut = slice(None, None, every)
+    every ``every``-th row (10: the rows the graph publishes as its 100 Hz truth)."""
+    cut = slice(every - 1, None, every)
+    t = np.asarray(hist["t"])[cut]
     n = np.asarray(hist["tether_tension_top"]).shape[1]
     euler = np.asarray(hist.get("aerostat_euler", np.full((len(hist["t"]), 3), np.nan)))[cut]
     payout = np.asarray(hist.get("payout", np.full((len(hist["t"]), n), np.nan)))[cut]
@@ -98,7 +98,9 @@ def series_from_bag(path: str | Path) -> RunSeries:
             rows[m.topic].append((t, p))
         elif m.topic == tp.TRUTH_AEROSTAT:
             t, _, e = cv.pose_from_msg(msg)
-            rows[m.topic].append((t, e))
+            o = msg.pose.orientation  # NaN without an aerostat body (the clamp hides it)
+            rows[m.topic].append((t, e if np.isfinite([o.x, o.y, o.z, o.w]).all()
+                                  else np.full(3, np.nan)))
         elif m.topic == tp.LOAD_CELLS:
             t, tension, _ = cv.load_cells_from_msg(msg)
             rows[m.topic].append((t, tension))

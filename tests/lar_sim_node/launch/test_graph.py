@@ -177,17 +177,51 @@ def test_realtime_run_reports_timing(tmp_path: Path) -> None:
     assert out.result is not None and len(out.result.histories["commands"]) >= 20
 
 
-def test_record_gets_every_message_from_the_start(tmp_path: Path) -> None:
-    # the recorder is part of the handshake: nothing published before it matched is lost
-    out = run_graph(LaunchOptions("calm", controller="pid", duration=2.0,
-                                  run_dir=tmp_path / "run", record=tmp_path / "bag"))
-    assert out.ok, out.message
-    stats = json.loads((tmp_path / "run" / "recorder_stats.json").read_text())["messages"]
+def test_record_gets_every_message_from_the_start(tmp_path: Path,
+                                                  capsys: pytest.CaptureFixture[str]) -> None:
+    # the recorder is part of the handshake: nothing published before it matched is lost;
+    # the bag is in sim time (header stamps), carries the provenance and equals, message
+    # for message, the bag `lar simulate --record` writes for the same run
+    from collections import defaultdict
+
+    from lar_sim_node.cli import main
+    from lar_sim_node.io.bag import read_messages
+    from lar_sim_node.io.provenance import bag_provenance
+    from lar_sim_node.io.recorder import has_header, header_stamp_ns
+    from lar_sim_node.io.sim_bag import SimBagRecorder
+
+    run, bag = tmp_path / "run", tmp_path / "bag"
+    assert main(["run", "calm", "--controller", "pid", "--duration", "2", "--run-dir", str(run),
+                 "--record", str(bag), "--json"]) == 0
+    rep = json.loads(capsys.readouterr().out)
+    stats = json.loads((run / "recorder_stats.json").read_text())["messages"]
     assert stats["/lar/truth/platform"] == 200  # 100 Hz from t = 0.01 s
     assert stats["/lar/gps/platform"] == 20  # 10 Hz from t = 0.1 s
     assert stats["/lar/load_cells"] == 20
     assert stats["/lar/winch/state"] >= 20  # one batch per control period
-    assert (tmp_path / "bag" / "metadata.yaml").exists()
+    assert (bag / "metadata.yaml").exists()
+    png = Path(rep["summary_png"])  # lar run draws its picture into the run folder
+    assert png == run / "summary.png" and png.read_bytes()[:4] == b"\x89PNG"
+    prov = bag_provenance(bag)
+    assert prov is not None and prov.producer == "lar run" and prov.clock == "lockstep"
+    assert prov.params_yaml == (run / "params.yaml").read_text() and prov.controller == "pid"
+    graph: dict[str, list[tuple[int, bytes]]] = defaultdict(list)
+    for m in read_messages(bag):
+        graph[m.topic].append((m.t_ns, m.data))
+        assert 0 <= m.t_ns <= 2_002_000_000, m.topic  # sim time, never the wall clock
+        if has_header(m.msgtype):
+            assert m.t_ns == header_stamp_ns(m.data), m.topic
+    truth = [t for t, _ in graph["/lar/truth/platform"]]
+    assert len(set(truth)) == len(truth) == 200  # no two 100 Hz samples share a log time
+    sc = load_scenario("calm", [])
+    with SimBagRecorder(tmp_path / "sim") as rec:
+        run_in_process(sc, duration=2.0, seed=prov.seed, controller="pid", observer=rec)
+    sim: dict[str, list[tuple[int, bytes]]] = defaultdict(list)
+    for m in read_messages(tmp_path / "sim"):
+        sim[m.topic].append((m.t_ns, m.data))
+    assert set(graph) - set(sim) <= {"/lar/graph/ready", "/lar/graph/start", "/diagnostics"}
+    for topic, rows in sim.items():  # same bytes at the same log times
+        assert graph[topic] == rows, topic
 
 
 def test_respawned_controller_takes_over(tmp_path: Path) -> None:

@@ -31,4 +31,8 @@ def test_lockstep_run_records_every_sample(tmp_path: Path) -> None:
     assert gaps and set(gaps.values()) == {0}, gaps
     assert counts["/lar/truth/platform"] == 100  # 100 Hz truth over 1 s of sim time
     assert counts["/lar/gps/platform"] == 10 and counts["/lar/load_cells"] == 10
-    assert info.start_ns == 0 and info.end_ns == 1_000_000_000  # log time = sim time
+    # log time = sim time (header stamps): the truth ends at T; the last drive batch, for
+    # the period after T, starts at T + 2 ms
+    last = {t.topic: t.last_ns for t in info.topics}
+    assert info.start_ns == 0 and last["/lar/truth/platform"] == 1_000_000_000
+    assert info.end_ns == last["/lar/winch/state"] == 1_002_000_000
