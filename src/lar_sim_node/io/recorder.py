@@ -8,9 +8,11 @@ topic and type, the publishers' QoS profiles in the metadata.
 Time stamps (bag log time)
 --------------------------
 ``StampPolicy.HEADER`` (what ``lar run --record`` uses): every message with a
-``std_msgs/Header`` is logged at its own ``header.stamp`` rounded to 1 ms (in a graph
-run the exact sim time of the sample: the 100 Hz truth gets ten distinct times per
-100 ms window) and ``/clock`` at the sim time it carries. Any other message without a
+``std_msgs/Header`` is logged at its own ``header.stamp`` (in a graph run the exact sim
+time of the sample, a whole number of 1 ms plant steps: the 100 Hz truth gets ten
+distinct times per 100 ms window) and ``/clock`` at the sim time it carries (also on the
+1 ms grid). Stamps are taken as they are, to the nanosecond, so a foreign publisher's
+stamps are not distorted. Any other message without a
 header (commands, strings) is logged at the latest sim time known when it was *sent*:
 the value of the last ``/clock`` whose DDS source timestamp precedes the message's
 (the recorder holds it until a later ``/clock`` arrived, so the stamp does not depend
@@ -54,7 +56,6 @@ __all__ = [
     "has_header",
     "header_stamp_ns",
     "recorder_command",
-    "to_ms_grid",
 ]
 
 #: What ``lar record`` records without ``--topics``: every ``/lar`` topic, the clock
@@ -90,11 +91,6 @@ def header_stamp_ns(data: bytes) -> int:
     order = "little" if data[1] & 1 else "big"
     sec = int.from_bytes(data[4:8], order, signed=True)
     return sec * 1_000_000_000 + int.from_bytes(data[8:12], order)
-
-
-def to_ms_grid(t_ns: int) -> int:
-    """``t_ns`` [ns] rounded to the nearest whole millisecond (the plant step) [ns]."""
-    return (int(t_ns) + 500_000) // 1_000_000 * 1_000_000
 
 
 @dataclass(frozen=True)
@@ -190,7 +186,7 @@ class Stamper:
         if self.mode is StampPolicy.RECEIVE:
             return receive_ns
         if self.sim_ns is not None:
-            return to_ms_grid(self.sim_ns) if self.policy is StampPolicy.HEADER else self.sim_ns
+            return self.sim_ns
         if self.mode is None:
             now = time.monotonic()
             if self._first_held is None:

@@ -23,7 +23,6 @@ from lar_sim_node.io.recorder import (
     TopicFilter,
     has_header,
     header_stamp_ns,
-    to_ms_grid,
 )
 
 __all__ = ["Recording", "clock_cdr_ns", "parse_recorder_args", "ready_topics"]
@@ -117,7 +116,7 @@ class Recording:
         arrived, so the stamp does not depend on the order the recorder takes its
         topics in); without a send time, the latest sim time known."""
         if msgtype in self._header_types or topic == CLOCK:
-            t_ns = to_ms_grid(header_stamp_ns(data) if topic != CLOCK else clock_cdr_ns(data))
+            t_ns = header_stamp_ns(data) if topic != CLOCK else clock_cdr_ns(data)
             self.stamper.on_clock(t_ns)
             if topic == CLOCK and source_ns is not None:
                 self._clock_src.append(source_ns)

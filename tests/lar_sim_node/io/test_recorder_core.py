@@ -172,8 +172,8 @@ def _point_cdr(t_ns: int) -> bytes:
 
 
 def test_header_policy_stamps_by_header_clock_and_send_time(tmp_path: Path) -> None:
-    """HEADER: header stamps at 1 ms, /clock at its value, a header-less message at the
-    last /clock *sent* before it, even when the recorder takes a later /clock first."""
+    """HEADER: header stamps as they are, /clock at its value, a header-less message at
+    the last /clock *sent* before it, even when the recorder takes a later /clock first."""
     from lar_sim_node.io.bag import BagWriter, read_messages
     from lar_sim_node.io.recording import Recording
 
@@ -190,8 +190,8 @@ def test_header_policy_stamps_by_header_clock_and_send_time(tmp_path: Path) -> N
     rec.on_message("/lar/x", STRING, cmd, receive_ns=10**18, source_ns=1)  # before any clock
     assert rec.held == 1
     rec.on_message("/clock", CLOCK, _clock_cdr(0), 10**18, source_ns=2)
-    for k in range(1, 11):  # ten 100 Hz samples of one 100 ms window, one float ns off
-        rec.on_message("/lar/gps/platform", POINT, _point_cdr(k * 10_000_000 - 1), 10**18, 10 + k)
+    for k in range(1, 11):  # ten 100 Hz samples of one 100 ms window
+        rec.on_message("/lar/gps/platform", POINT, _point_cdr(k * 10_000_000), 10**18, 10 + k)
     # the command of tick 0.1 s is sent (source 31) after /clock 0.1 (source 30), but the
     # recorder takes /clock 0.2 (source 40) and the next window's sample first
     rec.on_message("/clock", CLOCK, _clock_cdr(100_000_000), 10**18, source_ns=30)
@@ -203,7 +203,7 @@ def test_header_policy_stamps_by_header_clock_and_send_time(tmp_path: Path) -> N
     rec.finish()
     got = [(m.topic, m.t_ns) for m in read_messages(tmp_path / "bag")]
     gps = [t for topic, t in got if topic == "/lar/gps/platform"]
-    assert gps == [k * 10_000_000 for k in range(1, 11)] + [210_000_000]  # 1 ms grid, distinct
+    assert gps == [k * 10_000_000 for k in range(1, 11)] + [210_000_000]  # distinct
     assert [t for topic, t in got if topic == "/clock"] == [0, 100_000_000, 200_000_000]
     assert [t for topic, t in got if topic == "/lar/x"] == [0, 100_000_000, 200_000_000]
 

@@ -33,6 +33,7 @@ def test_in_process_bag_is_stamped_by_headers_and_holds_the_run(tmp_path: Path) 
         by_topic[m.topic].append((m.t_ns, m.data))
         if has_header(m.msgtype):  # log time = header stamp, every message
             assert m.t_ns == header_stamp_ns(m.data), m.topic
+        assert m.t_ns % 1_000_000 == 0, m.topic  # the plant's 1 ms grid
     truth = [t for t, _ in by_topic[tp.TRUTH_PLATFORM]]
     assert truth == [k * 10_000_000 for k in range(1, 101)]  # no two share a timestamp
     assert [t for t, _ in by_topic[tp.WINCH_STATE]] == [k * 100_000_000 + 2_000_000

@@ -209,6 +209,7 @@ def test_record_gets_every_message_from_the_start(tmp_path: Path,
     for m in read_messages(bag):
         graph[m.topic].append((m.t_ns, m.data))
         assert 0 <= m.t_ns <= 2_002_000_000, m.topic  # sim time, never the wall clock
+        assert m.t_ns % 1_000_000 == 0, m.topic  # the plant's 1 ms grid
         if has_header(m.msgtype):
             assert m.t_ns == header_stamp_ns(m.data), m.topic
     truth = [t for t, _ in graph["/lar/truth/platform"]]

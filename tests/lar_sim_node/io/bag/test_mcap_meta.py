@@ -13,8 +13,14 @@ from mcap.reader import make_reader
 from mcap.records import Chunk
 from mcap.stream_reader import StreamReader
 
-from lar_sim_node.io.bag import BagWriter, StorageFormat, bag_info, bag_metadata, read_messages
-from lar_sim_node.io.bag import repair_bag
+from lar_sim_node.io.bag import (
+    BagWriter,
+    StorageFormat,
+    bag_info,
+    bag_metadata,
+    read_messages,
+    repair_bag,
+)
 
 PROV = {"lar_provenance": {"scenario": "calm", "seed": "7", "scenario_yaml": "name: calm\nx: 1\n",
                            "params_yaml": "lar_plant:\n  ros__parameters: {seed: 7}\n"}}
@@ -54,7 +60,8 @@ def test_chunks_are_zstd_compressed(tmp_path: Path) -> None:
     _write(tmp_path / "z")
     _write(tmp_path / "plain", compression="")
     data = (tmp_path / "z" / "z.mcap").read_bytes()
-    chunks = [r for r in StreamReader(io.BytesIO(data), emit_chunks=True).records if isinstance(r, Chunk)]
+    records = StreamReader(io.BytesIO(data), emit_chunks=True).records
+    chunks = [r for r in records if isinstance(r, Chunk)]
     assert chunks and {c.compression for c in chunks} == {"zstd"}
     assert all(len(c.data) < c.uncompressed_size for c in chunks)
     plain = (tmp_path / "plain" / "plain.mcap").read_bytes()
