@@ -316,8 +316,9 @@ def run_in_process(scenario: Scenario, *, duration: float | None = None,
             for f in released:
                 observer.fix(f)
         _slack_events(out, events)
-        for e in events[n_events:] if observer is not None else ():
-            observer.event(e)
+        if observer is not None:
+            for e in events[n_events:]:
+                observer.event(e)
         u_last, ud_last = u_new[-1].copy(), ud_new[-1].copy()
         if progress is not None:
             progress((m + 1) / tm.control_rate_hz, T)

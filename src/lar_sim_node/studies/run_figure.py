@@ -19,7 +19,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -92,7 +92,7 @@ def series_from_bag(path: str | Path) -> RunSeries:
               if n in types]
     rows: dict[str, list[tuple[float, np.ndarray]]] = {n: [] for n in wanted}
     for m in read_messages(path, wanted):
-        msg = ts.deserialize_cdr(m.data, m.msgtype)
+        msg: Any = ts.deserialize_cdr(m.data, m.msgtype)
         if m.topic == tp.TRUTH_PLATFORM:
             t, p, _ = cv.pose_from_msg(msg)
             rows[m.topic].append((t, p))
@@ -115,7 +115,7 @@ def series_from_bag(path: str | Path) -> RunSeries:
             return np.zeros(0), np.zeros((0, width))
         return np.array([x[0] for x in r]), np.array([x[1] for x in r])
 
-    t, platform = arrays(tp.TRUTH_PLATFORM, 3)
+    t_pos, platform = arrays(tp.TRUTH_PLATFORM, 3)
     t_att, euler = arrays(tp.TRUTH_AEROSTAT, 3)
     t_ten, tension = arrays(tp.LOAD_CELLS, 1)
     t_pay, payout = arrays(tp.WINCH_STATE, 1)
@@ -124,7 +124,7 @@ def series_from_bag(path: str | Path) -> RunSeries:
     if sp is not None and not np.all(np.isfinite(sp)):
         sp = None
     name = f"{prov.scenario}, {prov.controller}, seed {prov.seed}" if prov else Path(path).name
-    return RunSeries(f"{name} (bag {Path(path).name})", t, platform, sp, t_ten, tension,
+    return RunSeries(f"{name} (bag {Path(path).name})", t_pos, platform, sp, t_ten, tension,
                      t_pay, payout, t_att, euler)
 
 
