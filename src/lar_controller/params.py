@@ -29,6 +29,8 @@ __all__ = [
     "PID_PARAMS",
     "AntiWindup",
     "ParamSpec",
+    "bounds",
+    "choices",
     "non_negative",
     "one_of",
     "positive",
@@ -67,7 +69,27 @@ def one_of(*choices: str) -> Validator:
     def check(value: object) -> str | None:
         return None if value in choices else f"must be one of {list(choices)}"
 
+    check.choices = tuple(choices)  # type: ignore[attr-defined]  # read by the descriptors
     return check
+
+
+def bounds(validator: Validator | None) -> tuple[float, float, bool] | None:
+    """``(low, high, low_open)`` of a numeric validator, for ROS parameter descriptors.
+
+    ``non_negative`` is ``[0, inf]``; ``positive`` is ``(0, inf]`` (``low_open``: the
+    node's set-parameters callback refuses 0 itself; a ROS range is closed). ``None``
+    for validators without a numeric range.
+    """
+    if validator is non_negative:
+        return 0.0, math.inf, False
+    if validator is positive:
+        return 0.0, math.inf, True
+    return None
+
+
+def choices(validator: Validator | None) -> tuple[str, ...]:
+    """The allowed values of a :func:`one_of` validator (empty for any other)."""
+    return tuple(getattr(validator, "choices", ()))
 
 
 @dataclass(frozen=True)

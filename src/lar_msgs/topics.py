@@ -33,6 +33,8 @@ __all__ = [
     "GPS_PLATFORM",
     "GRAPH_READY",
     "GRAPH_START",
+    "HEARTBEAT_CHECK",
+    "JOINT_STATES",
     "LEASH_FORCE",
     "LOAD_CELLS",
     "NODES",
@@ -69,9 +71,13 @@ LEASH_FORCE = "/lar/leash_force"
 WIND_PLATFORM = "/lar/wind/platform"
 COMMANDS = "/lar/winch/commands"
 WINCH_STATE = "/lar/winch/state"
+JOINT_STATES = "/lar/winch/joint_states"
 DIAGNOSTICS = "/diagnostics"
 GRAPH_READY = "/lar/graph/ready"
 GRAPH_START = "/lar/graph/start"
+
+#: Check name of every node's 1 Hz OK heartbeat on ``/diagnostics`` (``"<role>: status"``).
+HEARTBEAT_CHECK = "status"
 
 
 @dataclass(frozen=True)
@@ -147,10 +153,16 @@ TOPICS: tuple[Topic, ...] = (
           "batch of k consecutive 500 Hz drive samples: name = winch_1..winch_n repeated k "
           "times, position = payout u [m], velocity = u̇ [m/s], row-major (k, n); "
           "stamp = time of the first sample"),
+    Topic(JOINT_STATES, "sensor_msgs/msg/JointState", "lockstep", "", "m, m/s", "winch",
+          ("recorder",), 100.0,
+          "the usual single-instant joint state of the winches (for rviz/Foxglove/plot "
+          "tools): the last sample of each drive batch; name = winch_1..winch_n, position "
+          "= payout u [m], velocity = u̇ [m/s]; stamp = that sample's time"),
     Topic(DIAGNOSTICS, "diagnostic_msgs/msg/DiagnosticArray", "diagnostics", "", "-",
           "plant", ("launcher", "recorder"), None,
-          "health of every node (slack tether, late step, tripped watchdog); every node "
-          "publishes here, 'plant' is listed as the primary publisher"),
+          "health of every node (slack tether, late step, tripped watchdog) and each "
+          "node's 1 Hz OK heartbeat '<role>: status'; every node publishes here, 'plant' "
+          "is listed as the primary publisher"),
     Topic(GRAPH_READY, "std_msgs/msg/String", "latched", "", "-", "plant", ("launcher",),
           None, "readiness handshake: each node publishes its role once its endpoints match"),
     Topic(GRAPH_START, "std_msgs/msg/String", "latched", "", "-", "launcher",

@@ -49,6 +49,9 @@ def _case(name: str) -> tuple[Callable[[], Any], Callable[[Any], Any], Any]:
         "/lar/winch/state": (lambda: cv.winch_state_to_msg(T, u, ud),
                              lambda m: (lambda b: (b.t0, b.payout, b.payout_rate))(
                                  cv.winch_state_from_msg(m)), (T, u, ud)),
+        "/lar/winch/joint_states": (lambda: cv.winch_state_to_msg(T, u[0], ud[0]),
+                                    lambda m: (lambda b: (b.t0, b.payout, b.payout_rate))(
+                                        cv.winch_state_from_msg(m)), (T, u[:1], ud[:1])),
         "/diagnostics": (
             lambda: cv.diagnostics_to_msg(T, [cv.DiagStatus(cv.DiagLevel.WARN, "winch: watchdog",
                                                             "tripped", "winch_2",

@@ -27,6 +27,7 @@ from rcl_interfaces.msg import SetParametersResult
 from lar_controller.errors import ControllerConfigError
 from lar_controller.interface import Controller, ControllerContext
 from lar_controller.manager import ControllerManager, TickInputs, params_from_ros, ros_defaults
+from lar_controller.nodes.descriptors import READ_ONLY, node_descriptor, schema_descriptor
 from lar_msgs import convert as cv
 from lar_msgs import topics as tp
 from lar_msgs.inbox import ClockMode
@@ -34,16 +35,12 @@ from lar_msgs.ros.node import LarNode, run_node
 
 __all__ = ["ControllerNode", "main"]
 
-READ_ONLY = ("rate_hz", "drive_rate_hz", "winch_positions", "max_speed", "max_accel",
-             "clock", "noise_seed", "noise_stream", "payout_sigma_m", "gps_lag_s", "run_dir",
-             "graph_roles", "autostart")
-
 
 class ControllerNode(LarNode):
     """The controller process."""
 
     def __init__(self) -> None:
-        super().__init__("controller")
+        super().__init__("controller", describe=node_descriptor)
         p = self.declare_parameter
         name = str(p("controller", "none").value)
         rate = float(p("rate_hz", 10.0).value)
@@ -75,15 +72,17 @@ class ControllerNode(LarNode):
         self.sub(tp.CLOCK, self._on_clock)
         self.add_on_set_parameters_callback(self._on_set_parameters)
         if self.clock is ClockMode.REALTIME:
-            self.create_timer(1.0 / rate, self._on_timer)
+            self.wall_timer(1.0 / rate, self._on_timer)
 
     # ------------------------------------------------------------ parameters
     def _declare_schema(self, ctrl: Controller) -> dict[str, object]:
         """Declare ``ctrl``'s schema as ROS parameters (once); its configure parameters."""
         self._configuring = True  # declaring runs the set-parameters callback
+        specs = {s.name: s for s in getattr(ctrl, "schema", ())}
         try:
             values = {name: (self.get_parameter(name).value if self.has_parameter(name)
-                             else self.declare_parameter(name, default).value)
+                             else self.declare_parameter(name, default,
+                                                         schema_descriptor(specs[name])).value)
                       for name, default in ros_defaults(ctrl)}
         finally:
             self._configuring = False

@@ -26,19 +26,25 @@ from collections.abc import Callable, Sequence
 from typing import Any
 
 import rclpy
+from rclpy.clock import Clock, ClockType
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.publisher import Publisher
 from rclpy.subscription import Subscription
+from rclpy.timer import Timer
 
 from lar_msgs import convert as cv
 from lar_msgs.inbox import ClockMode
 from lar_msgs.ros.qos import to_rclpy
-from lar_msgs.topics import DIAGNOSTICS, GRAPH_READY, GRAPH_START, TOPIC_BY_NAME
+from lar_msgs.topics import DIAGNOSTICS, GRAPH_READY, GRAPH_START, HEARTBEAT_CHECK, TOPIC_BY_NAME
 
-__all__ = ["DEFAULT_ROLES", "GraphNode", "LarNode", "apply_realtime_priority", "run_node"]
+__all__ = ["DEFAULT_ROLES", "HEARTBEAT_S", "GraphNode", "LarNode", "apply_realtime_priority",
+           "run_node"]
 
 DEFAULT_ROLES = ("plant", "gps", "winch", "controller")
+_STEADY = Clock(clock_type=ClockType.STEADY_TIME)
+#: Period of every node's heartbeat on ``/diagnostics`` [s of wall time].
+HEARTBEAT_S = 1.0
 
 
 class GraphNode(Node):
@@ -50,11 +56,19 @@ class GraphNode(Node):
         Role announced (``"plant"``, ``"recorder"``, …).
     node_name : str, optional
         ROS node name (default ``lar_<role>``).
+    describe : callable, optional
+        ``name -> ParameterDescriptor`` for parameters declared without a descriptor
+        (units, ranges and descriptions for ``lar param describe`` and parameter panels).
     **kwargs
         Passed to ``rclpy.node.Node``.
+
+    Timers are on the steady clock (:meth:`wall_timer`): with ``use_sim_time`` (set in
+    ``params.yaml``) ROS time follows ``/clock``, which does not advance before the start.
     """
 
-    def __init__(self, role: str, node_name: str | None = None, **kwargs: Any) -> None:
+    def __init__(self, role: str, node_name: str | None = None,
+                 describe: Callable[[str], Any] | None = None, **kwargs: Any) -> None:
+        self._describe = describe
         super().__init__(node_name or f"lar_{role}", **kwargs)
         self.role = role
         self._ready = False
@@ -80,6 +94,18 @@ class GraphNode(Node):
 
     def _on_ready(self, msg: Any) -> None:
         self.peers_ready.add(cv.string_from_msg(msg))
+
+    def declare_parameter(self, name: str, value: Any = None, descriptor: Any = None,
+                          ignore_override: bool = False) -> Any:
+        """``Node.declare_parameter`` with the node's descriptor for ``name`` by default."""
+        describe = getattr(self, "_describe", None)
+        if descriptor is None and describe is not None and name != "use_sim_time":
+            descriptor = describe(name)
+        return super().declare_parameter(name, value, descriptor, ignore_override)
+
+    def wall_timer(self, period_s: float, callback: Callable[[], None]) -> Timer:
+        """A timer on the steady clock (wall time, whatever ``use_sim_time`` says)."""
+        return self.create_timer(period_s, callback, clock=_STEADY)
 
     def declare_clock(self) -> ClockMode:
         """Declare the ``clock`` parameter (``lockstep`` | ``realtime``) and return it."""
@@ -108,7 +134,8 @@ class LarNode(GraphNode):
         start = TOPIC_BY_NAME[GRAPH_START]
         self.create_subscription(cv.msg_class(start.msg_type), GRAPH_START, self._on_start,
                                  to_rclpy(start.qos))
-        self._ready_timer = self.create_timer(0.05, self._check_ready)
+        self._ready_timer = self.wall_timer(0.05, self._check_ready)
+        self.wall_timer(HEARTBEAT_S, self._heartbeat)
 
     # ------------------------------------------------------------ endpoints
     def pub(self, name: str) -> Publisher:
@@ -132,6 +159,13 @@ class LarNode(GraphNode):
         status = cv.DiagStatus(level, f"{self.role}: {check}", message, self.get_name(),
                                tuple(values))
         self._diag_pub.publish(cv.diagnostics_to_msg(t, [status]))
+
+    def _heartbeat(self) -> None:
+        """``/diagnostics`` at 1 Hz: ``"<role>: status"``, OK, with the node's state."""
+        state = "running" if self.started else ("ready" if self.ready else "waiting for peers")
+        t = self.get_clock().now().nanoseconds * 1e-9  # sim time with use_sim_time
+        self.diag(t, cv.DiagLevel.OK, HEARTBEAT_CHECK, state,
+                  [("started", str(self.started)), ("sim_time_s", f"{t:.3f}")])
 
     # ------------------------------------------------------------ handshake
     def _expected(self) -> tuple[dict[str, int], dict[str, int]]:

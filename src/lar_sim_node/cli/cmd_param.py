@@ -1,4 +1,7 @@
-"""``lar param get|set NODE NAME [VALUE]``: parameters of a running node (the role of PC #3)."""
+"""``lar param list|describe|dump|get|set NODE ...``: parameters of a running node (the
+role of PC #3). ``describe`` prints each parameter's type, unit, range and meaning (the
+descriptors the controller node generates from its gain schema); ``dump`` prints a
+params file (``ros__parameters`` YAML) that ``--params-file`` reads back."""
 
 from __future__ import annotations
 
@@ -22,8 +25,17 @@ def parse_value(text: str) -> object:
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     """Add ``lar param``."""
-    p = sub.add_parser("param", help="get or set a parameter of a running node")
+    p = sub.add_parser("param", help="list, describe, dump, get or set parameters of a "
+                                      "running node")
     psub = p.add_subparsers(dest="param_command", metavar="ACTION", required=True)
+    ls = psub.add_parser("list", help="names of the node's parameters")
+    ls.add_argument("node", help="node name, e.g. controller or lar_controller")
+    d = psub.add_parser("describe", help="type, unit, range and meaning of parameters")
+    d.add_argument("node")
+    d.add_argument("names", nargs="*", help="parameters (default: all)")
+    d.add_argument("--json", action="store_true", help="print JSON instead of a table")
+    du = psub.add_parser("dump", help="all parameters as a params file (YAML)")
+    du.add_argument("node")
     g = psub.add_parser("get", help="print a parameter")
     g.add_argument("node", help="node name, e.g. controller or lar_controller")
     g.add_argument("name")
@@ -31,7 +43,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     s.add_argument("node")
     s.add_argument("name")
     s.add_argument("value", help="YAML value: 0.5, true, [0.0, 0.0, 175.0], pid")
-    for q in (g, s):
+    for q in (ls, d, du, g, s):
         q.add_argument("--timeout", type=float, default=30.0,
                        help="seconds to wait for the node and its parameter services")
         add_domain_arguments(q)
@@ -43,7 +55,15 @@ def run(args: argparse.Namespace) -> int:
     from lar_sim_node.ros import introspect as ri
 
     with ri.session(args.domain_id, network=args.network) as node:
-        if args.param_command == "get":
+        if args.param_command == "list":
+            print("\n".join(ri.list_params(node, args.node, args.timeout)))
+        elif args.param_command == "describe":
+            rows = ri.describe_params(node, args.node, list(args.names), args.timeout)
+            print(json.dumps(rows, indent=1) if args.json else _table(rows))
+        elif args.param_command == "dump":
+            print(yaml.safe_dump(ri.dump_params(node, args.node, args.timeout),
+                                 sort_keys=True), end="")
+        elif args.param_command == "get":
             print(json.dumps(ri.get_param(node, args.node, args.name, args.timeout)))
         else:
             value = parse_value(args.value)
@@ -54,3 +74,14 @@ def run(args: argparse.Namespace) -> int:
             ri.set_param(node, args.node, args.name, value, args.timeout)
             print(f"{args.node} {args.name} = {json.dumps(value)}")
     return 0
+
+
+def _table(rows: list[dict[str, object]]) -> str:
+    """One line per parameter: name, type, range, description, constraints."""
+    lines = []
+    for r in rows:
+        rng = r.get("range")
+        span = f"[{rng[0]:g}, {rng[1]:g}]" if isinstance(rng, list) else ""
+        extra = f"  ({r['constraints']})" if r["constraints"] else ""
+        lines.append(f"{r['name']:<24} {r['type']:<13} {span:<12} {r['description']}{extra}")
+    return "\n".join(lines)

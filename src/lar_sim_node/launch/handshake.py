@@ -13,6 +13,7 @@ import time
 from collections.abc import Callable, Mapping
 from typing import Any
 
+from lar_msgs.topics import HEARTBEAT_CHECK
 from lar_sim_node.sim.summary import Event, EventLevel
 
 __all__ = ["LauncherNode"]
@@ -49,6 +50,7 @@ class LauncherNode:
         self.executor.add_node(self.node)
         self.ready: set[str] = set()
         self.diagnostics: list[Event] = []
+        self.heartbeats: dict[str, tuple[float, str]] = {}  # role → (monotonic s, state)
         self.sim_t = 0.0
 
         def sub(name: str, cb: Callable[[Any], None]) -> None:
@@ -64,9 +66,14 @@ class LauncherNode:
                                                     tp.GRAPH_START, to_rclpy(start.qos))
 
     def _on_diag(self, msg: Any) -> None:
+        """Events into :attr:`diagnostics`; the nodes' 1 Hz OK heartbeats
+        (``"<role>: status"``) only into :attr:`heartbeats` (newest per node)."""
         t, statuses = self.cv.diagnostics_from_msg(msg)
-        self.diagnostics.extend(Event(t, EventLevel(int(s.level)), s.name, s.message)
-                                for s in statuses)
+        for s in statuses:
+            if s.level == 0 and s.name.endswith(f": {HEARTBEAT_CHECK}"):
+                self.heartbeats[s.name.split(":", 1)[0]] = (time.monotonic(), s.message)
+            else:
+                self.diagnostics.append(Event(t, EventLevel(int(s.level)), s.name, s.message))
 
     def _on_clock(self, msg: Any) -> None:
         self.sim_t = self.cv.clock_from_msg(msg)

@@ -188,6 +188,8 @@ def prepare(opts: LaunchOptions) -> Plan:
             **_controller_ros_params(ctrl, cparams),
         },
     }
+    for p in params.values():  # ROS time = /clock in every node (timers stay on wall time)
+        p["use_sim_time"] = True
     run_dir.mkdir(parents=True, exist_ok=True)
     doc = {f"lar_{role}": {"ros__parameters": p} for role, p in params.items()}
     (run_dir / "params.yaml").write_text(yaml.dump(doc, Dumper=_NoAliasDumper, sort_keys=True))

@@ -45,14 +45,14 @@ class RecorderNode(GraphNode):
         for name, msgtype in rec.selection.known_topics():
             self._subscribe(name, msgtype)
         self.discover()
-        self.create_timer(discovery_period, self.discover)
-        self.create_timer(0.25, self._housekeeping)
+        self.wall_timer(discovery_period, self.discover)
+        self.wall_timer(0.25, self._housekeeping)
         roles = set(self.declare_parameter("graph_roles", [""]).value or []) - {""}
         self._ready_topics = ready_topics(rec.selection, roles, wait_publishers)
         self._done = Future()
         if duration is not None:
-            self.create_timer(duration, lambda: self._done.set_result(True))
-        self._ready_timer = self.create_timer(0.02, self._check_ready)
+            self.wall_timer(duration, lambda: self._done.set_result(True))
+        self._ready_timer = self.wall_timer(0.02, self._check_ready)
         self._check_ready()
 
     def spin(self, executor: Any) -> None:

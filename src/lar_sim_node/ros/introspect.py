@@ -19,9 +19,12 @@ from lar_sim_node.errors import LarError
 
 __all__ = [
     "IntrospectionError",
+    "describe_params",
+    "dump_params",
     "echo",
     "get_param",
     "hz",
+    "list_params",
     "list_topics",
     "session",
     "set_param",
@@ -206,3 +209,52 @@ def set_param(node: Any, target: str, name: str, value: object,
     r = res.results[0]
     if not r.successful:
         raise IntrospectionError(f"node {target!r} refused {name}={value!r}: {r.reason}")
+
+
+def list_params(node: Any, target: str, timeout_s: float = 30.0) -> list[str]:
+    """Sorted names of every parameter of ``target``."""
+    target = _node_name(target)
+    client = _client(node, target, timeout_s)
+    res = _wait(node, client.list_parameters([], 0), timeout_s, f"{target} list")
+    return sorted(res.result.names)
+
+
+#: rcl_interfaces ParameterType numbers → names shown by ``lar param describe``.
+_TYPE_NAMES = {1: "bool", 2: "integer", 3: "double", 4: "string", 5: "byte_array",
+               6: "bool_array", 7: "integer_array", 8: "double_array", 9: "string_array"}
+
+
+def describe_params(node: Any, target: str, names: list[str] | None = None,
+                    timeout_s: float = 30.0) -> list[dict[str, object]]:
+    """Descriptors of ``names`` (default: all) of ``target`` as plain dicts: name, type,
+    description, constraints, read_only, range ``[from, to]`` when the node gave one."""
+    target = _node_name(target)
+    names = names or list_params(node, target, timeout_s)
+    client = _client(node, target, timeout_s)
+    res = _wait(node, client.describe_parameters(names), timeout_s, f"{target} describe")
+    out: list[dict[str, object]] = []
+    for d in res.descriptors:
+        row: dict[str, object] = {"name": d.name, "type": _TYPE_NAMES.get(d.type, "not set"),
+                                  "description": d.description,
+                                  "constraints": d.additional_constraints,
+                                  "read_only": bool(d.read_only)}
+        for r in list(d.floating_point_range) + list(d.integer_range):
+            row["range"] = [r.from_value, r.to_value]
+        out.append(row)
+    unknown = [n for n, d in zip(names, res.descriptors, strict=False) if d.type == 0]
+    if unknown:
+        raise IntrospectionError(f"node {target!r}: no parameter {', '.join(map(repr, unknown))}")
+    return out
+
+
+def dump_params(node: Any, target: str, timeout_s: float = 30.0) -> dict[str, object]:
+    """Every parameter of ``target`` as ``{node: {"ros__parameters": {...}}}`` (the
+    params-file layout ``--params-file`` reads back)."""
+    from rclpy.parameter import parameter_value_to_python
+
+    target = _node_name(target)
+    names = list_params(node, target, timeout_s)
+    client = _client(node, target, timeout_s)
+    res = _wait(node, client.get_parameters(names), timeout_s, f"{target} dump")
+    values = {n: parameter_value_to_python(v) for n, v in zip(names, res.values, strict=True)}
+    return {target: {"ros__parameters": values}}

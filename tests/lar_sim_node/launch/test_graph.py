@@ -107,11 +107,14 @@ def test_gain_changed_through_parameters_takes_effect(tmp_path: Path) -> None:
                                  str(domain)], capture_output=True, text=True, env=env,
                                 timeout=60, check=False)
         assert "/lar/winch/state  [sensor_msgs/msg/JointState]" in topics.stdout
+        _check_node_manners(domain, env, proc)
         with ri.session(domain) as node:
             t_before = _wait_sim_time(node, 2.0, proc)
             ri.set_param(node, "controller", "kp", 0.9)
             t_change = _wait_sim_time(node, 0.0, proc)
-            with pytest.raises(ri.IntrospectionError, match=r"kp.* must be >= 0"):
+            # refused by the descriptor's range (rclpy) or by the schema (the node)
+            with pytest.raises(ri.IntrospectionError,
+                               match=r"kp.*(must be >= 0|out of range Min: 0\.0)"):
                 ri.set_param(node, "controller", "kp", -1.0)
             assert ri.get_param(node, "controller", "kp") == 0.9
             _wait_sim_time(node, t_change + 2.0, proc)
@@ -130,6 +133,41 @@ def test_gain_changed_through_parameters_takes_effect(tmp_path: Path) -> None:
     assert diff.max() > 0 and first > 0  # identical until the change, different after
     t_first = float(ref.histories["control_t"][first])
     assert t_before - 0.2 <= t_first <= t_change + 0.5
+
+
+def _check_node_manners(domain: int, env: dict[str, str],
+                        proc: subprocess.Popen[str]) -> None:
+    """Descriptors from the gain schema, ``lar param list|describe|dump``, the nodes'
+    1 Hz heartbeats on /diagnostics and the single-instant winch JointState."""
+    def lar(*args: str) -> str:
+        r = subprocess.run([*LAR, "param", *args, "--domain-id", str(domain)],
+                           capture_output=True, text=True, env=env, timeout=60, check=False)
+        assert r.returncode == 0, r.stderr
+        return r.stdout
+
+    names = lar("list", "controller").split()
+    assert {"kp", "ki", "kd", "setpoint", "controller", "use_sim_time"} <= set(names)
+    rows = {r["name"]: r for r in json.loads(lar("describe", "controller", "kp",
+                                                 "anti_windup", "rate_hz", "--json"))}
+    assert rows["kp"]["type"] == "double" and rows["kp"]["range"] == [0.0, float("inf")]
+    assert "K_P" in rows["kp"]["description"] and "[1/s]" in rows["kp"]["description"]
+    assert "back_calculation" in rows["anti_windup"]["constraints"]
+    assert "[Hz]" in rows["rate_hz"]["description"]
+    assert "read-only while running" in rows["rate_hz"]["constraints"]
+    import yaml
+
+    dump = yaml.safe_load(lar("dump", "controller"))["lar_controller"]["ros__parameters"]
+    assert dump["kp"] == 0.3 and dump["use_sim_time"] is True and dump["rate_hz"] == 10.0
+    with ri.session(domain) as node:
+        _wait_sim_time(node, 1.0, proc)
+        js = ri.echo(node, "/lar/winch/joint_states", count=5, timeout_s=30.0)
+        diags = ri.echo(node, "/diagnostics", count=12, timeout_s=30.0)
+    stamps = [m.header.stamp.sec + m.header.stamp.nanosec * 1e-9 for m in js]
+    assert all(list(m.name) == ["winch_1", "winch_2", "winch_3"] for m in js)
+    assert all(len(m.position) == len(m.velocity) == 3 for m in js)
+    np.testing.assert_allclose(np.diff(stamps), 0.01, atol=1e-6)  # 100 Hz of sim time
+    beats = {s.name for m in diags for s in m.status if s.level == b"\x00"}
+    assert {"plant: status", "gps: status", "winch: status", "controller: status"} <= beats
 
 
 def _child_pid(parent: int, module: str) -> int:
