@@ -37,6 +37,7 @@ __all__ = [
     "diagnostics_from_msg",
     "diagnostics_to_msg",
     "euler_to_quaternion",
+    "joint_states_of_batch",
     "load_cells_from_msg",
     "load_cells_to_msg",
     "msg_class",
@@ -256,6 +257,20 @@ def winch_state_to_msg(t0: float, payout: np.ndarray, payout_rate: np.ndarray) -
     msg.position = u.ravel().tolist()
     msg.velocity = ud.ravel().tolist()
     return msg
+
+
+def joint_states_of_batch(t0: float, payout: np.ndarray, payout_rate: np.ndarray,
+                          drive_rate_hz: float, out_rate_hz: float) -> list[JointState]:
+    """Single-instant ``JointState`` messages of a drive batch ``(k, n)`` whose first
+    sample is at ``t0`` [s]: the samples on the ``out_rate_hz`` grid of sim time (sample
+    j is at ``t0 + j / drive_rate_hz``; 100 Hz of a 500 Hz bank = every 5th tick)."""
+    every = max(1, round(drive_rate_hz / out_rate_hz))
+    out = []
+    for j in range(len(payout)):
+        tick = round((t0 + j / drive_rate_hz) * drive_rate_hz)
+        if tick % every == 0:
+            out.append(winch_state_to_msg(tick / drive_rate_hz, payout[j], payout_rate[j]))
+    return out
 
 
 def winch_state_from_msg(msg: JointState) -> WinchBatch:

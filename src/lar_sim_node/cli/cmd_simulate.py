@@ -116,4 +116,5 @@ def _bag_recorder(args: argparse.Namespace, sc: object, controller: str, seed: i
                          params_yaml=(plan.run_dir / "params.yaml").read_text())
     (plan.run_dir / "provenance.json").write_text(json.dumps({PROVENANCE: prov.to_metadata()},
                                                              indent=1))
-    return SimBagRecorder(args.record, metadata={PROVENANCE: prov.to_metadata()})
+    return SimBagRecorder(args.record, metadata={PROVENANCE: prov.to_metadata()},
+                          drive_rate_hz=plan.scenario.winch.rate_hz)

@@ -91,12 +91,14 @@ class SimBagRecorder:
         :meth:`lar_sim_node.io.provenance.Provenance.to_metadata`).
     storage : StorageFormat
     extra : sequence of ExtraTopics  Builders of further topics per truth row.
+    drive_rate_hz : float  Rate of the drive samples in a batch (the scenario's winch rate).
     """
 
     def __init__(self, path: str | Path, *, metadata: Mapping[str, Mapping[str, str]] | None = None,
                  storage: StorageFormat = StorageFormat.MCAP,
-                 extra: Sequence[ExtraTopics] = ()) -> None:
+                 extra: Sequence[ExtraTopics] = (), drive_rate_hz: float = 500.0) -> None:
         self.path = Path(path)
+        self.drive_rate_hz = float(drive_rate_hz)
         self.typestore = default_typestore()
         writer = BagWriter(self.path, storage=storage, metadata=metadata,
                            flush_period_s=3600.0).open()
@@ -146,6 +148,10 @@ class SimBagRecorder:
 
     def drive_batch(self, t0: float, payout: np.ndarray, payout_rate: np.ndarray) -> None:
         self.publish(tp.WINCH_STATE, cv.winch_state_to_msg(t0, payout, payout_rate))
+        js_rate = float(tp.TOPIC_BY_NAME[tp.JOINT_STATES].rate_hz or 100.0)
+        for msg in cv.joint_states_of_batch(t0, payout, payout_rate, self.drive_rate_hz,
+                                            js_rate):
+            self.publish(tp.JOINT_STATES, msg)
 
     def window(self, out: PlantOutputs, truth_rows: range, sensor_row: int) -> None:
         from lar_sim_node.devices.sensors import sample_sensors

@@ -39,7 +39,7 @@ class WinchNode(LarNode):
         self.pub(tp.WINCH_STATE)
         self.pub(tp.JOINT_STATES)
         self.drive_rate = float(sc.winch.rate_hz)
-        self.js_every = max(1, round(self.drive_rate / tp.TOPIC_BY_NAME[tp.JOINT_STATES].rate_hz))
+        self.js_rate = float(tp.TOPIC_BY_NAME[tp.JOINT_STATES].rate_hz or 100.0)
         self.sub(tp.COMMANDS, self._on_command)
         self.sub(tp.CLOCK, self._on_clock)
         self.wall_timer(0.05 if self.clock is ClockMode.LOCKSTEP else batch_s, self._on_timer)
@@ -86,17 +86,12 @@ class WinchNode(LarNode):
                 self.diag(e.t, cv.DiagLevel(int(e.level)), e.name, e.message, e.values)
 
     def _joint_states(self, batch: DriveBatch) -> None:
-        """Single-instant ``JointState`` every ``js_every`` drive samples (100 Hz), when
-        anyone listens; sample j of a batch is at ``t0 + j / rate``."""
+        """Single-instant ``JointState`` at 100 Hz of sim time, when anyone listens."""
         pub = self._pubs[tp.JOINT_STATES]
-        if not pub.get_subscription_count():
-            return
-        rate = self.drive_rate
-        for j in range(len(batch.payout)):
-            tick = round((batch.t0 + j / rate) * rate)
-            if tick % self.js_every == 0:
-                pub.publish(cv.winch_state_to_msg(tick / rate, batch.payout[j],
-                                                  batch.payout_rate[j]))
+        if pub.get_subscription_count():
+            for msg in cv.joint_states_of_batch(batch.t0, batch.payout, batch.payout_rate,
+                                                self.drive_rate, self.js_rate):
+                pub.publish(msg)
 
 
 def main(args: list[str] | None = None) -> int:

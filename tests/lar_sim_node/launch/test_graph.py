@@ -246,14 +246,16 @@ def test_record_gets_every_message_from_the_start(tmp_path: Path,
     graph: dict[str, list[tuple[int, bytes]]] = defaultdict(list)
     for m in read_messages(bag):
         graph[m.topic].append((m.t_ns, m.data))
-        assert 0 <= m.t_ns <= 2_002_000_000, m.topic  # sim time, never the wall clock
+        # sim time, never the wall clock; the drives' last batch covers the period after T
+        # (its single-instant joint states up to T + 0.1 s)
+        assert 0 <= m.t_ns <= 2_100_000_000, m.topic
         assert m.t_ns % 1_000_000 == 0, m.topic  # the plant's 1 ms grid
         if has_header(m.msgtype):
             assert m.t_ns == header_stamp_ns(m.data), m.topic
     truth = [t for t, _ in graph["/lar/truth/platform"]]
     assert len(set(truth)) == len(truth) == 200  # no two 100 Hz samples share a log time
     sc = load_scenario("calm", [])
-    with SimBagRecorder(tmp_path / "sim") as rec:
+    with SimBagRecorder(tmp_path / "sim", drive_rate_hz=sc.winch.rate_hz) as rec:
         run_in_process(sc, duration=2.0, seed=prov.seed, controller="pid", observer=rec)
     sim: dict[str, list[tuple[int, bytes]]] = defaultdict(list)
     for m in read_messages(tmp_path / "sim"):
