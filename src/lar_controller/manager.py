@@ -92,9 +92,17 @@ class ControlLog:
             for k in keys}
 
     def save(self, path: str | Path) -> None:
-        """Write the rows as ``.npz`` (``controller.npz`` of a graph run)."""
+        """Write the rows as ``.npz`` (``controller.npz`` of a graph run), with the
+        ``lar_sim_version`` of the distribution (lar_controller may not import lar_sim_node,
+        whose ``version()`` reads the same metadata)."""
+        from importlib import metadata
+
+        try:
+            dist_version = metadata.version("lar-sim")
+        except metadata.PackageNotFoundError:
+            dist_version = "0.0.0+unknown"
         Path(path).parent.mkdir(parents=True, exist_ok=True)
-        np.savez(path, **self.arrays())
+        np.savez(path, **self.arrays(), lar_sim_version=np.array(dist_version))
 
 
 class ControllerManager:

@@ -77,15 +77,19 @@ class LinearModel:
         return self.A.shape[0]
 
     def save(self, path: str) -> None:
-        """Write the matrices and the operating point as ``.npz``."""
+        """Write the matrices and the operating point as ``.npz`` (with ``lar_sim_version``)."""
+        from lar_sim_node import version
+
         np.savez_compressed(path, A=self.A, B=self.B, G=self.G, C=self.C, x0=self.x0,
                             w0=self.w0, platform_rows=self.platform_rows,
                             winch_positions=self.winch_positions,
                             platform_position=self.platform_position,
+                            lar_sim_version=np.array(version()),
                             meta_json=np.array(json.dumps({
                                 "mode": self.mode, "scenario": self.scenario,
                                 "geometry_hash": self.geometry_hash,
-                                "platform_mass": self.platform_mass})))
+                                "platform_mass": self.platform_mass,
+                                "lar_sim_version": version()})))
 
 
 def geometry_hash(sc: Scenario) -> str:

@@ -25,12 +25,13 @@ from lar_controller.interface import Measurement
 from lar_controller.registry import make_controller
 from lar_sim_node.analysis.linearize import linearize
 from lar_sim_node.config.loader import load_scenario
+from lar_sim_node.config.search import shipped_config_dir
 from lar_sim_node.design.gain_design import design_for_scenario
 from lar_sim_node.sim.loop import controller_context
 
 __all__ = ["REFERENCE", "run"]
 
-REFERENCE = Path(__file__).resolve().parents[3] / "config" / "scenarios" / "chapter6_may27.yaml"
+REFERENCE = shipped_config_dir() / "scenarios" / "chapter6_may27.yaml"
 """The reference scenario of chapter 6."""
 
 

@@ -19,11 +19,13 @@ __all__ = ["register"]
 
 
 def _run(args: argparse.Namespace) -> int:
+    from lar_sim_node.config.loader import resolve_scenario_path
     from lar_sim_node.studies.replay import load_flight, replay_flight, write_report
 
+    scenario = resolve_scenario_path(args.scenario, args.config_dirs)  # --config-dir first
     record = load_flight(args.input)
     out = args.out if args.out is not None else Path(f"replay_{Path(args.input).stem}")
-    res = replay_flight(record, args.scenario, controller=args.controller, seed=args.seed,
+    res = replay_flight(record, str(scenario), controller=args.controller, seed=args.seed,
                         skip=args.skip, detrend_z=args.detrend_z,
                         sensor_noise=not args.no_sensor_noise, overrides=args.overrides,
                         source=Path(args.input).name,
@@ -46,6 +48,8 @@ def _run(args: argparse.Namespace) -> int:
 
 def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add the ``replay`` subcommand."""
+    from lar_sim_node.config.loader import add_config_dir_argument
+
     p = subparsers.add_parser(
         "replay",
         help="replay a flight record (bag or CSV) through the tether-only model",
@@ -57,7 +61,9 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     )
     p.add_argument("input", metavar="BAG_OR_CSV", help="flight CSV, or bag folder")
     p.add_argument("--scenario", required=True,
-                   help="the flight's scenario (YAML file or a name in config/scenarios/)")
+                   help="the flight's scenario (YAML file or a scenario name, see lar config "
+                        "--list)")
+    add_config_dir_argument(p)
     p.add_argument("--set", dest="overrides", metavar="KEY=VALUE", action="append",
                    default=[], help="override a scenario key after the replay's own "
                                     "settings (repeatable)")

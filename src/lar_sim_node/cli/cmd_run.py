@@ -62,11 +62,13 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
 
 def run(args: argparse.Namespace) -> int:
     """Run the graph; exit 0 when it completed, 1 when a node died."""
+    from lar_sim_node.config.loader import resolve_scenario_path
     from lar_sim_node.launch import LaunchOptions, node_command, prepare, run_graph
 
     progress = Progress(1.0, "lar run")
+    scenario = resolve_scenario_path(args.scenario, args.config_dirs)  # --config-dir first
     opts = LaunchOptions(
-        scenario=args.scenario, overrides=tuple(args.overrides or ()),
+        scenario=str(scenario), overrides=tuple(args.overrides or ()),
         clock=ClockMode(args.clock), controller=args.controller, duration=args.duration,
         seed=args.seed, run_dir=args.run_dir, record=args.record, domain_id=args.domain_id,
         network=args.network, grace_s=args.grace, rt_priority=args.rt_priority,

@@ -40,9 +40,13 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
 
 def save_histories(path: Path, histories: dict[str, np.ndarray], meta: dict[str, object]) -> None:
     """Write histories as ``.npz``: one array per key (SI units, world frame, see
-    docs/outputs.md) plus ``meta_json`` (scenario, seed, duration, units)."""
+    docs/outputs.md) plus ``meta_json`` (scenario, seed, duration, units, version) and
+    ``lar_sim_version``."""
+    from lar_sim_node.io.jsonable import version_array, with_version
+
     path.parent.mkdir(parents=True, exist_ok=True)
-    np.savez_compressed(path, **histories, meta_json=np.array(json.dumps(to_jsonable(meta))))
+    np.savez_compressed(path, **histories, **version_array(),
+                        meta_json=np.array(json.dumps(to_jsonable(with_version(meta)))))
 
 
 def run(args: argparse.Namespace) -> int:

@@ -86,6 +86,7 @@ def _heights(text: str | None, h_ref: float) -> np.ndarray:
 def _generate(args: argparse.Namespace) -> int:
     from lar_sim_node.cli.common import output_file
     from lar_sim_node.config.loader import scenario_from_args
+    from lar_sim_node.io.jsonable import version_array, with_version
     from lar_sim_node.plant import build_scenario_wind
     from lar_wind.statistics import scale_lengths
 
@@ -124,7 +125,8 @@ def _generate(args: argparse.Namespace) -> int:
     np.savez_compressed(out, t=t, points=pts, heights=heights, wind=wind, components=comps,
                         mean_speed=U, sigma_target=sig, length_scale=L,
                         reference_index=np.int64(np.argmin(np.abs(heights - w.reference_height))),
-                        metadata=np.array(json.dumps(meta, default=float)))
+                        metadata=np.array(json.dumps(with_version(meta), default=float)),
+                        **version_array())
     print(f"wrote {out}: {t.size} samples x {heights.size} heights "
           f"({', '.join(f'{h:g}' for h in heights)} m), seed {seed}")
     return 0

@@ -11,7 +11,7 @@ from collections.abc import Mapping
 from pathlib import Path
 
 from lar_sim_node.errors import LarConfigError
-from lar_sim_node.io.jsonable import to_jsonable
+from lar_sim_node.io.jsonable import to_jsonable, with_version
 
 __all__ = ["Progress", "configure_logging", "emit", "output_file"]
 
@@ -68,10 +68,12 @@ def _fmt(v: object) -> str:
 
 
 def emit(result: Mapping[str, object], as_json: bool) -> None:
-    """Print a result as JSON (``--json``) or as aligned ``key: value`` lines."""
+    """Print a result as JSON (``--json``, with ``lar_sim_version``) or as aligned
+    ``key: value`` lines."""
     data = to_jsonable(result)
     if as_json:
-        print(json.dumps(data, indent=2))
+        assert isinstance(data, dict)
+        print(json.dumps(with_version(data), indent=2))
         return
     assert isinstance(data, dict)
     width = max((len(k) for k in data), default=0)

@@ -1,10 +1,14 @@
 """Load and validate YAML configuration into :class:`~lar_sim_node.model.scenario.Scenario` records.
 
-A scenario file (``config/scenarios/*.yaml``) names its parts (``tether: plasma_6mm``,
-``aerostat: bob``), which live in the parts files of the ``config/`` directory next to the
+A scenario file (``scenarios/*.yaml`` of a config directory) names its parts
+(``tether: plasma_6mm``, ``aerostat: bob``), which live in the parts files of the
+``config/`` directory next to the
 ``scenarios/`` folder (``tethers.yaml``, ``aerostats.yaml``, ``platform.yaml``, ``winch.yaml``,
 ``environment.yaml``), and sets the geometry, wind and run settings. Every key, unit and
-thesis source is listed in ``config/README.md``.
+thesis source is listed in ``config/README.md`` (shipped in the package as
+``lar_sim_node/resources/config/README.md``). A bare scenario name (``symmetric``) is looked
+up in the user's directories (``--config-dir``, ``$LAR_CONFIG_PATH``), then in the shipped
+``config/`` (:mod:`lar_sim_node.config.search`).
 
 Loading validates everything and converts to SI radians; any problem is one
 :class:`~lar_sim_node.errors.LarConfigError` line naming the file and the key path (the
@@ -16,7 +20,7 @@ parts library reader in :mod:`lar_sim_node.config.parts`; this module composes t
 
 Examples
 --------
->>> sc = load_scenario("config/scenarios/symmetric.yaml", ["wind.speed_mps=3.2"])
+>>> sc = load_scenario("symmetric", ["wind.speed_mps=3.2"])
 >>> sc.wind.speed, sc.tether.EA  # doctest: +SKIP
 (3.2, 746128.3...)
 """
@@ -68,6 +72,7 @@ from lar_sim_node.config.schema import (
     text,
     unknown_key_message,
 )
+from lar_sim_node.config.search import scenario_files, search_dirs, where_looked
 from lar_sim_node.errors import LarConfigError
 from lar_sim_node.model.environment import Environment
 from lar_sim_node.model.scenario import (
@@ -92,6 +97,7 @@ if TYPE_CHECKING:
 __all__ = [
     "PART_FILES",
     "Parts",
+    "add_config_dir_argument",
     "add_scenario_arguments",
     "apply_overrides",
     "available_scenarios",
@@ -459,20 +465,23 @@ def build_scenario(raw: Mapping[str, object], parts: Parts, *, source: str | Pat
 
 
 def load_scenario(path: str | Path, overrides: Sequence[str] = (), *,
-                  parts_dir: str | Path | None = None) -> Scenario:
+                  parts_dir: str | Path | None = None,
+                  config_dirs: Sequence[str | Path] = ()) -> Scenario:
     """Load, override and validate one scenario file.
 
     Parameters
     ----------
     path : str | Path
-        Scenario YAML file, or the bare name of one in ``config/scenarios/``
-        (``"symmetric"``), see :func:`resolve_scenario_path`.
+        Scenario YAML file, or the bare name of one in the search path (``"symmetric"``),
+        see :func:`resolve_scenario_path`.
     overrides : Sequence[str]
         ``KEY.PATH=VALUE`` strings applied before validation (``--set``).
     parts_dir : str | Path | None
         Directory of the parts files; default: the ``config/`` directory that holds the
         scenario's ``scenarios/`` folder (its parent's parent), else the scenario's own
-        folder, else this source tree's ``config/``.
+        folder, else the shipped ``config/``.
+    config_dirs : Sequence[str | Path]
+        User directories searched first for a bare name (``--config-dir``).
 
     Returns
     -------
@@ -484,38 +493,53 @@ def load_scenario(path: str | Path, overrides: Sequence[str] = (), *,
     LarConfigError
         Any problem in the scenario, its parts or the overrides (one line).
     """
-    p = resolve_scenario_path(path)
+    p = resolve_scenario_path(path, config_dirs)
     raw = apply_overrides(read_mapping(p), overrides)
     parts = load_parts(_find_parts_dir(p, parts_dir))
     return build_scenario(raw, parts, source=p)
 
 
-def available_scenarios(config_dir: str | Path | None = None) -> list[str]:
-    """Names of the scenario files in ``<config_dir>/scenarios`` (default config dir)."""
-    d = Path(config_dir) if config_dir is not None else default_config_dir()
-    return sorted(f.stem for f in (d / "scenarios").glob("*.yaml"))
+def available_scenarios(config_dir: str | Path | None = None, *,
+                        config_dirs: Sequence[str | Path] = ()) -> list[str]:
+    """Scenario names: those of ``config_dir`` alone, else of the whole search path.
+
+    The search path is ``config_dirs``, then ``$LAR_CONFIG_PATH``, then the shipped
+    ``config/`` (:func:`~lar_sim_node.config.search.search_dirs`, which raises
+    :class:`LarConfigError` for a user directory that does not exist).
+    """
+    if config_dir is not None:
+        return sorted(scenario_files(Path(config_dir)))
+    return sorted({n for d in search_dirs(config_dirs) for n in scenario_files(d.path)})
 
 
-def resolve_scenario_path(name_or_path: str | Path) -> Path:
+def resolve_scenario_path(name_or_path: str | Path,
+                          config_dirs: Sequence[str | Path] = ()) -> Path:
     """The file of a scenario given as a path or as a bare name (``"calm"``).
+
+    A bare name is looked up in ``config_dirs``, ``$LAR_CONFIG_PATH`` and the shipped
+    ``config/``, in that order; the first directory that has it wins.
 
     Raises
     ------
     LarConfigError
-        Neither a file nor a known scenario name; lists the known names.
+        Neither a file nor a known scenario name; lists the known names and every
+        directory searched with its number of scenarios. Or a user directory that does
+        not exist.
     """
     p = Path(name_or_path)
     if p.is_file():
         return p
     if p.suffix == "" and len(p.parts) == 1:
-        candidate = default_config_dir() / "scenarios" / f"{p.name}.yaml"
-        if candidate.is_file():
-            return candidate
-        names = available_scenarios()
+        dirs = search_dirs(config_dirs)
+        for d in dirs:
+            found = scenario_files(d.path).get(p.name)
+            if found is not None:
+                return found
+        names = sorted({n for d in dirs for n in scenario_files(d.path)})
         close = difflib.get_close_matches(p.name, names, n=1, cutoff=0.6)
         hint = f"did you mean {close[0]!r}? " if close else ""
         raise LarConfigError(f"{p}: no such scenario file or name ({hint}available: "
-                             f"{', '.join(names)})")
+                             f"{', '.join(names) or 'none'}; {where_looked(dirs)})")
     raise LarConfigError(f"{p}: file not found")
 
 
@@ -572,16 +596,33 @@ def scenario_to_dict(sc: Scenario) -> dict[str, object]:
 
 
 # ---------------------------------------------------------------- CLI helpers
+def _shipped_names() -> str:
+    """The shipped scenario names, for help texts (never fails on a bad ``$LAR_CONFIG_PATH``)."""
+    return ", ".join(available_scenarios(default_config_dir()))
+
+
+def add_config_dir_argument(parser: argparse.ArgumentParser) -> None:
+    """Add the repeatable ``--config-dir DIR`` option (``args.config_dirs``)."""
+    parser.add_argument("--config-dir", dest="config_dirs", metavar="DIR", action="append",
+                        default=[], help="a directory of your own scenarios (its scenarios/ "
+                        "folder, or the YAML files in it), searched before $LAR_CONFIG_PATH "
+                        "and the shipped ones (repeatable)")
+
+
 def add_scenario_arguments(parser: argparse.ArgumentParser) -> None:
-    """Add the positional ``SCENARIO`` and the repeatable ``--set KEY=VALUE`` options."""
+    """Add the positional ``SCENARIO``, the repeatable ``--set KEY=VALUE`` and
+    ``--config-dir DIR`` options."""
     parser.add_argument("scenario", metavar="SCENARIO",
-                        help="scenario YAML file, or a name in config/scenarios/ "
-                             f"({', '.join(available_scenarios())})")
+                        help="scenario YAML file, or a scenario name (shipped: "
+                             f"{_shipped_names()}; see lar config --list)")
     parser.add_argument("--set", dest="overrides", metavar="KEY=VALUE", action="append",
                         default=[], help="override a scenario key, e.g. --set wind.speed_mps=3.2 "
                                          "or --set leash_force.steady_N=[0,0,2000] (repeatable)")
+    add_config_dir_argument(parser)
 
 
 def scenario_from_args(args: argparse.Namespace) -> Scenario:
-    """The scenario named by ``args.scenario`` with ``args.overrides`` applied."""
-    return load_scenario(args.scenario, list(getattr(args, "overrides", None) or ()))
+    """The scenario named by ``args.scenario`` with ``args.overrides`` applied, looked up
+    in ``args.config_dirs`` first."""
+    return load_scenario(args.scenario, list(getattr(args, "overrides", None) or ()),
+                         config_dirs=list(getattr(args, "config_dirs", None) or ()))

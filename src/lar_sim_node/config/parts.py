@@ -1,4 +1,4 @@
-"""The parts library: reading and validating ``config/*.yaml`` (tethers, aerostats, ...).
+"""The parts library: reading and validating a config directory's parts (``tethers.yaml``, ...).
 
 :func:`load_parts` reads the five parts files of a ``config/`` directory into a
 :class:`Parts` record of validated values (still in YAML units); :mod:`lar_sim_node.config.loader`
@@ -101,8 +101,14 @@ def yaml_load(source: str) -> object:
 
 
 def default_config_dir() -> Path:
-    """The ``config/`` directory of this source tree [path]."""
-    return Path(__file__).resolve().parents[3] / "config"
+    """The ``config/`` directory shipped in the package (``lar_sim_node/resources/config``) [path].
+
+    Found with :mod:`importlib.resources` (:mod:`lar_sim_node.config.search`), so it is
+    there in a wheel install as in a checkout.
+    """
+    from lar_sim_node.config.search import shipped_config_dir
+
+    return shipped_config_dir()
 
 
 def read_yaml(path: str | Path) -> object:

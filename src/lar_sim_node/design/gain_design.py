@@ -43,6 +43,7 @@ from lar_controller.design.pipeline import DEFAULT_WEIGHTS, design_gains
 from lar_controller.errors import ControllerError
 from lar_controller.gains import DesignKind, GainSet, check_compatible
 from lar_controller.registry import CONTROLLERS
+from lar_sim_node import version
 from lar_sim_node.analysis.linearize import LinearModel, geometry_hash, linearize
 from lar_sim_node.errors import LarConfigError, LarError
 from lar_sim_node.model.scenario import Scenario
@@ -322,7 +323,8 @@ def design_for_scenario(
         gains, detune = auto_detune(sc, kind, rate, lm, opt)
     notes = json.loads(gains.notes or "{}")
     notes.update({"design": {**opt.as_dict(kind), "sigma_gps": gains.sigma_gps},
-                  "pipeline_version": PIPELINE_VERSION, "source": sc.source_path})
+                  "pipeline_version": PIPELINE_VERSION, "source": sc.source_path,
+                  "lar_sim_version": version()})
     if detune is not None:
         notes["auto_detune"] = detune
     return dataclasses.replace(gains, notes=json.dumps(notes)), lm

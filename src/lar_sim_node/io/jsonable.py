@@ -14,7 +14,26 @@ from enum import Enum
 
 import numpy as np
 
-__all__ = ["to_jsonable"]
+__all__ = ["VERSION_KEY", "to_jsonable", "version_array", "with_version"]
+
+VERSION_KEY = "lar_sim_version"
+"""The key under which every JSON document and ``.npz`` the ``lar`` command writes records
+the package version (:func:`lar_sim_node.version`)."""
+
+
+def with_version(doc: Mapping[str, object]) -> dict[str, object]:
+    """``doc`` with ``"lar_sim_version": <version>`` added (the last key)."""
+    from lar_sim_node import version
+
+    return {**doc, VERSION_KEY: version()}
+
+
+def version_array() -> dict[str, np.ndarray]:
+    """``{"lar_sim_version": array("<version>")}`` to pass to :func:`numpy.savez` (a 0-d
+    string array: read back without pickle as ``str(npz["lar_sim_version"])``)."""
+    from lar_sim_node import version
+
+    return {VERSION_KEY: np.array(version())}
 
 
 def to_jsonable(obj: object) -> object:

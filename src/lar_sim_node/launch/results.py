@@ -29,12 +29,13 @@ def collect(plan: Plan, diagnostics: Sequence[Event]) -> RunResult | None:
     if not f.exists():
         return None
     with np.load(f) as z:
-        hist = {k: z[k] for k in z.files}
+        hist = {k: z[k] for k in z.files if k != "lar_sim_version"}  # histories only
     c = plan.run_dir / "controller.npz"
     if c.exists():
         with np.load(c) as z:
             for k in z.files:
-                hist[k] = z[k]
+                if k != "lar_sim_version":
+                    hist[k] = z[k]
     timing_file = plan.run_dir / "plant_timing.json"
     timing = json.loads(timing_file.read_text()) if timing_file.exists() else {}
     T = float(len(hist["t"]) * plan.scenario.simulation.dt)

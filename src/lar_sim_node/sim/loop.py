@@ -169,10 +169,13 @@ class RunResult:
         raise AttributeError(name)
 
     def save_npz(self, path: str | Path) -> None:
-        """Write the histories (and run metadata) to a ``.npz`` file."""
+        """Write the histories (and run metadata, ``lar_sim_version``) to a ``.npz`` file."""
+        from lar_sim_node import version
+
         meta = {"meta_scenario": np.array(self.scenario.name), "meta_seed": np.array(self.seed),
                 "meta_controller": np.array(self.controller),
-                "meta_duration": np.array(self.duration)}
+                "meta_duration": np.array(self.duration),
+                "lar_sim_version": np.array(version())}
         np.savez_compressed(path, **self.histories, **meta)
 
 

@@ -210,8 +210,12 @@ class PlantStepper:
                 "sim_time_s": sim, **self.lateness.stats()}
 
     def save(self, run_dir: str | Path, wall: float) -> None:
-        """Write ``plant.npz`` (histories) and ``plant_timing.json`` into ``run_dir``."""
+        """Write ``plant.npz`` (histories, ``lar_sim_version``) and ``plant_timing.json``
+        into ``run_dir``."""
+        from lar_sim_node import version
+
         d = Path(run_dir)
         d.mkdir(parents=True, exist_ok=True)
-        np.savez(d / "plant.npz", **self.history.histories())
+        np.savez(d / "plant.npz", **self.history.histories(),
+                 lar_sim_version=np.array(version()))
         (d / "plant_timing.json").write_text(json.dumps(self.timing(wall), indent=1))

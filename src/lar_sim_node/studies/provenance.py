@@ -17,11 +17,12 @@ import platform
 import subprocess
 import sys
 from functools import cache
-from importlib import metadata
 from pathlib import Path
 
+from lar_sim_node import version
 from lar_sim_node.config.loader import default_config_dir, resolve_scenario_path
 from lar_sim_node.config.parts import PART_FILES
+from lar_sim_node.config.search import shipped_resources_dir
 from lar_sim_node.errors import LarConfigError
 
 __all__ = [
@@ -51,11 +52,8 @@ def file_sha256(path: str | Path) -> str:
 
 
 def project_version() -> str:
-    """The installed distribution's version (``lar-sim``), ``"unknown"`` when not installed."""
-    try:
-        return metadata.version("lar-sim")
-    except metadata.PackageNotFoundError:
-        return "unknown"
+    """The installed distribution's version (:func:`lar_sim_node.version`)."""
+    return version()
 
 
 @cache
@@ -121,7 +119,9 @@ def scenario_files(scenario: str) -> dict[str, str]:
     Returns
     -------
     dict
-        Path (relative to the checkout when inside it) → hex digest; ``{}`` for no
+        Path → hex digest: a shipped file relative to the package's ``resources/``
+        (``config/scenarios/symmetric.yaml``, the same in a checkout and an install), any
+        other one relative to the checkout when inside it, else absolute; ``{}`` for no
         scenario; ``{scenario: "missing"}`` when it cannot be resolved.
     """
     if not scenario:
@@ -134,11 +134,12 @@ def scenario_files(scenario: str) -> dict[str, str]:
     parts = _parts_dir(path)
     if parts is not None:
         files += [parts / f for f in PART_FILES]
-    top = source_root().parent
+    shipped, top = shipped_resources_dir().resolve(), source_root().parent
     out: dict[str, str] = {}
     for f in files:
         f = f.resolve()
-        name = f.relative_to(top).as_posix() if f.is_relative_to(top) else str(f)
+        base = next((b for b in (shipped, top) if f.is_relative_to(b)), None)
+        name = f.relative_to(base).as_posix() if base is not None else str(f)
         out[name] = file_sha256(f)
     return out
 

@@ -23,7 +23,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from lar_sim_node.io.jsonable import to_jsonable
+from lar_sim_node.io.jsonable import to_jsonable, with_version
 from lar_sim_node.studies.base import ReportTable, Row, RowKind, Study, StudyReport
 from lar_sim_node.studies.provenance import git_commit, project_version, scenario_files, system_info
 from lar_sim_node.studies.records import StudyRun
@@ -154,7 +154,7 @@ def result_document(run: StudyRun) -> dict[str, Any]:
                "engine": o.engine.kind.value, "workers": o.engine.n_workers,
                "address": o.engine.address, "started_utc": run.started_utc,
                "wall_s": run.wall_s, "system": system_info(), "cases": cases}}
-    return to_jsonable(doc)  # type: ignore[return-value]
+    return to_jsonable(with_version(doc))  # type: ignore[return-value]
 
 
 def write_report(run: StudyRun) -> tuple[Path, Path]:

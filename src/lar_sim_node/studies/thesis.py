@@ -1,4 +1,5 @@
-"""The thesis' numbers, transcribed once: ``config/thesis/values.yaml``.
+"""The thesis' numbers, transcribed once: ``config/thesis/values.yaml`` (shipped in the package,
+``lar_sim_node/resources/config/thesis/values.yaml``).
 
 Every thesis number a study, test or document compares against is read from that file
 through :func:`thesis_value`; none is typed anywhere else. The file is keyed by table or
@@ -34,8 +35,10 @@ class ThesisValue:
 
 
 def values_path() -> Path:
-    """The values file (``config/thesis/values.yaml`` of the checkout)."""
-    return Path(__file__).resolve().parents[3] / "config" / "thesis" / "values.yaml"
+    """The values file: ``thesis/values.yaml`` of the shipped ``config/`` (importlib.resources)."""
+    from lar_sim_node.config.search import shipped_config_dir
+
+    return shipped_config_dir() / "thesis" / "values.yaml"
 
 
 @cache

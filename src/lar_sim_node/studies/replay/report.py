@@ -12,7 +12,7 @@ import math
 from pathlib import Path
 
 from lar_sim_node.errors import LarConfigError
-from lar_sim_node.io.jsonable import to_jsonable
+from lar_sim_node.io.jsonable import to_jsonable, with_version
 from lar_sim_node.studies.replay.plots import positions_figure, psd_figure, tensions_figure
 from lar_sim_node.studies.replay.run import ReplayResult
 
@@ -75,7 +75,7 @@ def write_report(res: ReplayResult, out: str | Path) -> dict[str, Path]:
                                       ("tensions", "tensions.png"))}
     doc = {**res.numbers(), "timing": {"wall_s": res.wall_time,
                                        "rtf": float(res.t[-1]) / max(res.wall_time, 1e-9)}}
-    paths["json"].write_text(json.dumps(to_jsonable(doc), indent=2) + "\n")
+    paths["json"].write_text(json.dumps(to_jsonable(with_version(doc)), indent=2) + "\n")
     paths["md"].write_text(report_markdown(res))
     for name, figure in (("positions", positions_figure), ("psd", psd_figure),
                          ("tensions", tensions_figure)):
