@@ -1,16 +1,16 @@
-"""Shared fixtures of the plant-core tests: scenarios loaded from config/ with overrides."""
+"""Shared fixtures of the plant-core tests: shipped scenarios loaded with overrides."""
 
 from __future__ import annotations
 
 from collections.abc import Callable
-from pathlib import Path
 
 import pytest
 
 from lar_sim_node.config.loader import load_scenario
+from lar_sim_node.config.search import shipped_config_dir
 from lar_sim_node.model.scenario import Scenario
 
-SCENARIOS = Path(__file__).resolve().parents[2] / "config" / "scenarios"
+SCENARIOS = shipped_config_dir() / "scenarios"
 
 
 @pytest.fixture(scope="session")

@@ -12,12 +12,12 @@ from lar_controller.gains import GainSet
 from lar_sim_node.analysis.linearize import geometry_hash
 from lar_sim_node.cli import main
 from lar_sim_node.config.loader import load_scenario
+from lar_sim_node.config.search import shipped_config_dir, shipped_data_dir
 from lar_sim_node.design.gain_design import cache_path, resolve_controller_params
 from lar_sim_node.errors import LarConfigError
 
-ROOT = Path(__file__).resolve().parents[3]
-REF = ROOT / "config" / "scenarios" / "chapter6_may27.yaml"
-RECORD = ROOT / "data" / "chapter6_may27_synthetic.csv"
+REF = shipped_config_dir() / "scenarios" / "chapter6_may27.yaml"
+RECORD = shipped_data_dir() / "chapter6_may27_synthetic.csv"
 
 
 @pytest.fixture(scope="module")
@@ -70,7 +70,7 @@ def test_relative_gains_path_is_relative_to_the_scenario(tmp_path: Path,
     sc_dir = tmp_path / "sc"
     sc_dir.mkdir()
     (sc_dir / "g.npz").write_bytes(path.read_bytes())
-    text = REF.read_text().replace("../../data/", f"{ROOT}/data/")
+    text = REF.read_text().replace("../../data/", f"{shipped_data_dir()}/")
     scen = sc_dir / "mine.yaml"
     scen.write_text(text)
     sc = load_scenario(scen)

@@ -11,10 +11,10 @@ import pytest
 
 from lar_sim_node.cli.common import configure_logging, emit
 from lar_sim_node.config.loader import load_scenario
+from lar_sim_node.config.search import shipped_config_dir
 from lar_sim_node.design import gain_design as gd
 
-ROOT = Path(__file__).resolve().parents[3]
-REF = ROOT / "config" / "scenarios" / "chapter6_may27.yaml"
+REF = shipped_config_dir() / "scenarios" / "chapter6_may27.yaml"
 
 
 class _FakeGains:

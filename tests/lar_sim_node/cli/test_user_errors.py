@@ -17,8 +17,10 @@ from pathlib import Path
 
 import pytest
 
+from lar_sim_node.config.search import shipped_data_dir
+
 REPO = Path(__file__).resolve().parents[3]
-RECORD = str(REPO / "data" / "flights" / "flight_2004_03_11_synthetic.csv")
+RECORD = str(shipped_data_dir() / "flights" / "flight_2004_03_11_synthetic.csv")
 SCENARIOS = "available: calm, chapter6_may27"
 UNKNOWN_KEY = r"calm.yaml: wind.sped_mps: unknown key \(did you mean 'speed_mps'\?\)"
 BAD_SET = r"--set 'wind': expected KEY.PATH=VALUE"

@@ -89,7 +89,7 @@ PLATFORM_HEIGHT = {name: thesis_value("table_4_1", f"flight_{k}.platform_height"
 
 @pytest.fixture
 def config_copy(tmp_path: Path) -> Path:
-    """A writable copy of the repository's config/ directory."""
+    """A writable copy of the shipped config/ directory."""
     dst = tmp_path / "config"
     shutil.copytree(CONFIG, dst)
     return dst

@@ -19,6 +19,7 @@ import pytest
 from lar_controller.design.gauss_markov import TABLE_6_3
 from lar_sim_node.analysis.linearize import linearize
 from lar_sim_node.config.loader import load_scenario
+from lar_sim_node.config.search import shipped_config_dir, shipped_data_dir
 from lar_sim_node.design.gain_design import DesignOptions, design_for_scenario
 from lar_sim_node.errors import LarConfigError
 from lar_sim_node.studies.chapter6 import (
@@ -30,8 +31,8 @@ from lar_sim_node.studies.chapter6 import (
 )
 
 ROOT = Path(__file__).resolve().parents[3]
-REF = ROOT / "config" / "scenarios" / "chapter6_may27.yaml"
-RECORD = ROOT / "data" / "chapter6_may27_synthetic.csv"
+REF = shipped_config_dir() / "scenarios" / "chapter6_may27.yaml"
+RECORD = shipped_data_dir() / "chapter6_may27_synthetic.csv"
 T_S, SKIP_S = 120.0, 20.0
 PID = {"kp": 0.4, "ki": 0.05, "kd": 0.05}  # section 6.3.4
 
@@ -60,7 +61,7 @@ def _sz(study: dict, name: str) -> float:
 
 
 def test_record_is_the_generator_output() -> None:
-    # data/ holds what scripts/make_chapter6_data.py writes with its seed (first 60 s)
+    # the shipped data/ holds what scripts/make_chapter6_data.py writes with its seed (first 60 s)
     import importlib.util
 
     spec = importlib.util.spec_from_file_location("make_chapter6_data",
@@ -161,7 +162,7 @@ def test_reference_scenario_runs_every_controller_in_the_loop(
 
 @pytest.fixture(scope="module")
 def flight_0506() -> object:
-    return load_scenario(ROOT / "config" / "scenarios" / "flight_2005_05_06.yaml")
+    return load_scenario(shipped_config_dir() / "scenarios" / "flight_2005_05_06.yaml")
 
 
 def test_full_model_pid_kp075_bounce_grows_kp03_bounded(flight_0506: object) -> None:

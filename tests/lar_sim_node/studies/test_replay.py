@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from lar_sim_node.config.search import shipped_data_dir
 from lar_sim_node.io.bag import BagCorruptError
 from lar_sim_node.io.flight import FlightDataError, FlightRecord, flight_to_bag, read_flight_csv
 from lar_sim_node.studies.replay import (
@@ -24,7 +25,7 @@ from lar_sim_node.studies.replay import (
 )
 
 ROOT = Path(__file__).resolve().parents[3]
-FLIGHTS = ROOT / "data" / "flights"
+FLIGHTS = shipped_data_dir() / "flights"
 #: The record of the 10 % reproduction test and its length [s] (< 60 s test on this machine).
 REPRO_FLIGHT = "flight_2004_03_23"
 REPRO_SECONDS = 120.0

@@ -1,9 +1,11 @@
-"""config/thesis/values.yaml: schema, and every printed value found in the seed text."""
+"""config/thesis/values.yaml (shipped in lar_sim_node/resources): schema, and every printed value
+found in the seed text."""
 
 from __future__ import annotations
 
 import math
 import re
+from pathlib import Path
 
 import pytest
 import yaml
@@ -16,7 +18,7 @@ WINDOW = 40  # lines either side of a table's anchor (caption) searched for its 
 
 def seed_text() -> str | None:
     """The thesis text: ``shared/seed`` beside the clone (CI), or above a worktree."""
-    root = values_path().parents[2]
+    root = Path(__file__).resolve().parents[3]  # the checkout
     for base in (root, *root.parents):
         p = base / "shared" / "seed" / SEED_NAME
         if base != root and p.is_file():
