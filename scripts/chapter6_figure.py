@@ -24,12 +24,13 @@ import scipy.signal
 
 from lar_sim_node.analysis.linearize import linearize
 from lar_sim_node.config.loader import load_scenario
+from lar_sim_node.config.search import shipped_config_dir, shipped_data_dir
 from lar_sim_node.design.gain_design import DesignOptions, design_for_scenario
 from lar_sim_node.studies.chapter6 import read_force_record, simulate_linear
 
 ROOT = Path(__file__).resolve().parents[1]
-REF = ROOT / "config" / "scenarios" / "chapter6_may27.yaml"
-MAY27 = ROOT / "data" / "chapter6_may27_synthetic.csv"
+REF = shipped_config_dir() / "scenarios" / "chapter6_may27.yaml"
+MAY27 = shipped_data_dir() / "chapter6_may27_synthetic.csv"
 PID = {"kp": 0.4, "ki": 0.05, "kd": 0.05}
 
 

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Regenerate the SYNTHETIC leash-force records of chapter 6 in ``data/``.
+"""Regenerate the SYNTHETIC leash-force records of chapter 6 in the shipped ``data/``.
 
 The thesis' measured records (May 27, 2005, Figure 6.5; March 11, 2004, Figure 6.22) are
 not available. This script writes two stand-ins, labelled synthetic:
@@ -28,10 +28,10 @@ import numpy as np
 
 from lar_controller.design.gauss_markov import TABLE_6_3
 from lar_sim_node.config.loader import load_scenario
+from lar_sim_node.config.search import shipped_data_dir
 from lar_sim_node.studies.chapter6 import ForceRecord, gauss_markov_record, write_force_record
 
-ROOT = Path(__file__).resolve().parents[1]
-DATA = ROOT / "data"
+DATA = shipped_data_dir()  # src/lar_sim_node/resources/data of the checkout
 MAY27_SEED = 20050527
 MAR11_SEED = 20040311
 MAY27_DURATION_S = 3600.0
@@ -41,7 +41,7 @@ RATE_HZ = 10.0
 
 def make_may27() -> Path:
     """The Table 6.3 record about the chapter6_may27 scenario's steady leash force."""
-    sc = load_scenario(ROOT / "config" / "scenarios" / "chapter6_may27.yaml")
+    sc = load_scenario("chapter6_may27")
     mean = sc.leash_force.steady
     assert mean is not None, "chapter6_may27.yaml must give leash_force.steady_N"
     rec = gauss_markov_record(TABLE_6_3, duration=MAY27_DURATION_S, rate_hz=RATE_HZ,

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Regenerate the SYNTHETIC reference flight records in ``data/flights/``.
+"""Regenerate the SYNTHETIC reference flight records in the shipped ``data/flights/``.
 
 The thesis' flight logs are not available. Each record here is what the field rig would
 have logged (10 Hz GPS fixes, load cells, anemometer, winch encoders; schema of
@@ -39,6 +39,7 @@ from pathlib import Path
 import numpy as np
 
 from lar_sim_node.config.loader import load_scenario
+from lar_sim_node.config.search import shipped_data_dir
 from lar_sim_node.io.flight import FlightRecord, flight_from_histories, write_flight_csv
 from lar_sim_node.model import aerostat as aero_model
 from lar_sim_node.model import layout
@@ -46,7 +47,7 @@ from lar_sim_node.model.scenario import Scenario
 from lar_sim_node.sim.loop import run_in_process
 
 ROOT = Path(__file__).resolve().parents[1]
-OUT = ROOT / "data" / "flights"
+OUT = shipped_data_dir() / "flights"  # src/lar_sim_node/resources/data/flights
 FLIGHTS = ("flight_2004_03_11", "flight_2004_03_23", "flight_2004_04_21",
            "flight_2004_06_15", "flight_2005_05_06", "flight_2005_05_27")
 DEFAULT_SEED = 2004

@@ -5,4 +5,4 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 export ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST
-.venv/bin/lar run config/scenarios/symmetric.yaml --clock lockstep --duration 60 --record runs/default.bag "$@"
+.venv/bin/lar run symmetric --clock lockstep --duration 60 --record runs/default.bag "$@"
