@@ -4,9 +4,12 @@ from __future__ import annotations
 
 import json
 
+from lar_sim_node import version
+from lar_sim_node.config.search import shipped_config_dir
 from lar_sim_node.studies.base import ReportTable, Row, RowKind, StudyReport, Verdict
 from lar_sim_node.studies.catalog import toy
 from lar_sim_node.studies.engine import EngineOptions
+from lar_sim_node.studies.provenance import file_sha256, scenario_files
 from lar_sim_node.studies.report import format_row, render_table, write_index
 from lar_sim_node.studies.runner import RunOptions, run_study
 
@@ -67,6 +70,7 @@ def test_result_json_carries_rows_and_provenance(tmp_path) -> None:
     assert doc["tables"][0]["rows"][0]["delta"] is None
     assert prov["engine"] == "local" and prov["workers"] == 1 and prov["seeds"] == 3
     assert prov["git_commit"] and prov["code_version"].startswith(prov["project_version"])
+    assert doc["lar_sim_version"] == prov["project_version"] == version()
     assert [c["key"] for c in prov["cases"]] == ["seed0", "seed1", "seed2"]
     assert all(c["wall_s"] >= 0 and len(c["hash"]) == 24 for c in prov["cases"])
     assert doc["figures"] == ["sigma.png"] and (tmp_path / "sigma.png").is_file()
@@ -82,3 +86,17 @@ def test_the_index_has_one_line_per_study(tmp_path) -> None:
     assert len(lines) == 1 and lines[0].startswith("| `toy` | — | SELF-CONSISTENT |")
     assert "](../runs/toy/report.md)" in lines[0]
     assert target.read_text() == text
+
+
+def test_scenario_files_are_named_the_same_in_a_checkout_and_an_install(tmp_path) -> None:
+    """Shipped files are keyed relative to the package's resources/ (as the published
+    result.json files are), a user's scenario by its absolute path."""
+    shipped = scenario_files("symmetric")
+    assert sorted(shipped) == ["config/aerostats.yaml", "config/environment.yaml",
+                               "config/platform.yaml", "config/scenarios/symmetric.yaml",
+                               "config/tethers.yaml", "config/winch.yaml"]
+    mine = tmp_path / "mine.yaml"
+    mine.write_text((shipped_config_dir() / "scenarios" / "calm.yaml").read_text())
+    files = scenario_files(str(mine))
+    assert files[str(mine.resolve())] == file_sha256(mine)
+    assert files["config/tethers.yaml"] == shipped["config/tethers.yaml"]
