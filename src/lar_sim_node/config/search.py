@@ -123,7 +123,10 @@ def scenario_files(directory: Path) -> dict[str, Path]:
 
 
 def where_looked(dirs: Sequence[SearchDir]) -> str:
-    """``"searched <dir> (--config-dir, 2 scenarios), <dir> (shipped, 9 scenarios)"``."""
-    items = [f"{scenario_dir(d.path)} ({d.origin}, {len(scenario_files(d.path))} scenarios)"
-             for d in dirs]
-    return "searched " + ", ".join(items)
+    """``"searched <dir> (--config-dir, 1 scenario), <dir> (shipped, 9 scenarios)"``."""
+    def count(d: SearchDir) -> str:
+        n = len(scenario_files(d.path))
+        return f"{n} scenario{'s' * (n != 1)}"
+
+    return "searched " + ", ".join(f"{scenario_dir(d.path)} ({d.origin}, {count(d)})"
+                                   for d in dirs)

@@ -75,7 +75,7 @@ def test_lar_config_list_says_where_each_scenario_came_from(
     # a failed lookup names every directory searched, with its count
     assert main(["config", "nosuch", "--config-dir", str(mine)]) == 2
     err = capsys.readouterr().err
-    assert (f"searched {mine / 'scenarios'} (--config-dir, 1 scenarios), {env} "
+    assert (f"searched {mine / 'scenarios'} (--config-dir, 1 scenario), {env} "
             f"(LAR_CONFIG_PATH, 2 scenarios), {shipped_config_dir() / 'scenarios'} (shipped, "
             "9 scenarios)") in err and err.count("\n") == 1
 

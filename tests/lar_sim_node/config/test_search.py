@@ -79,7 +79,7 @@ def test_order_is_config_dir_then_environment_then_shipped(
     assert load_scenario("symmetric", config_dirs=[cli_dir]).description.startswith("mine")
     assert available_scenarios(config_dirs=[cli_dir]) == sorted({*SHIPPED, "windy"})
     looked = where_looked(dirs)
-    assert f"{cli_dir} (--config-dir, 1 scenarios)" in looked
+    assert f"{cli_dir} (--config-dir, 1 scenario)" in looked
     assert f"{env_a / 'scenarios'} ({ENV_VAR}, 2 scenarios)" in looked
     assert f"{env_b} ({ENV_VAR}, 0 scenarios)" in looked
     assert f"(shipped, {len(SHIPPED)} scenarios)" in looked
@@ -99,7 +99,7 @@ def test_a_failed_lookup_says_where_it_looked(tmp_path: Path) -> None:
         resolve_scenario_path("mien", [tmp_path])
     msg = str(info.value)
     assert "did you mean 'mine'?" in msg and "available: calm, chapter6_may27" in msg
-    assert f"searched {tmp_path} (--config-dir, 1 scenarios), {shipped_config_dir()}" in msg
+    assert f"searched {tmp_path} (--config-dir, 1 scenario), {shipped_config_dir()}" in msg
     assert "\n" not in msg
 
 
