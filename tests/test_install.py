@@ -23,6 +23,8 @@ import shutil
 import subprocess
 import sys
 import sysconfig
+import tempfile
+from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
@@ -65,9 +67,22 @@ def _run(cmd: list[str], cwd: Path, env: dict[str, str], timeout: float = 300.0)
 
 
 @pytest.fixture(scope="module")
-def installed(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path, dict[str, str]]:
-    """(venv, an empty working directory outside the checkout, environment)."""
-    tmp = tmp_path_factory.mktemp("install")
+def installed() -> Iterator[tuple[Path, Path, dict[str, str]]]:
+    """(venv, an empty working directory outside the checkout, environment).
+
+    In a private temporary directory, removed afterwards: pytest's own ``tmp_path`` folders
+    are pruned by any later pytest session of the same user, which on a shared machine
+    can delete the venv while the commands run.
+    """
+    tmp = Path(tempfile.mkdtemp(prefix="lar-install-test-"))
+    try:
+        yield _install(tmp)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+def _install(tmp: Path) -> tuple[Path, Path, dict[str, str]]:
+    """Build the wheel, make the venv, install the wheel into it (see the module docstring)."""
     src = tmp / "sources"
     src.mkdir()
     ignore = shutil.ignore_patterns("__pycache__", "*.pyc", "*.egg-info", "build")
