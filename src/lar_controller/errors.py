@@ -15,6 +15,7 @@ from lar_msgs.errors import UserError
 __all__ = [
     "ControllerConfigError",
     "ControllerError",
+    "ControllerPluginError",
     "DesignError",
     "GainCompatibilityError",
     "UnknownControllerError",
@@ -34,6 +35,12 @@ class UnknownControllerError(ControllerConfigError, KeyError):
 
     def __str__(self) -> str:  # KeyError would quote the message
         return str(self.args[0]) if self.args else ""
+
+
+class ControllerPluginError(ControllerConfigError):
+    """A controller registered through the ``lar.controllers`` entry-point group cannot be
+    used: its module does not import, its target is not a controller class, or creating
+    it failed. The message names the plugin (entry point and distribution)."""
 
 
 class DesignError(ControllerError, ValueError):

@@ -21,6 +21,7 @@ __all__ = [
     "positive_float",
     "positive_seconds",
     "replay_controller",
+    "run_controller",
     "run_seed",
 ]
 
@@ -99,6 +100,14 @@ def controller_name(text: str) -> str:
     from lar_controller.registry import available_controllers
 
     return _known(text, available_controllers())
+
+
+def run_controller(text: str) -> str:
+    """``external`` (a controller node of your own, docs/controller_contract.md) or a
+    registered controller name (``lar run``)."""
+    from lar_controller.registry import RESERVED_NAMES, available_controllers
+
+    return _known(text, (*RESERVED_NAMES, *available_controllers()))
 
 
 def replay_controller(text: str) -> str:

@@ -9,11 +9,11 @@ from pathlib import Path
 
 from lar_msgs.inbox import ClockMode
 from lar_sim_node.cli.args import (
-    controller_name,
     domain_id,
     nonnegative_float,
     nonnegative_int,
     positive_seconds,
+    run_controller,
     run_seed,
 )
 from lar_sim_node.cli.common import Progress, emit
@@ -32,8 +32,12 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("--clock", choices=[m.value for m in ClockMode], default="lockstep",
                    help="lockstep: deterministic, as fast as the graph goes (default); "
                         "realtime: wall-clock paced")
-    p.add_argument("--controller", type=controller_name, default=None,
-                   help="controller name (default: scenario's)")
+    p.add_argument("--controller", type=run_controller, default=None,
+                   help="controller name (default: scenario's); 'external': start no "
+                        "controller node, wait for your own (docs/controller_contract.md)")
+    p.add_argument("--controller-timeout", type=positive_seconds, default=120.0, metavar="S",
+                   help="with --controller external: wall seconds to wait for your node "
+                        "(120); then exit 2 naming what is missing")
     p.add_argument("--duration", type=positive_seconds, default=None, help="simulated time [s]")
     p.add_argument("--seed", type=run_seed, default=None, help="run seed (default: scenario's)")
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
@@ -71,7 +75,7 @@ def run(args: argparse.Namespace) -> int:
         seed=args.seed, run_dir=args.run_dir, record=args.record, domain_id=args.domain_id,
         network=args.network, grace_s=args.grace, rt_priority=args.rt_priority,
         respawn=args.respawn, gps_latency=args.gps_latency, by_hand=args.dry_run,
-        progress=progress)
+        progress=progress, controller_timeout_s=args.controller_timeout)
     if args.dry_run:
         plan = prepare(opts)
         for role in plan.roles:

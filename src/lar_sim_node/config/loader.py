@@ -338,7 +338,13 @@ def _all_controller_keys() -> set[str]:
     from lar_controller.registry import available_controllers
 
     where = Where("<controllers>")
-    return {k for n in available_controllers() for k in controller_schema(n, where)}
+    keys: set[str] = set()
+    for n in available_controllers():
+        try:
+            keys |= set(controller_schema(n, where))
+        except LarConfigError:  # a broken plugin: reported when it is asked for by name
+            continue
+    return keys
 
 
 def _controller(raw: object, where: Where) -> dict[str, object]:

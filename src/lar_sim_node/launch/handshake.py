@@ -79,6 +79,14 @@ class LauncherNode:
         while (left := end - time.perf_counter()) > 0:
             self.executor.spin_once(timeout_sec=left)
 
+    def publishers(self, topic: str) -> list[tuple[str, str, bool]]:
+        """``(node name, message type, reliable)`` of every publisher of ``topic``."""
+        from rclpy.qos import ReliabilityPolicy
+
+        return [(i.node_name, i.topic_type,
+                 i.qos_profile.reliability == ReliabilityPolicy.RELIABLE)
+                for i in self.node.get_publishers_info_by_topic(topic)]
+
     def start(self, run_id: str) -> None:
         """Publish the go (``/lar/graph/start``, data = run id)."""
         self.start_pub.publish(self.cv.string_to_msg(run_id))

@@ -10,7 +10,10 @@ What ``lar run`` does, in order:
    network setup is asked for), one log per node in the run folder; waits until every
    node has published its role on ``/lar/graph/ready``; publishes ``/lar/graph/start``
    (:class:`~lar_sim_node.launch.handshake.LauncherNode`); watches ``/diagnostics`` and
-   the children.
+   the children. With ``--controller external`` no controller process is started: the
+   handshake waits (``controller_timeout_s``) for a node of the user's that announces the
+   ``controller`` role (docs/controller_contract.md); on timeout
+   :class:`ExternalControllerTimeoutError` (exit 2) names what is missing.
 3. The run ends when the plant exits (it stops at the duration), or when a node dies
    (after ``grace_s`` of wall time, so that the consequences, e.g. a tripped winch
    watchdog, are reported), or on Ctrl-C. Children are stopped like ``ros2 launch``
@@ -21,11 +24,13 @@ What ``lar run`` does, in order:
 
 from __future__ import annotations
 
+import logging
 import os
 import signal
 import time
 from dataclasses import dataclass
 
+from lar_msgs.errors import UserError
 from lar_sim_node.errors import LarError
 from lar_sim_node.launch.handshake import LauncherNode
 from lar_sim_node.launch.plan import LaunchOptions, Plan, prepare
@@ -35,11 +40,20 @@ from lar_sim_node.ros.env import graph_env
 from lar_sim_node.sim.loop import RunResult
 from lar_sim_node.sim.summary import Event, EventLevel
 
-__all__ = ["GraphRun", "NodeDiedError", "launch", "run_graph"]
+__all__ = ["ExternalControllerTimeoutError", "GraphRun", "NodeDiedError", "launch", "run_graph"]
+
+log = logging.getLogger(__name__)
+
+CONTRACT = "docs/controller_contract.md"
 
 
 class NodeDiedError(LarError, RuntimeError):
     """A node process ended before the run did."""
+
+
+class ExternalControllerTimeoutError(LarError, UserError, TimeoutError):
+    """``--controller external``: no node took the controller role in time (the user's
+    side of the contract: exit 2, one line naming the missing node or topic)."""
 
 
 @dataclass
@@ -77,10 +91,37 @@ def launch(plan: Plan) -> GraphRun:
             signal.signal(sig, handler)
 
 
+def _external_missing(graph: LauncherNode) -> str:
+    """What keeps the user's controller out of the handshake, in a few words."""
+    from lar_msgs import topics as tp
+
+    pubs = graph.publishers(tp.COMMANDS)
+    want = tp.TOPIC_BY_NAME[tp.COMMANDS].msg_type
+    if not pubs:
+        return (f"no node publishes {tp.COMMANDS} and none announced 'controller' on "
+                f"{tp.GRAPH_READY}")
+    for node, msg_type, reliable in pubs:
+        if msg_type != want:
+            return f"node {node!r} publishes {tp.COMMANDS} as {msg_type}, expected {want}"
+        if not reliable:
+            return (f"node {node!r} publishes {tp.COMMANDS} best-effort; the contract is "
+                    "reliable (QoS profile 'lockstep')")
+    return (f"node {pubs[0][0]!r} publishes {tp.COMMANDS} but did not announce "
+            f"'controller' on {tp.GRAPH_READY}")
+
+
 def _wait_ready(plan: Plan, graph: LauncherNode, children: Children) -> None:
-    """Spin until every child announced its role; raise if one died or time ran out."""
-    wanted = set(children.procs)
-    t_end = time.perf_counter() + plan.options.ready_timeout_s
+    """Spin until every child (and the external role) announced its role; raise if one
+    died or time ran out."""
+    wanted = set(children.procs) | set(plan.external)
+    timeout = plan.options.controller_timeout_s if plan.external \
+        else plan.options.ready_timeout_s
+    if plan.external:
+        log.info("lar run: waiting up to %g s for an external controller node (role "
+                 "'controller', %s): start it with ROS_DOMAIN_ID=%s and its parameters "
+                 "'--ros-args --params-file %s'", timeout, CONTRACT,
+                 os.environ.get("ROS_DOMAIN_ID", "0"), plan.run_dir / "params.yaml")
+    t_end = time.perf_counter() + timeout
     while not wanted <= graph.ready:
         graph.spin(0.05)
         if gone := children.dead():
@@ -88,8 +129,12 @@ def _wait_ready(plan: Plan, graph: LauncherNode, children: Children) -> None:
             raise NodeDiedError(f"node {role!r} exited with status {rc} before the graph "
                                 f"was ready (log: {plan.run_dir / (role + '.log')})")
         if time.perf_counter() > t_end:
+            if plan.external and "controller" not in graph.ready:
+                raise ExternalControllerTimeoutError(
+                    f"no external controller after {timeout:g} s: "
+                    f"{_external_missing(graph)} (see {CONTRACT})")
             missing = ", ".join(sorted(wanted - graph.ready))
-            raise NodeDiedError(f"graph not ready after {plan.options.ready_timeout_s} s: "
+            raise NodeDiedError(f"graph not ready after {timeout} s: "
                                 f"waiting for {missing}")
 
 

@@ -28,7 +28,8 @@ from lar_sim_node.model.scenario import Scenario
 from lar_sim_node.seeds import STREAMS
 from lar_sim_node.sim.loop import controller_context, controller_params, loop_timing
 
-__all__ = ["ROLES", "ROLE_MODULES", "LaunchOptions", "Plan", "node_command", "prepare"]
+__all__ = ["EXTERNAL", "ROLES", "ROLE_MODULES", "LaunchOptions", "Plan", "node_command",
+           "prepare"]
 
 ROLE_MODULES: dict[str, str] = {
     "plant": "lar_sim_node.nodes.plant_node",
@@ -40,6 +41,10 @@ ROLE_MODULES: dict[str, str] = {
 ROLES = tuple(ROLE_MODULES)
 """The rig's roles, in start order."""
 
+EXTERNAL = "external"
+"""``--controller external``: the graph without our controller node; a node of the user's
+takes the ``controller`` role (docs/controller_contract.md)."""
+
 
 @dataclass(frozen=True)
 class LaunchOptions:
@@ -50,7 +55,8 @@ class LaunchOptions:
     scenario : str  Scenario file or name.
     overrides : tuple[str, ...]  ``KEY=VALUE`` scenario overrides (``--set``).
     clock : ClockMode
-    controller : str | None  Controller name (default: the scenario's).
+    controller : str | None  Controller name (default: the scenario's); ``external``: start
+        no controller node and wait for one that implements docs/controller_contract.md.
     controller_params : Mapping[str, object]  Extra controller parameters.
     duration : float | None  Simulated time [s] (default: the scenario's).
     seed : int | None  Run seed (default: the scenario's).
@@ -59,6 +65,8 @@ class LaunchOptions:
     domain_id : int | None  ``ROS_DOMAIN_ID`` (default: fresh).
     network : bool  Leave discovery to the user's environment (no LOCALHOST).
     ready_timeout_s : float  Wall time allowed for the handshake [s].
+    controller_timeout_s : float  With ``external``: wall time allowed for the handshake
+        (the user's node included) [s].
     grace_s : float  Wall time the graph keeps running after a node died [s].
     command_timeout_s : float  Lockstep: wall time the drives wait for a command [s].
     rt_priority : int  Realtime: SCHED_FIFO priority of the plant and drives (0 = off).
@@ -82,6 +90,7 @@ class LaunchOptions:
     domain_id: int | None = None
     network: bool = False
     ready_timeout_s: float = 180.0
+    controller_timeout_s: float = 120.0
     grace_s: float = 3.0
     command_timeout_s: float = 1.0
     rt_priority: int = 0
@@ -103,6 +112,8 @@ class Plan:
     roles: tuple[str, ...]
     params: dict[str, dict[str, object]]
     run_dir: Path
+    external: tuple[str, ...] = ()
+    """Roles of the handshake that the launcher does not start (``("controller",)``)."""
 
 
 def _float_list(a: np.ndarray) -> list[float]:
@@ -148,18 +159,22 @@ def prepare(opts: LaunchOptions) -> Plan:
     if not (opts.gps_latency >= 0.0 and abs(steps - round(steps)) < 1e-9):
         raise LarConfigError(f"gps latency must be a multiple of "
                              f"{tm.truth_every * tm.dt:g} s and >= 0, got {opts.gps_latency!r}")
-    from lar_sim_node.design.gain_design import resolve_controller_params
-
-    cparams = resolve_controller_params(sc, name,
-                                        controller_params(sc, name, opts.controller_params))
     ctx = controller_context(sc)
-    try:
-        ctrl = make_controller(name)
-        ctrl.configure(ctx, cparams)
-    except ControllerConfigError as exc:
-        raise LarConfigError(str(exc)) from None
-    roles = ROLES
-    graph_roles = [*roles] + ([] if opts.by_hand else ["launcher"]) \
+    ctrl: Any = None
+    cparams: dict[str, object] = {}
+    if name != EXTERNAL:  # an external node brings its own law and parameters
+        from lar_sim_node.design.gain_design import resolve_controller_params
+
+        cparams = resolve_controller_params(
+            sc, name, controller_params(sc, name, opts.controller_params))
+        try:
+            ctrl = make_controller(name)
+            ctrl.configure(ctx, cparams)
+        except ControllerConfigError as exc:
+            raise LarConfigError(str(exc)) from None
+    external = ("controller",) if name == EXTERNAL else ()
+    roles = tuple(r for r in ROLES if r not in external)
+    graph_roles = [*ROLES] + ([] if opts.by_hand else ["launcher"]) \
         + (["recorder"] if opts.record else [])
     run_dir = opts.run_dir or Path("runs") / f"{sc.name}-{time.strftime('%Y%m%d-%H%M%S')}"
     run_dir = run_dir.resolve()
@@ -177,7 +192,8 @@ def prepare(opts: LaunchOptions) -> Plan:
            "realtime_priority": int(opts.rt_priority)},
         "controller": {
             "graph_roles": graph_roles, "clock": opts.clock.value, "run_dir": str(run_dir),
-            "controller": name, "rate_hz": float(tm.control_rate_hz),
+            **({} if external else {"controller": name}),
+            "rate_hz": float(tm.control_rate_hz),
             "drive_rate_hz": float(sc.winch.rate_hz),
             "winch_positions": _float_list(ctx.winch_positions),
             "setpoint": _float_list(ctx.setpoint), "max_speed": float(ctx.max_speed),
@@ -191,7 +207,7 @@ def prepare(opts: LaunchOptions) -> Plan:
     run_dir.mkdir(parents=True, exist_ok=True)
     doc = {f"lar_{role}": {"ros__parameters": p} for role, p in params.items()}
     (run_dir / "params.yaml").write_text(yaml.dump(doc, Dumper=_NoAliasDumper, sort_keys=True))
-    return Plan(opts, sc, name, seed, T, roles, params, run_dir)
+    return Plan(opts, sc, name, seed, T, roles, params, run_dir, external)
 
 
 def node_command(role: str, params_file: Path) -> list[str]:

@@ -1,0 +1,158 @@
+"""Two helpers for a controller node of your own (docs/controller_contract.md).
+
+:func:`announce_ready` is the readiness handshake: once each of your publishers sees the
+subscribers the topic table expects (from the ``graph_roles`` parameter) and each of
+your subscriptions sees its publisher, publish your role on ``/lar/graph/ready``
+(latched); ``lar run`` starts the graph when every role has announced. It also
+subscribes (raw, ignored) to the topics of your role that you do not use, since the
+other nodes wait to see a subscriber of your role on each.
+
+:class:`LockstepTicks` is the lockstep tick rule: control tick ``m`` (``t_m = m /
+rate_hz``, m ≥ 1) is announced by ``/lar/load_cells`` stamped ``t_m``; it is due once the
+inputs you asked for, stamped for it, have arrived (GPS fixes measured ``t_m −
+gps_lag_s``, load cells and leash force at ``t_m``, the drive sample at ``t_m``). Ticks
+before the first fix (``t_m − gps_lag_s < 1/rate_hz``) are *holding* ticks: their value
+is None, answer them with zeros. Answer every due tick with exactly one command, in
+order: the drives pair the k-th command with tick k. Arrival order between topics is not
+guaranteed (they come from different processes), which is why the pairing is by stamp.
+The same rule as :class:`lar_controller.manager.TickInputs`, without the controller
+package.
+
+Examples
+--------
+In a node (``node`` an ``rclpy.node.Node``; see ``examples/my_controller.py``)::
+
+    ticks = LockstepTicks(rate_hz=10.0, inputs=("/lar/gps/platform",))
+    def on_message(topic, msg):
+        ticks.put(topic, msg)
+        for t, got in ticks.due():
+            u = zeros if got is None else law(got["/lar/gps/platform"])
+            pub.publish(Float64MultiArray(data=list(u)))
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Iterator, Sequence
+from typing import Any
+
+from rclpy.node import Node
+from rclpy.publisher import Publisher
+from rclpy.subscription import Subscription
+
+from lar_msgs import convert as cv
+from lar_msgs import topics as tp
+from lar_msgs.inbox import Inbox, stamp_key
+from lar_msgs.ros.qos import to_rclpy
+
+__all__ = ["LockstepTicks", "announce_ready"]
+
+_FIXES = (tp.GPS_PLATFORM, tp.GPS_AEROSTAT)
+_INPUTS = (*_FIXES, tp.LOAD_CELLS, tp.LEASH_FORCE, tp.WINCH_STATE)
+
+
+class LockstepTicks:
+    """Pairs the inputs of each control tick by stamp (see the module docstring).
+
+    Parameters
+    ----------
+    rate_hz : float  Control rate [Hz] (parameter ``rate_hz``).
+    inputs : sequence of str  Topics a tick needs besides ``/lar/load_cells``: any of
+        ``/lar/gps/platform``, ``/lar/gps/aerostat``, ``/lar/leash_force``,
+        ``/lar/winch/state``.
+    fix_lag_s : float  Age of the fix a tick uses [s] (parameter ``gps_lag_s``).
+    drive_rate_hz : float  Drive sample rate [Hz] (parameter ``drive_rate_hz``).
+
+    Values handed out per topic: a fix or the leash force as a ``(3,)`` array [m] / [N];
+    the load cells as ``(tether_tensions (n,), leash_tension)`` [N]; the drive sample as
+    ``(payout (n,), payout_rate (n,))`` [m, m/s].
+    """
+
+    def __init__(self, rate_hz: float, inputs: Sequence[str] = (tp.GPS_PLATFORM,), *,
+                 fix_lag_s: float = 0.0, drive_rate_hz: float = 500.0) -> None:
+        unknown = [t for t in inputs if t not in _INPUTS]
+        if unknown:
+            raise ValueError(f"LockstepTicks: not a tick input: {unknown}; known: {_INPUTS}")
+        self.rate, self.lag, self.drive_rate = float(rate_hz), float(fix_lag_s), drive_rate_hz
+        self.inputs = tuple(t for t in inputs if t != tp.LOAD_CELLS)
+        self.inbox = Inbox(self._expect, first=1)
+
+    def holding(self, m: int) -> bool:
+        """True for a tick before the first fix (answer it with zeros)."""
+        return m / self.rate - self.lag < 1.0 / self.rate - 1e-9
+
+    def _expect(self, m: int) -> dict[str, int]:
+        t = m / self.rate
+        want = {tp.LOAD_CELLS: stamp_key(t)}
+        if not self.holding(m):
+            for topic in self.inputs:
+                want[topic] = (stamp_key(t - self.lag) if topic in _FIXES else
+                               round(t * self.drive_rate) if topic == tp.WINCH_STATE
+                               else stamp_key(t))
+        return want
+
+    def put(self, topic: str, msg: Any) -> None:
+        """File a message of ``topic`` under its stamp."""
+        if topic == tp.WINCH_STATE:
+            b = cv.winch_state_from_msg(msg)
+            self.inbox.extend(topic, round(b.t0 * self.drive_rate),
+                              zip(b.payout, b.payout_rate, strict=True))
+            return
+        if topic in _FIXES:
+            t, value = cv.point_from_msg(msg)
+        elif topic == tp.LEASH_FORCE:
+            t, value = cv.vector3_from_msg(msg)
+        elif topic == tp.LOAD_CELLS:
+            t, tensions, leash = cv.load_cells_from_msg(msg)
+            value = (tensions, leash)
+        else:
+            raise ValueError(f"LockstepTicks: not a tick input: {topic!r}")
+        self.inbox.put(topic, stamp_key(t), value)
+
+    def due(self) -> Iterator[tuple[float, dict[str, Any] | None]]:
+        """Ticks now complete, in order: ``(t_m [s], {topic: value})``, None when holding."""
+        while self.inbox.ready():
+            m = self.inbox.window
+            got = self.inbox.take()
+            yield m / self.rate, (None if self.holding(m) else got)
+
+
+def announce_ready(node: Node, publishers: Iterable[Publisher],
+                   subscriptions: Iterable[Subscription], role: str = "controller",
+                   period_s: float = 0.05) -> list[Subscription]:
+    """Take ``role``'s place in the handshake; publish it on ``/lar/graph/ready`` once
+    every endpoint sees its peers.
+
+    Our nodes announce only when each of their publishers sees every subscriber role of
+    the topic table present in ``graph_roles`` — both ends of a link must have matched,
+    or the first messages are lost. So ``role`` must subscribe to every topic the table
+    lists it under (:func:`lar_msgs.topics.subscribed_by`); the ones not among
+    ``subscriptions`` are created here (raw, ignored: nothing is deserialised) and
+    returned. ``graph_roles`` is the node's parameter (declared here if it has not; ``lar
+    run`` passes it in ``params.yaml``). Checked every ``period_s`` of wall time: each
+    publisher must see its topic's subscriber roles (at least one), each subscription a
+    publisher; the announcement is made once and logged.
+    """
+    if not node.has_parameter("graph_roles"):
+        node.declare_parameter("graph_roles", ["plant", "gps", "winch", role])
+    roles = set(node.get_parameter("graph_roles").value) - {role}
+    subs = list(subscriptions)
+    mine = {s.topic_name for s in subs}
+    extra = [node.create_subscription(cv.msg_class(t.msg_type), t.name, lambda _m: None,
+                                      to_rclpy(t.qos), raw=True)
+             for t in tp.subscribed_by(role) if t.name not in mine and t.publisher in roles]
+    subs += extra
+    pubs = [(p, max(1, sum(r in roles for r in tp.TOPIC_BY_NAME[p.topic_name].subscribers))
+             if p.topic_name in tp.TOPIC_BY_NAME else 1) for p in publishers]
+    row = tp.TOPIC_BY_NAME[tp.GRAPH_READY]
+    ready_pub = node.create_publisher(cv.msg_class(row.msg_type), tp.GRAPH_READY,
+                                      to_rclpy(row.qos))
+
+    def check() -> None:
+        if all(p.get_subscription_count() >= k for p, k in pubs) and \
+                all(s.get_publisher_count() >= 1 for s in subs):
+            timer.cancel()
+            ready_pub.publish(cv.string_to_msg(role))
+            node.get_logger().info(f"ready: announced {role!r} on {tp.GRAPH_READY}")
+
+    timer = node.create_timer(period_s, check)
+    return extra
