@@ -74,3 +74,25 @@ def test_bench_small_size_runs() -> None:
     assert 0.0 < us < 1e6
     with pytest.raises(ValueError, match=r"n_meas must be 3 \+ n_u = 6, got 5"):
         lqg_step_us(20, 5, 3)
+
+
+def test_plugin_record_that_does_not_load_names_the_plugin() -> None:
+    from lar_controller.errors import ControllerPluginError
+    from lar_controller.registry import ControllerInfo
+
+    missing = ControllerInfo("mine", "lar_no_such_module:Law", plugin="my-dist 1.0")
+    assert missing.origin == "plugin my-dist 1.0" and not missing.needs_gains
+    with pytest.raises(ControllerPluginError,
+                       match=r"^controller plugin 'mine' \(lar.controllers entry point "
+                             r"'mine = lar_no_such_module:Law' of my-dist 1.0\) failed to "
+                             r"load: ModuleNotFoundError: No module named 'lar_no_such_module'$"):
+        missing.load()
+    with pytest.raises(ControllerPluginError, match=r"failed to load: AttributeError"):
+        ControllerInfo("mine", "json:NoSuchLaw", plugin="my-dist 1.0").load()
+    with pytest.raises(ControllerPluginError,
+                       match=r"is not a controller class .*missing: configure, activate, "
+                             r"update, deactivate"):
+        ControllerInfo("mine", "json:JSONDecoder", plugin="my-dist 1.0").load()
+    # a plugin target that is a controller class loads like a built-in
+    ok = ControllerInfo("mine", "lar_controller.laws.null:NullController", plugin="my-dist 1.0")
+    assert ok.load().__name__ == "NullController"

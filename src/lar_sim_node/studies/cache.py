@@ -10,7 +10,9 @@ A case's key (:func:`case_hash`) is the SHA-256 of one canonical JSON document h
   checkout does not (the source path is left out); a scenario that does not load is
   keyed by its file's bytes (the case will report the loader's error);
 * the code version (:func:`~lar_sim_node.studies.provenance.code_version`: package
-  version and a hash of our ``.py`` files).
+  version and a hash of our ``.py`` files);
+* for a controller from a ``lar.controllers`` plugin, its distribution and version (a
+  new release of the plugin invalidates its cases; built-in cases keep their keys).
 
 Data files a ``run_case`` reads by itself (a flight CSV) are not in the key: a study that
 reads one names it in a case option (its path and, if it may change, its hash).
@@ -81,10 +83,22 @@ def _resolved_scenario(scenario: str, overrides: tuple[str, ...]) -> str:
     return json.dumps(to_jsonable(data), sort_keys=True, separators=(",", ":"))
 
 
+def _plugin(name: str | None) -> str | None:
+    """``"<distribution> <version>"`` when controller ``name`` is a ``lar.controllers``
+    plugin (None for a built-in, no controller or an unknown name)."""
+    from lar_controller.registry import plugin_controllers
+
+    info = plugin_controllers().get(name or "")
+    return None if info is None else info.plugin
+
+
 def case_document(case: Case, code: str | None = None) -> str:
     """The canonical JSON text whose SHA-256 is the case's cache key (see module notes)."""
     fields = to_jsonable(dataclasses.asdict(case))
     doc = {"case": fields, "code": code if code is not None else code_version()}
+    plugin = _plugin(case.controller)
+    if plugin is not None:  # a law from an installed package: its version is an input too
+        doc["controller_plugin"] = plugin
     text = json.dumps(doc, sort_keys=True, separators=(",", ":"))
     scenario = _resolved_scenario(case.scenario, tuple(case.overrides))
     return f'{{"input":{text},"scenario":{scenario}}}'

@@ -5,7 +5,8 @@
 * ``lar-tiny-plugin 0.1``: controller ``reel`` — every winch reels in at ``speed_mps``
   (default 0.02 m/s), a law whose effect is plain in the payout rate;
 * ``lar-broken-plugin 0.1``: controller ``broken`` — its module imports a module that does
-  not exist.
+  not exist;
+* ``lar-taken-plugin 0.1``: a controller called ``pid``, the name of a built-in.
 """
 
 from __future__ import annotations
@@ -40,7 +41,19 @@ class Reel:
 
     def deactivate(self):
         pass
+
+
+def study_case(case):
+    """A study's run_case (imported by the engine's workers): the law in process."""
+    from lar_sim_node.config.loader import load_scenario
+    from lar_sim_node.sim.loop import run_in_process
+
+    h = run_in_process(load_scenario(case.scenario), duration=case.duration_s,
+                       controller=case.controller).histories
+    return {"payout_rate_end": h["payout_rate"][-1].tolist()}
 '''
+
+TAKEN = "class Pid:\n    pass\n"
 
 BROKEN = "import lar_no_such_module_for_the_test  # noqa: F401\n\nclass Law:\n    pass\n"
 
@@ -68,11 +81,13 @@ def _wheel(folder: Path, dist: str, module: str, source: str, entry: str) -> Pat
 
 
 def install_plugins(folder: Path) -> Path:
-    """Build both wheels in ``folder`` and pip-install them into ``folder/site``."""
+    """Build the wheels in ``folder`` and pip-install them into ``folder/site``."""
     wheels = [_wheel(folder, "lar-tiny-plugin", "lar_tiny_plugin", REEL,
                      "reel = lar_tiny_plugin:Reel"),
               _wheel(folder, "lar-broken-plugin", "lar_broken_plugin", BROKEN,
-                     "broken = lar_broken_plugin:Law")]
+                     "broken = lar_broken_plugin:Law"),
+              _wheel(folder, "lar-taken-plugin", "lar_taken_plugin", TAKEN,
+                     "pid = lar_taken_plugin:Pid")]
     site = folder / "site"
     subprocess.run([sys.executable, "-m", "pip", "install", "--no-deps", "--no-index",
                     "--quiet", "--target", str(site), *map(str, wheels)], check=True,

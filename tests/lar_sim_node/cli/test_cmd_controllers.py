@@ -38,6 +38,8 @@ def test_plugin_is_listed_beside_the_builtins(site: Path) -> None:
     assert rows["reel"]["origin"] == "plugin lar-tiny-plugin 0.1"
     assert rows["reel"]["parameters"] == ["speed_mps"]
     assert rows["pid"]["origin"] == "built-in" and "kp" in rows["pid"]["parameters"]
+    assert "controller plugin 'pid' (lar.controllers entry point of lar-taken-plugin 0.1) " \
+           "skipped: the name is taken" in out.stderr  # a built-in name stays the built-in
     assert "controller plugin 'broken'" in rows["broken"]["error"]
     assert "lar-broken-plugin 0.1" in rows["broken"]["error"]
     # the names a --controller accepts include it
@@ -80,6 +82,32 @@ def test_broken_plugin_is_one_line_and_spares_the_builtins(site: Path) -> None:
     ok = _lar(site, "simulate", "calm", "--controller", "pid", "--duration", "0.5", "--json")
     assert ok.returncode == 0, ok.stderr
     assert json.loads(ok.stdout)["controller"] == "pid"
+
+
+STUDY = """
+import json
+from lar_sim_node.studies.base import Case
+from lar_sim_node.studies.cache import case_document
+from lar_sim_node.studies.engine import EngineOptions, run_cases
+from lar_tiny_plugin import study_case
+cases = [Case(study="t", key="reel", scenario="calm", controller="reel", duration_s=0.5)]
+out = run_cases(study_case, cases, EngineOptions(workers=1), label="t")
+print(json.dumps({"values": out["reel"].values, "error": out["reel"].error,
+                  "doc": case_document(cases[0], "v"),
+                  "pid_doc": case_document(Case(study="t", key="p", controller="pid"), "v")}))
+"""
+
+
+def test_plugin_law_runs_in_a_study_worker(site: Path) -> None:
+    # the engine's worker process finds the plugin; its version is part of the case key
+    out = subprocess.run([sys.executable, "-c", STUDY], env=plugin_env(site),
+                         capture_output=True, text=True, timeout=600, check=False)
+    assert out.returncode == 0, out.stderr
+    got = json.loads(out.stdout.strip().splitlines()[-1])
+    assert got["error"] is None
+    assert got["values"]["payout_rate_end"] == pytest.approx([-0.02] * 3, abs=1e-12)
+    assert '"controller_plugin":"lar-tiny-plugin 0.1"' in got["doc"]
+    assert "controller_plugin" not in got["pid_doc"]
 
 
 @pytest.mark.ros
