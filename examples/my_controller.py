@@ -30,7 +30,7 @@ class MyController(Node):
         super().__init__("lar_controller")  # the params.yaml block is lar_controller
         p = lambda name, default: self.declare_parameter(name, default).value  # noqa: E731
         self.W = np.reshape(p("winch_positions", [0.0] * 9), (-1, 3))  # r_Wi [m]
-        self.r_d = np.array(p("setpoint", [0.0, 0.0, 175.0]))  # [m]
+        p("setpoint", [0.0, 0.0, 175.0])  # r_d [m]; like "kp", read at every tick
         self.v_max, self.a_max = p("max_speed", 0.23), p("max_accel", 5.0)
         self.dt = 1.0 / p("rate_hz", 10.0)
         self.realtime = p("clock", "lockstep") == "realtime"
@@ -58,8 +58,8 @@ class MyController(Node):
     def law(self, r) -> np.ndarray:
         if not np.all(np.isfinite(r)):
             return self.u  # no fix: hold the last command
-        kp = self.get_parameter("kp").value
-        e = np.linalg.norm(self.r_d - self.W, axis=1) - np.linalg.norm(r - self.W, axis=1)
+        kp, r_d = self.get_parameter("kp").value, np.array(self.get_parameter("setpoint").value)
+        e = np.linalg.norm(r_d - self.W, axis=1) - np.linalg.norm(r - self.W, axis=1)
         if self.offset is None:
             self.offset = np.clip(-kp * e, -self.v_max, self.v_max)
         step = self.a_max * self.dt
