@@ -80,14 +80,15 @@ def _wheel(folder: Path, dist: str, module: str, source: str, entry: str) -> Pat
     return path
 
 
-def install_plugins(folder: Path) -> Path:
-    """Build the wheels in ``folder`` and pip-install them into ``folder/site``."""
-    wheels = [_wheel(folder, "lar-tiny-plugin", "lar_tiny_plugin", REEL,
+def install_plugins(folder: Path, *, taken: bool = False) -> Path:
+    """Build the wheels in ``folder`` and pip-install them into ``folder/site``: ``reel``
+    and ``broken``, or (``taken``) only the one that takes a built-in name."""
+    wheels = [_wheel(folder, "lar-taken-plugin", "lar_taken_plugin", TAKEN,
+                     "pid = lar_taken_plugin:Pid")] if taken else [
+              _wheel(folder, "lar-tiny-plugin", "lar_tiny_plugin", REEL,
                      "reel = lar_tiny_plugin:Reel"),
               _wheel(folder, "lar-broken-plugin", "lar_broken_plugin", BROKEN,
-                     "broken = lar_broken_plugin:Law"),
-              _wheel(folder, "lar-taken-plugin", "lar_taken_plugin", TAKEN,
-                     "pid = lar_taken_plugin:Pid")]
+                     "broken = lar_broken_plugin:Law")]
     site = folder / "site"
     subprocess.run([sys.executable, "-m", "pip", "install", "--no-deps", "--no-index",
                     "--quiet", "--target", str(site), *map(str, wheels)], check=True,

@@ -38,13 +38,20 @@ def test_plugin_is_listed_beside_the_builtins(site: Path) -> None:
     assert rows["reel"]["origin"] == "plugin lar-tiny-plugin 0.1"
     assert rows["reel"]["parameters"] == ["speed_mps"]
     assert rows["pid"]["origin"] == "built-in" and "kp" in rows["pid"]["parameters"]
-    assert "controller plugin 'pid' (lar.controllers entry point of lar-taken-plugin 0.1) " \
-           "skipped: the name is taken" in out.stderr  # a built-in name stays the built-in
     assert "controller plugin 'broken'" in rows["broken"]["error"]
     assert "lar-broken-plugin 0.1" in rows["broken"]["error"]
     # the names a --controller accepts include it
     bad = _lar(site, "simulate", "calm", "--controller", "reeel")
     assert bad.returncode == 2 and "available: " in bad.stderr and "reel" in bad.stderr
+
+
+def test_plugin_cannot_take_a_builtin_name(tmp_path: Path) -> None:
+    site = install_plugins(tmp_path, taken=True)
+    out = _lar(site, "controllers", "--json")
+    assert out.returncode == 0, out.stderr
+    assert {r["name"]: r["origin"] for r in json.loads(out.stdout)}["pid"] == "built-in"
+    assert "controller plugin 'pid' (lar.controllers entry point of lar-taken-plugin 0.1) " \
+           "skipped: the name is taken" in out.stderr
 
 
 def _payout_rate_end(site: Path, tmp_path: Path, name: str, *args: str) -> np.ndarray:
