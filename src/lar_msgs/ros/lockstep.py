@@ -109,11 +109,22 @@ class LockstepTicks:
         self.inbox.put(topic, stamp_key(t), value)
 
     def due(self) -> Iterator[tuple[float, dict[str, Any] | None]]:
-        """Ticks now complete, in order: ``(t_m [s], {topic: value})``, None when holding."""
-        while self.inbox.ready():
-            m = self.inbox.window
-            got = self.inbox.take()
-            yield m / self.rate, (None if self.holding(m) else got)
+        """Ticks now complete, in order: ``(t_m [s], {topic: value})``, None when holding.
+
+        A node that starts (or restarts) after the plant ran on joins at the newest
+        load-cell stamp; from then on the run is not deterministic any more.
+        """
+        box = self.inbox
+        while True:
+            m = box.window
+            if box.ready():
+                got = box.take()
+                yield m / self.rate, (None if self.holding(m) else got)
+                continue
+            newest = box.newest(tp.LOAD_CELLS)
+            if newest is None or newest <= stamp_key(m / self.rate):
+                return
+            box.skip_to(round(newest * 1e-9 * self.rate))
 
 
 def announce_ready(node: Node, publishers: Iterable[Publisher],

@@ -97,8 +97,11 @@ def _known(text: str, names: tuple[str, ...]) -> str:
 
 def controller_name(text: str) -> str:
     """A registered controller name (:func:`lar_controller.registry.available_controllers`)."""
-    from lar_controller.registry import available_controllers
+    from lar_controller.registry import RESERVED_NAMES, available_controllers
 
+    if text in RESERVED_NAMES:
+        raise argparse.ArgumentTypeError(f"{text!r} (a controller node of your own) is for "
+                                         "'lar run' only (docs/controller_contract.md)")
     return _known(text, available_controllers())
 
 

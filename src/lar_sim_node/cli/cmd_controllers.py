@@ -42,9 +42,10 @@ def run(args: argparse.Namespace) -> int:
         return 0
     width = max(len(str(r["name"])) for r in rows)
     for r in rows:
+        params = r.get("parameters")
+        names = ", ".join(str(p) for p in params) if isinstance(params, list) else ""
         what = f"error: {r['error']}" if "error" in r else (
-            ("needs a gain set; " if r["needs_gains"] else "")
-            + "parameters: " + (", ".join(map(str, r["parameters"])) or "none"))  # type: ignore[call-overload]
+            ("needs a gain set; " if r["needs_gains"] else "") + f"parameters: {names or 'none'}")
         print(f"{r['name']:<{width}}  {r['origin']}  {what}")
     return 0
 

@@ -1,0 +1,55 @@
+"""The lockstep tick rule of ``lar_msgs.ros.lockstep.LockstepTicks`` on real messages."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from lar_msgs import convert as cv
+from lar_msgs import topics as tp
+from lar_msgs.ros.lockstep import LockstepTicks
+
+
+def _cells(t: float) -> object:
+    return cv.load_cells_to_msg(t, np.array([1.0, 2.0, 3.0]), 4.0)
+
+
+def test_ticks_pair_by_stamp_not_by_arrival() -> None:
+    ticks = LockstepTicks(10.0, (tp.GPS_PLATFORM, tp.WINCH_STATE))
+    ticks.put(tp.GPS_PLATFORM, cv.point_to_msg(0.1, np.array([1.0, 2.0, 175.0])))
+    assert list(ticks.due()) == []  # the load cells announce the tick
+    ticks.put(tp.LOAD_CELLS, _cells(0.1))
+    assert list(ticks.due()) == []  # the drive sample at 0.1 s is still missing
+    # batch of 50 samples from 0.002 s to 0.100 s: the last one is the tick's
+    rows = np.arange(50 * 3, dtype=float).reshape(50, 3)
+    ticks.put(tp.WINCH_STATE, cv.winch_state_to_msg(0.002, rows, -rows))
+    (t, got), = ticks.due()
+    assert t == pytest.approx(0.1)
+    assert got is not None and got[tp.GPS_PLATFORM].tolist() == [1.0, 2.0, 175.0]
+    np.testing.assert_array_equal(got[tp.WINCH_STATE][0], rows[-1])
+    np.testing.assert_array_equal(got[tp.LOAD_CELLS][0], [1.0, 2.0, 3.0])
+    assert list(ticks.due()) == []  # each tick once
+
+
+def test_holding_ticks_before_the_first_released_fix() -> None:
+    # with GPS latency a tick uses a fix 0.2 s old: none exists yet for t = 0.1 and 0.2 s
+    ticks = LockstepTicks(10.0, fix_lag_s=0.2)
+    for t in (0.1, 0.2, 0.3):
+        ticks.put(tp.LOAD_CELLS, _cells(t))
+    assert [(round(t, 3), got) for t, got in ticks.due()] == [(0.1, None), (0.2, None)]
+    ticks.put(tp.GPS_PLATFORM, cv.point_to_msg(0.1, np.zeros(3)))
+    (t, got), = ticks.due()
+    assert t == pytest.approx(0.3) and got is not None
+
+
+def test_a_late_node_joins_at_the_newest_tick() -> None:
+    ticks = LockstepTicks(10.0)
+    ticks.put(tp.LOAD_CELLS, _cells(4.2))
+    ticks.put(tp.GPS_PLATFORM, cv.point_to_msg(4.2, np.ones(3)))
+    (t, got), = ticks.due()
+    assert t == pytest.approx(4.2) and got is not None
+
+
+def test_unknown_input_is_refused() -> None:
+    with pytest.raises(ValueError, match="not a tick input"):
+        LockstepTicks(10.0, ("/lar/truth/platform",))
