@@ -67,13 +67,16 @@ def _stop(proc: subprocess.Popen[str] | subprocess.Popen[bytes]) -> None:
             proc.wait()
 
 
-def test_example_equals_builtin_pid_with_kp_only(tmp_path: Path) -> None:
+@pytest.mark.parametrize(("T", "latency"), [(5.0, 0.0), (3.0, 0.15)])
+def test_example_equals_builtin_pid_with_kp_only(tmp_path: Path, T: float,
+                                                  latency: float) -> None:
     """examples/my_controller.py (K_P = 0.3) in lockstep = the built-in PID with K_P = 0.3,
-    K_I = K_D = 0 in process, to 1e-9, in turbulent wind."""
-    T, seed, domain = 5.0, 4, _domain()
+    K_I = K_D = 0 in process, to 1e-9, in turbulent wind; with GPS latency the first two
+    ticks are holding ticks (no fix released yet)."""
+    seed, domain = 4, _domain()
     sets = [a for s in TURB for a in ("--set", s)]
     proc, err = _start(tmp_path, domain, "calm", *sets, "--duration", str(T),
-                       "--seed", str(seed))
+                       "--seed", str(seed), "--gps-latency", str(latency))
     ext = None
     try:
         said = _wait_for(err, "waiting up to 120 s for an external controller", proc)
@@ -95,15 +98,17 @@ def test_example_equals_builtin_pid_with_kp_only(tmp_path: Path) -> None:
         g = {k: z[k] for k in z.files}
     sc = load_scenario("calm", [*TURB, "controller.name=pid", "controller.ki=0",
                                 "controller.kd=0"])
-    ref = run_in_process(sc, duration=T, controller="pid", seed=seed).histories
-    assert g["t"].shape == ref["t"].shape == (5000,)
+    ref = run_in_process(sc, duration=T, controller="pid", seed=seed,
+                         gps_latency=latency).histories
+    assert g["t"].shape == ref["t"].shape == (round(T * 1000),)
+    assert ref["control_t"][0] == pytest.approx(0.1 if latency == 0.0 else 0.3)
     for key in ("platform_position", "tether_tension_top", "payout", "payout_rate",
                 "leash_tension"):
         assert _rel(g[key], ref[key]) <= 1e-9, key
     assert np.abs(ref["commands"]).max() > 1e-3  # the P law did act
     # and the comparison tells laws apart: the full field PID (K_I, K_D) flies otherwise
     full = run_in_process(load_scenario("calm", list(TURB)), duration=T, controller="pid",
-                          seed=seed).histories
+                          seed=seed, gps_latency=latency).histories
     assert _rel(g["payout"], full["payout"]) > 1e-6
 
 
