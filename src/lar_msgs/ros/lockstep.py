@@ -150,7 +150,8 @@ def announce_ready(node: Node, publishers: Iterable[Publisher],
     mine = {s.topic_name for s in subs}
     extra = [node.create_subscription(cv.msg_class(t.msg_type), t.name, lambda _m: None,
                                       to_rclpy(t.qos), raw=True)
-             for t in tp.subscribed_by(role) if t.name not in mine and t.publisher in roles]
+             for t in tp.subscribed_by(role)
+             if t.name not in mine and t.name != tp.GRAPH_START and t.publisher in roles]
     subs += extra
     pubs = [(p, max(1, sum(r in roles for r in tp.TOPIC_BY_NAME[p.topic_name].subscribers))
              if p.topic_name in tp.TOPIC_BY_NAME else 1) for p in publishers]

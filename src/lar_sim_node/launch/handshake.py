@@ -87,6 +87,10 @@ class LauncherNode:
                  i.qos_profile.reliability == ReliabilityPolicy.RELIABLE)
                 for i in self.node.get_publishers_info_by_topic(topic)]
 
+    def subscribers(self, topic: str) -> list[str]:
+        """Node names of every subscription to ``topic``."""
+        return [i.node_name for i in self.node.get_subscriptions_info_by_topic(topic)]
+
     def start(self, run_id: str) -> None:
         """Publish the go (``/lar/graph/start``, data = run id)."""
         self.start_pub.publish(self.cv.string_to_msg(run_id))

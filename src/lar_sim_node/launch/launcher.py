@@ -106,8 +106,12 @@ def _external_missing(graph: LauncherNode) -> str:
         if not reliable:
             return (f"node {node!r} publishes {tp.COMMANDS} best-effort; the contract is "
                     "reliable (QoS profile 'lockstep')")
-    return (f"node {pubs[0][0]!r} publishes {tp.COMMANDS} but did not announce "
-            f"'controller' on {tp.GRAPH_READY}")
+    node = pubs[0][0]
+    unheard = [t.name for t in tp.subscribed_by("controller")
+               if t.name != tp.GRAPH_START and node not in graph.subscribers(t.name)]
+    why = f" (it does not subscribe to {', '.join(unheard)})" if unheard else ""
+    return (f"node {node!r} publishes {tp.COMMANDS} but did not announce 'controller' on "
+            f"{tp.GRAPH_READY}{why}")
 
 
 def _wait_ready(plan: Plan, graph: LauncherNode, children: Children) -> None:

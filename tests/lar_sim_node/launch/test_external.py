@@ -112,30 +112,46 @@ def test_example_equals_builtin_pid_with_kp_only(tmp_path: Path, T: float,
     assert _rel(g["payout"], full["payout"]) > 1e-6
 
 
-BEST_EFFORT = """
-import rclpy, time
+BAD_NODE = """
+import sys
+import rclpy
+from geometry_msgs.msg import PointStamped
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from std_msgs.msg import Float64MultiArray
 rclpy.init()
 node = rclpy.create_node("my_bad_controller")
+reliability = ReliabilityPolicy.BEST_EFFORT if sys.argv[1] == "best_effort" \\
+    else ReliabilityPolicy.RELIABLE
 node.create_publisher(Float64MultiArray, "/lar/winch/commands",
-                      QoSProfile(depth=10, reliability=ReliabilityPolicy.BEST_EFFORT))
-print("up", flush=True)
+                      QoSProfile(depth=10, reliability=reliability))
+node.create_subscription(PointStamped, "/lar/gps/platform", lambda m: None, 10)
 rclpy.spin(node)
 """
 
+MISSING = {
+    None: "no node publishes /lar/winch/commands and none announced 'controller' on "
+          "/lar/graph/ready",
+    "best_effort": "node 'my_bad_controller' publishes /lar/winch/commands best-effort; "
+                   "the contract is reliable (QoS profile 'lockstep')",
+    "silent": "node 'my_bad_controller' publishes /lar/winch/commands but did not announce "
+              "'controller' on /lar/graph/ready (it does not subscribe to /clock, "
+              "/lar/gps/aerostat, /lar/load_cells, /lar/leash_force, /lar/winch/state)",
+}
 
-@pytest.mark.parametrize("bad_node", [False, True])
-def test_timeout_is_one_line_naming_what_is_missing(tmp_path: Path, bad_node: bool) -> None:
+
+@pytest.mark.parametrize("bad_node", list(MISSING))
+def test_timeout_is_one_line_naming_what_is_missing(tmp_path: Path,
+                                                    bad_node: str | None) -> None:
     domain = _domain()
+    wait = "3" if bad_node is None else "8"  # time to discover the bad node
     proc, err = _start(tmp_path, domain, "calm", "--duration", "1",
-                       "--controller-timeout", "8" if bad_node else "3")
+                       "--controller-timeout", wait)
     other = None
     try:
         _wait_for(err, "waiting up to", proc)
-        if bad_node:
-            other = subprocess.Popen([sys.executable, "-c", BEST_EFFORT],
-                                     env=graph_env(domain), stdout=subprocess.PIPE)
+        if bad_node is not None:
+            other = subprocess.Popen([sys.executable, "-c", BAD_NODE, bad_node],
+                                     env=graph_env(domain), stdout=subprocess.DEVNULL)
         proc.communicate(timeout=300)
     finally:
         _stop(proc)
@@ -144,13 +160,5 @@ def test_timeout_is_one_line_naming_what_is_missing(tmp_path: Path, bad_node: bo
     assert proc.returncode == 2
     lines = err.read_text().strip().splitlines()
     assert len(lines) == 2 and lines[0].startswith("lar run: waiting up to"), lines
-    if bad_node:
-        assert lines[1] == (
-            "lar run: configuration error: no external controller after 8 s: node "
-            "'my_bad_controller' publishes /lar/winch/commands best-effort; the contract is "
-            "reliable (QoS profile 'lockstep') (see docs/controller_contract.md)")
-    else:
-        assert lines[1] == (
-            "lar run: configuration error: no external controller after 3 s: no node "
-            "publishes /lar/winch/commands and none announced 'controller' on "
-            "/lar/graph/ready (see docs/controller_contract.md)")
+    assert lines[1] == (f"lar run: configuration error: no external controller after "
+                        f"{wait} s: {MISSING[bad_node]} (see docs/controller_contract.md)")
