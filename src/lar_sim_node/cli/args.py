@@ -21,6 +21,7 @@ __all__ = [
     "positive_float",
     "positive_seconds",
     "replay_controller",
+    "run_controller",
     "run_seed",
 ]
 
@@ -96,9 +97,20 @@ def _known(text: str, names: tuple[str, ...]) -> str:
 
 def controller_name(text: str) -> str:
     """A registered controller name (:func:`lar_controller.registry.available_controllers`)."""
-    from lar_controller.registry import available_controllers
+    from lar_controller.registry import RESERVED_NAMES, available_controllers
 
+    if text in RESERVED_NAMES:
+        raise argparse.ArgumentTypeError(f"{text!r} (a controller node of your own) is for "
+                                         "'lar run' only (docs/controller_contract.md)")
     return _known(text, available_controllers())
+
+
+def run_controller(text: str) -> str:
+    """``external`` (a controller node of your own, docs/controller_contract.md) or a
+    registered controller name (``lar run``)."""
+    from lar_controller.registry import RESERVED_NAMES, available_controllers
+
+    return _known(text, (*RESERVED_NAMES, *available_controllers()))
 
 
 def replay_controller(text: str) -> str:
