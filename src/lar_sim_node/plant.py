@@ -1,9 +1,12 @@
 """The plant: the rig's physics as one object that advances in 1 ms output steps.
 
 ``Plant(scenario)`` builds the wind field, solves the static equilibrium (section 3.7)
-and starts from it; :meth:`Plant.advance` integrates with RK4 sub-steps (compiled
-kernel, :mod:`lar_sim_node.kernels.tethers`) under the winch payouts it is given. The same
-object serves ``lar simulate`` (in-process) and the plant node (``lar run``).
+and starts from it; :meth:`Plant.advance` integrates under the winch payouts it is given,
+with the scenario's ``simulation.integrator``: RK4 sub-steps inside every output step
+(compiled kernel :mod:`lar_sim_node.kernels.tethers`, the default) or ROS2 Rosenbrock-W
+macro steps of ``simulation.integrator_step`` with the 1 ms rows interpolated
+(:mod:`lar_sim_node.kernels.ros2`, for batch work; docs/integrator.md). The same object
+serves ``lar simulate`` (in-process) and the plant node (``lar run``).
 
 The plant's mathematics has one public entry: :meth:`Plant.rhs` (ẋ = F(x, u)) and
 :meth:`Plant.jacobian` (∂F/∂x, ∂F/∂u), both over the workspace of :meth:`Plant.workspace`
@@ -17,7 +20,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from lar_sim_node.errors import NumericalInstabilityError
+from lar_sim_node.errors import LarConfigError, NumericalInstabilityError
+from lar_sim_node.kernels import ros2
 from lar_sim_node.kernels import tethers as kn
 from lar_sim_node.kernels.records import Forcing, Outputs, Window
 from lar_sim_node.kernels.workspace import KernelWorkspace, build_workspace, structure_of
@@ -52,7 +56,8 @@ class PlantOutputs:
     leash_force_platform : (n, 3) [N]  Force of the leash (or w) on the platform.
     wind_platform : (n, 3) [m/s]  Wind at the platform.
     slack : (n,) int  Slack elements at the end of the step.
-    substeps : (n,) int  RK4 sub-steps taken in the step.
+    substeps : (n,) int  RK4 sub-steps taken in the step (ROS2: the sub-steps of the
+        macro step that ended in this row, 0 inside a macro step).
     """
 
     t: np.ndarray
@@ -126,6 +131,14 @@ class Plant:
         aero = self.equilibrium.aerostat
         self._P_aero = aero.params if aero is not None else np.zeros(1)
         self._structure = structure_of(self.system, self._P_aero)
+        self.integrator = scenario.simulation.integrator
+        self._macro = max(1, round(scenario.simulation.integrator_step / self.dt))
+        self._tree: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+        if self.integrator == "ros2":
+            try:
+                self._tree = ros2.tree_order(self.system.EI, self.system.n_free)
+            except ValueError as exc:
+                raise LarConfigError(f"simulation.integrator: {exc}") from None
 
     @property
     def n_tethers(self) -> int:
@@ -174,11 +187,21 @@ class Plant:
         n = u.shape[0]
         o = PlantOutputs.empty(n, nt)
         x = self._x.copy()
-        bad = kn.advance(x, Window(self.t, self.dt, self.n_sub_min, H_LAMBDA, u, ud),
-                         self._structure, Forcing(self.wind.arrays, self._wt, self._wv),
-                         Outputs(*[getattr(o, name) for name in Outputs._fields]))
+        win = Window(self.t, self.dt, self.n_sub_min, H_LAMBDA, u, ud)
+        fo = Forcing(self.wind.arrays, self._wt, self._wv)
+        outs = Outputs(*[getattr(o, name) for name in Outputs._fields])
+        if self._tree is None:
+            bad = kn.advance(x, win, self._structure, fo, outs)
+        else:
+            bad = ros2.advance(x, win, self._structure, fo, outs, self._macro, self._tree)
         if bad >= 0:
-            raise NumericalInstabilityError(self._dump(x, self.t + (bad + 1) * self.dt))
+            t_bad = self.t + (bad + 1) * self.dt
+            if self._tree is not None and np.all(np.isfinite(x)):
+                raise NumericalInstabilityError(
+                    f"ros2 integrator: the step ending by t = {t_bad:.3f} s failed its error "
+                    f"check even split {2 ** ros2.MAX_SPLIT}-fold (the scenario is outside "
+                    "what it handles; set simulation.integrator=rk4)")
+            raise NumericalInstabilityError(self._dump(x, t_bad))
         self._x = x
         self.t = self.t + n * self.dt
         if self.mode is Mode.PLATFORM:

@@ -308,10 +308,21 @@ def _leash_force(raw: object, model: AerostatModel, source: Path, where: Where) 
                           series_file=None if series is None else str(series))
 
 
+def _whole(r: float) -> bool:
+    """True if ``r`` is a positive whole number (to 1e-9 relative)."""
+    return round(r) >= 1 and abs(r - round(r)) <= 1e-9 * max(1.0, r)
+
+
 def _simulation(raw: object, where: Where) -> SimulationParams:
     s = check_section(raw, SIMULATION, where)
-    return SimulationParams(duration=s.num("duration_s"), seed=s.whole("seed"), dt=s.num("dt_s"),
-                            gps_sigma=s.num("gps_sigma_m"), payout_sigma=s.num("payout_sigma_m"))
+    dt, step = s.num("dt_s"), s.num("integrator_step_s")
+    if s["integrator"] == "ros2" and not (_whole(step / dt) and _whole(0.01 / step)):
+        raise where.child("integrator_step_s").error(
+            f"must be a whole number of dt_s ({dt!r} s) that divides the 10 ms truth period, "
+            f"got {step!r}")
+    return SimulationParams(duration=s.num("duration_s"), seed=s.whole("seed"), dt=dt,
+                            gps_sigma=s.num("gps_sigma_m"), payout_sigma=s.num("payout_sigma_m"),
+                            integrator=str(s["integrator"]), integrator_step=step)
 
 
 def controller_schema(name: str, where: Where) -> dict[str, object]:

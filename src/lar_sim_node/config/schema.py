@@ -418,6 +418,8 @@ SIMULATION = {
     "dt_s": real(0.001, gt=0.0, le=0.01, unit="s"),
     "gps_sigma_m": real(0.005, ge=0.0, le=10.0, unit="m"),
     "payout_sigma_m": real(0.001, ge=0.0, le=10.0, unit="m"),
+    "integrator": text("rk4", choices=("rk4", "ros2")),
+    "integrator_step_s": real(0.01, gt=0.0, le=0.01, unit="s"),
 }
 #: the loop's keys of a ``controller`` section; the others are the named controller's
 #: parameters (``lar_controller.params``), checked by :func:`lar_sim_node.config.loader._controller`

@@ -234,6 +234,10 @@ class SimulationParams:
     dt : float  Plant output step [s] (0.001 = 1 kHz); RK4 sub-steps inside it.
     gps_sigma : float  GPS noise standard deviation per axis [m] (0.005, section 6.3.5).
     payout_sigma : float  Payout measurement noise [m] (0.001, section 6.3.5).
+    integrator : str  ``"rk4"`` (explicit RK4 sub-steps inside each ``dt``, the default
+        and the graph's) or ``"ros2"`` (Rosenbrock-W macro steps of ``integrator_step``
+        with 1 kHz rows interpolated, for batch work; docs/integrator.md).
+    integrator_step : float  ROS2 macro step [s] (a whole number of ``dt`` dividing 10 ms).
     """
 
     duration: float = 60.0
@@ -241,6 +245,8 @@ class SimulationParams:
     dt: float = 0.001
     gps_sigma: float = 0.005
     payout_sigma: float = 0.001
+    integrator: str = "rk4"
+    integrator_step: float = 0.01
 
 
 @dataclass(frozen=True)
