@@ -305,6 +305,17 @@ def _err_norm(nfree, k1, k2):
 
 
 @njit(cache=True, error_model="numpy")
+def _cell_start(W, m, dt, cell, t, x, u, ud, EI, E, C, wt, wv, P_aero, pos, vel, force, mass,
+                tension, w_force, pts, wind_pts, f):
+    """Sample grid cell ``cell``'s wind at the positions of ``x`` (at the cell's midpoint
+    time) into ``wind_pts`` and evaluate ``f = F(t, x)`` with it (scratch: its results)."""
+    ne = EI.shape[0]
+    kn._sample_wind(W, (cell + 0.5) * m * dt, x, EI, C, P_aero, pos, vel, pts, wind_pts)
+    kn._rhs(t, x, u, ud, EI, E, C, wind_pts[:ne], wind_pts[ne], wind_pts[ne + 1], wt, wv,
+            P_aero, f, pos, vel, force, mass, tension, w_force)
+
+
+@njit(cache=True, error_model="numpy")
 def _advance(x, t0, dt, m, payout, prate, anchors, EI, E, C, W, wt, wv, P_aero, order,
              parent, pel, out_t, out_pp, out_pv, out_ap, out_av, out_eul, out_ttop, out_tbot,
              out_tleash, out_fleash, out_wind, out_slack, out_nsub, top_el, bot_el,
@@ -314,6 +325,12 @@ def _advance(x, t0, dt, m, payout, prate, anchors, EI, E, C, W, wt, wv, P_aero, 
 
     ``out_nsub[j]`` counts the ROS2 steps that ended in row ``j`` (0 inside a macro step).
     Returns ``-1`` on success or the index of the first row whose step failed.
+
+    ``F(y_{n+1})`` is evaluated once, with the next cell's wind, and serves both as the
+    Hermite end slope of step ``n`` and the first stage of step ``n + 1``; at the end of a
+    window the same evaluation is simply repeated by the next call (same state, same
+    cell: the same numbers), so the result does not depend on how rows are grouped into
+    calls as long as the calls start on the grid.
     """
     n_steps = payout.shape[0]
     nt = payout.shape[1]
@@ -324,19 +341,21 @@ def _advance(x, t0, dt, m, payout, prate, anchors, EI, E, C, W, wt, wv, P_aero, 
     nn = nfree + nanch + 1
     pos = np.zeros((nn, 3))
     vel = np.zeros((nn, 3))
+    rpos = np.zeros((nn, 3))
+    rvel = np.zeros((nn, 3))
     for i in range(nanch):
         for k in range(3):
             pos[nfree + i, k] = anchors[i, k]
+            rpos[nfree + i, k] = anchors[i, k]
     force = np.zeros((nn, 3))
     mass = np.zeros(nn)
     m0 = np.zeros(nn)
     tension = np.zeros(ne)
+    rtension = np.zeros(ne)
     w_force = np.zeros(3)
     pts = np.zeros((ne + 2, 3))
-    wind_pts = np.zeros((ne + 2, 3))
-    wind_el = wind_pts[:ne]
-    wind_p = wind_pts[ne]
-    wind_cm = wind_pts[ne + 1]
+    wind_a = np.zeros((ne + 2, 3))
+    wind_b = np.zeros((ne + 2, 3))
     f0 = np.empty(n)
     f1 = np.empty(n)
     fn = np.empty(n)
@@ -354,19 +373,35 @@ def _advance(x, t0, dt, m, payout, prate, anchors, EI, E, C, W, wt, wv, P_aero, 
     Dinv = np.zeros((nfree, 9))
     tmp = np.zeros(9)
     bv = np.zeros((nfree, 3))
+    n_rep = 2 * top_el.shape[0] + (2 if leash_top_el >= 0 else 0)
+    els = np.empty(n_rep, dtype=np.int64)
+    for i in range(top_el.shape[0]):
+        els[2 * i] = top_el[i]
+        els[2 * i + 1] = bot_el[i]
+    if leash_top_el >= 0:
+        els[n_rep - 2] = leash_top_el
+        els[n_rep - 1] = leash_bot_el
     kg0 = int(round(t0 / dt))
+    if n_steps > 0:
+        for w in range(nt):
+            uu[w] = payout[0, w]
+            ud[w] = prate[0, w]
+        _cell_start(W, m, dt, kg0 // m, t0, x, uu, ud, EI, E, C, wt, wv, P_aero, pos, vel,
+                    force, mass, tension, w_force, pts, wind_a, fn)
     j = 0
     while j < n_steps:
+        wind = wind_a  # this cell's wind; fn = F(y_n) with it, scratch from that call
         kg = kg0 + j
         cell = kg // m
         rows = min(m * (cell + 1) - kg, n_steps - j)
         tk = t0 + j * dt
-        # the grid cell's wind, at the positions of the step's start, held over the cell
-        kn._sample_wind(W, (cell + 0.5) * m * dt, x, EI, C, P_aero, pos, vel, pts, wind_pts)
+        wind_el = wind[:ne]
+        wind_p = wind[ne]
+        wind_cm = wind[ne + 1]
         # sub-steps of this macro step: 1, 2, 4, … until the error check passes
         n_split = 1
         ok = False
-        for _attempt in range(MAX_SPLIT + 1):
+        for attempt in range(MAX_SPLIT + 1):
             for i in range(n):
                 xs[i] = x[i]
             ok = True
@@ -374,11 +409,12 @@ def _advance(x, t0, dt, m, payout, prate, anchors, EI, E, C, W, wt, wv, P_aero, 
             for s in range(n_split):
                 ts = s * h
                 _payout_at(payout, prate, j, rows, dt, ts, uu, ud)
-                kn._rhs(tk + ts, xs, uu, ud, EI, E, C, wind_el, wind_p, wind_cm, wt, wv,
-                        P_aero, f0, pos, vel, force, mass, tension, w_force)
-                if s == 0:
+                if s == 0 and attempt == 0:
                     for i in range(n):
-                        fn[i] = f0[i]  # f(y_n) for the Hermite rows
+                        f0[i] = fn[i]
+                else:
+                    kn._rhs(tk + ts, xs, uu, ud, EI, E, C, wind_el, wind_p, wind_cm, wt, wv,
+                            P_aero, f0, pos, vel, force, mass, tension, w_force)
                 for i in range(nn):
                     m0[i] = mass[i]
                 gh = GAMMA * h
@@ -409,10 +445,13 @@ def _advance(x, t0, dt, m, payout, prate, anchors, EI, E, C, W, wt, wv, P_aero, 
             xn[i] = xs[i]
             if not math.isfinite(xn[i]):
                 return j + rows - 1
-        # f(y_{n+1}) with the step's wind: the Hermite end slope
+        # F(y_{n+1}) with the next cell's wind: this step's Hermite end slope, the next
+        # step's first stage (fn keeps F(y_n) until the rows below are written)
+        for i in range(n):
+            f0[i] = fn[i]
         _payout_at(payout, prate, j, rows, dt, rows * dt, uu, ud)
-        kn._rhs(tk + rows * dt, xn, uu, ud, EI, E, C, wind_el, wind_p, wind_cm, wt, wv,
-                P_aero, f1, pos, vel, force, mass, tension, w_force)
+        _cell_start(W, m, dt, cell + 1, tk + rows * dt, xn, uu, ud, EI, E, C, wt, wv, P_aero,
+                    pos, vel, force, mass, tension, w_force, pts, wind_b, fn)
         H = rows * dt
         for ir in range(1, rows + 1):
             if ir < rows:
@@ -422,19 +461,21 @@ def _advance(x, t0, dt, m, payout, prate, anchors, EI, E, C, W, wt, wv, P_aero, 
                 h01 = th * th * (3.0 - 2.0 * th)
                 h11 = th * th * (th - 1.0) * H
                 for i in range(n):
-                    xi[i] = h00 * x[i] + h10 * fn[i] + h01 * xn[i] + h11 * f1[i]
+                    xi[i] = h00 * x[i] + h10 * f0[i] + h01 * xn[i] + h11 * fn[i]
             else:
                 for i in range(n):
                     xi[i] = xn[i]
             _payout_at(payout, prate, j, rows, dt, ir * dt, uu, ud)
-            n_slack = kn._element_tensions(xi, uu, ud, EI, E, C, P_aero, pos, vel, tension)
-            kn._outputs(j + ir - 1, xi, tk + ir * dt, EI, C, P_aero, pos, vel, tension,
-                        wind_pts, n_slack, out_t, out_pp, out_pv, out_ap, out_av, out_eul,
+            n_slack = kn._reported_tensions(xi, uu, ud, EI, E, C, P_aero, els, rpos, rvel,
+                                            rtension)
+            kn._outputs(j + ir - 1, xi, tk + ir * dt, EI, C, P_aero, rpos, rvel, rtension,
+                        wind, n_slack, out_t, out_pp, out_pv, out_ap, out_av, out_eul,
                         out_ttop, out_tbot, out_tleash, out_fleash, out_wind, out_slack,
                         top_el, bot_el, leash_top_el, leash_bot_el)
             out_nsub[j + ir - 1] = n_split if ir == rows else 0
         for i in range(n):
             x[i] = xn[i]
+        wind_a, wind_b = wind_b, wind_a
         j += rows
     return -1
 

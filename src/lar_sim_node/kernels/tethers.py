@@ -302,6 +302,51 @@ def _element_tensions(x, u, udot, EI, E, C, P_aero, pos, vel, tension):
     return n_slack
 
 
+@njit(cache=True, fastmath=_FM, error_model="numpy")
+def _reported_tensions(x, u, udot, EI, E, C, P_aero, els, pos, vel, tension):
+    """Tension [N] (eq. 3.4) of the elements ``els`` only, the ones the step outputs
+    report (top, bottom and leash elements); returns the count of slack elements over
+    all of them (strain ε ≤ 0, from positions only). The interpolated 1 ms rows of the
+    ROS2 loop (:mod:`lar_sim_node.kernels.ros2`) use it: the same element law as
+    :func:`_element_tensions`, at a quarter of its cost for the reference system."""
+    _kinematics(x, EI, C, P_aero, pos, vel)
+    n_slack = 0
+    for e in range(EI.shape[0]):
+        a = EI[e, I_A]
+        b = EI[e, I_B]
+        w = EI[e, I_WINCH]
+        lu = E[e, E_LU0] + (u[w] if w >= 0 else 0.0)
+        dx = pos[b, 0] - pos[a, 0]
+        dy = pos[b, 1] - pos[a, 1]
+        dz = pos[b, 2] - pos[a, 2]
+        if dx * dx + dy * dy + dz * dz <= lu * lu:
+            n_slack += 1
+    for i in range(els.shape[0]):
+        e = els[i]
+        a = EI[e, I_A]
+        b = EI[e, I_B]
+        w = EI[e, I_WINCH]
+        lu = E[e, E_LU0]
+        du = 0.0
+        if w >= 0:
+            lu += u[w]
+            du = udot[w]
+        dx = pos[b, 0] - pos[a, 0]
+        dy = pos[b, 1] - pos[a, 1]
+        dz = pos[b, 2] - pos[a, 2]
+        l = math.sqrt(dx * dx + dy * dy + dz * dz)
+        ldot = ((vel[b, 0] - vel[a, 0]) * dx + (vel[b, 1] - vel[a, 1]) * dy
+                + (vel[b, 2] - vel[a, 2]) * dz) / l
+        eps = (l - lu) / lu
+        T = 0.0
+        if eps > 0.0:
+            T = E[e, E_EA] * eps + E[e, E_BL] * (ldot - (1.0 + eps) * du) / lu
+            if T < 0.0:
+                T = 0.0
+        tension[e] = T
+    return n_slack
+
+
 @njit(cache=True, error_model="numpy")
 def _force_at(t, wt, wv, out):
     """Prescribed leash force w(t) [N]: linear interpolation in a (t, w) series, held
