@@ -373,6 +373,7 @@ def _advance(x, t0, dt, m, payout, prate, anchors, EI, E, C, W, wt, wv, P_aero, 
     Dinv = np.zeros((nfree, 9))
     tmp = np.zeros(9)
     bv = np.zeros((nfree, 3))
+    kin6 = np.zeros(6)
     n_rep = 2 * top_el.shape[0] + (2 if leash_top_el >= 0 else 0)
     els = np.empty(n_rep, dtype=np.int64)
     for i in range(top_el.shape[0]):
@@ -467,7 +468,7 @@ def _advance(x, t0, dt, m, payout, prate, anchors, EI, E, C, W, wt, wv, P_aero, 
                     xi[i] = xn[i]
             _payout_at(payout, prate, j, rows, dt, ir * dt, uu, ud)
             n_slack = kn._reported_tensions(xi, uu, ud, EI, E, C, P_aero, els, rpos, rvel,
-                                            rtension)
+                                            rtension, kin6)
             kn._outputs(j + ir - 1, xi, tk + ir * dt, EI, C, P_aero, rpos, rvel, rtension,
                         wind, n_slack, out_t, out_pp, out_pv, out_ap, out_av, out_eul,
                         out_ttop, out_tbot, out_tleash, out_fleash, out_wind, out_slack,

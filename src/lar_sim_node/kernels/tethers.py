@@ -303,13 +303,27 @@ def _element_tensions(x, u, udot, EI, E, C, P_aero, pos, vel, tension):
 
 
 @njit(cache=True, fastmath=_FM, error_model="numpy")
-def _reported_tensions(x, u, udot, EI, E, C, P_aero, els, pos, vel, tension):
+def _reported_tensions(x, u, udot, EI, E, C, P_aero, els, pos, vel, tension, kin6):
     """Tension [N] (eq. 3.4) of the elements ``els`` only, the ones the step outputs
     report (top, bottom and leash elements); returns the count of slack elements over
     all of them (strain ε ≤ 0, from positions only). The interpolated 1 ms rows of the
     ROS2 loop (:mod:`lar_sim_node.kernels.ros2`) use it: the same element law as
-    :func:`_element_tensions`, at a quarter of its cost for the reference system."""
-    _kinematics(x, EI, C, P_aero, pos, vel)
+    :func:`_element_tensions`. ``kin6`` (6,) is work space for the attachment point (the
+    kinematics are those of :func:`_kinematics`, without its allocation)."""
+    nfree = int(C[C_NFREE])
+    for i in range(nfree):
+        vel[i, 0] = x[6 * i]
+        pos[i, 0] = x[6 * i + 1]
+        vel[i, 1] = x[6 * i + 2]
+        pos[i, 1] = x[6 * i + 3]
+        vel[i, 2] = x[6 * i + 4]
+        pos[i, 2] = x[6 * i + 5]
+    if C[C_HASBODY] > 0.5:
+        att = int(C[C_ATTACH])
+        ak.attachment_kinematics(x[6 * nfree:6 * nfree + 12], P_aero, kin6)
+        for k in range(3):
+            pos[att, k] = kin6[k]
+            vel[att, k] = kin6[3 + k]
     n_slack = 0
     for e in range(EI.shape[0]):
         a = EI[e, I_A]
