@@ -7,6 +7,10 @@
   :meth:`Plant.advance` on the same system with turbulent wind, 1 kHz output, the
   automatic (stable) sub-step count;
 * ``rtf_full`` — the same for the complete model (aerostat rigid body, turbulent wind);
+* ``rtf_full_ros2`` — the complete model with the batch integrator
+  (``simulation.integrator=ros2``, 10 ms Rosenbrock-W steps, docs/integrator.md),
+  timed in alternating slices with the RK4 plant so that ``ros2_speedup`` (the ratio of
+  the two, paired) is insensitive to other load on the machine;
 * ``static_s`` — seconds to solve the static equilibrium; ``wind_us`` — µs per wind
   lookup of 40 points.
 
@@ -69,6 +73,26 @@ def rhs_us(plant: Plant, n: int = 200_000) -> float:
     return float(best)
 
 
+def rtf_paired(a: Plant, b: Plant, seconds: float = 20.0, window: int = 100,
+               slices: int = 10) -> tuple[float, float]:
+    """Wall-clock real-time factors of ``a`` and ``b`` advanced in alternating slices of
+    ``seconds / slices`` (the same load on both), windows of ``window`` steps."""
+    nt = a.n_tethers
+    z = np.zeros((window, nt))
+    a.advance(z[:2], z[:2])
+    b.advance(z[:2], z[:2])
+    n_win = max(1, round(seconds / a.dt / window / slices))
+    wall = [0.0, 0.0]
+    for _ in range(slices):
+        for i, p in enumerate((a, b)):
+            t0 = time.perf_counter()
+            for _ in range(n_win):
+                p.advance(z, z)
+            wall[i] += time.perf_counter() - t0
+    sim = slices * n_win * window * a.dt
+    return sim / wall[0], sim / wall[1]
+
+
 def rtf_of(plant: Plant, seconds: float = 20.0,
            window: int = 100) -> tuple[float, float, int]:
     """Real-time factor of ``plant.advance`` in windows of ``window`` steps — by the wall
@@ -102,6 +126,12 @@ def bench_core(seconds: float = 20.0) -> dict[str, float]:
     full = Plant(load_scenario("symmetric"), duration=seconds + 5.0)
     out["rtf_full"], out["rtf_full_cpu"], out["substeps_full"] = rtf_of(full, seconds)
     out["full_mode"] = full.mode.value  # type: ignore[assignment]
+    fast = Plant(load_scenario("symmetric", ["simulation.integrator=ros2"]),
+                 duration=2 * seconds + 5.0, wind=full.wind, static=full.equilibrium)
+    full = Plant(full.scenario, duration=2 * seconds + 5.0, wind=full.wind,
+                 static=full.equilibrium)
+    rk4_paired, out["rtf_full_ros2"] = rtf_paired(full, fast, seconds)
+    out["ros2_speedup"] = out["rtf_full_ros2"] / rk4_paired
     from lar_wind.bench import kernel_cost_us
 
     out["wind_us"] = kernel_cost_us(40)
