@@ -16,6 +16,7 @@ these, never the plant's private fields.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -134,6 +135,7 @@ class Plant:
         self.integrator = scenario.simulation.integrator
         self._macro = max(1, round(scenario.simulation.integrator_step / self.dt))
         self._tree: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+        self._ros2_entry: Callable[..., int] | None = None
         if self.integrator == "ros2":
             try:
                 self._tree = ros2.tree_order(self.system.EI, self.system.n_free)
@@ -193,7 +195,7 @@ class Plant:
         if self._tree is None:
             bad = kn.advance(x, win, self._structure, fo, outs)
         else:
-            bad = ros2.advance(x, win, self._structure, fo, outs, self._macro, self._tree)
+            bad = self._ros2_advance(x, win, self._structure, fo, outs, self._macro, self._tree)
         if bad >= 0:
             t_bad = self.t + (bad + 1) * self.dt
             if self._tree is not None and np.all(np.isfinite(x)):
@@ -209,6 +211,22 @@ class Plant:
             o.leash_force_platform[:] = w
             o.leash_tension[:] = np.linalg.norm(w, axis=1)
         return o
+
+    def _ros2_advance(self, *args: object) -> int:
+        """:func:`lar_sim_node.kernels.ros2.advance` without numba's per-call dispatch.
+
+        The first call goes through the dispatcher (compiling or loading the cache); the
+        argument types of a plant never change after that (the same records of float64
+        arrays), so later calls go straight to the compiled overload, which saves the
+        typing of ~40 record fields per call (≈ 10 % of a 100-step window's cost).
+        """
+        if self._ros2_entry is not None:
+            return self._ros2_entry(*args)
+        bad = int(ros2.advance(*args))
+        sigs = ros2.advance.signatures
+        if len(sigs) == 1:  # unambiguous: these arguments compiled to this one overload
+            self._ros2_entry = ros2.advance.overloads[sigs[0]].entry_point
+        return bad
 
     def workspace(self, x: np.ndarray | None = None, *, still_air: bool = False,
                   force: np.ndarray | None = None) -> KernelWorkspace:

@@ -28,21 +28,26 @@ __all__ = ["QUANTITIES", "SETTLE_S", "Comparison", "compare", "main"]
 #: seconds discarded at the start of both runs before σ is taken [s]
 SETTLE_S = 10.0
 
-#: (label, history key, column) of the compared quantities
+#: (label, history key, column, floor) of the compared quantities; a σ below its floor
+#: (1 µm, 1 mN, 1 µrad: round-off of a structure at rest, e.g. the calm scenario) is not
+#: a motion to compare in per cent and is left out of the table
 QUANTITIES = (
-    ("platform x [m]", "platform_position", 0),
-    ("platform y [m]", "platform_position", 1),
-    ("platform z [m]", "platform_position", 2),
-    ("tension top 1 [N]", "tether_tension_top", 0),
-    ("tension top 2 [N]", "tether_tension_top", 1),
-    ("tension top 3 [N]", "tether_tension_top", 2),
-    ("tension bottom 1 [N]", "tether_tension_bottom", 0),
-    ("leash tension [N]", "leash_tension", None),
-    ("aerostat x [m]", "aerostat_position", 0),
-    ("aerostat y [m]", "aerostat_position", 1),
-    ("aerostat z [m]", "aerostat_position", 2),
-    ("aerostat pitch [rad]", "aerostat_euler", 1),
-    ("aerostat yaw [rad]", "aerostat_euler", 2),
+    ("platform x [m]", "platform_position", 0, 1e-6),
+    ("platform y [m]", "platform_position", 1, 1e-6),
+    ("platform z [m]", "platform_position", 2, 1e-6),
+    ("tension top 1 [N]", "tether_tension_top", 0, 1e-3),
+    ("tension top 2 [N]", "tether_tension_top", 1, 1e-3),
+    ("tension top 3 [N]", "tether_tension_top", 2, 1e-3),
+    ("tension bottom 1 [N]", "tether_tension_bottom", 0, 1e-3),
+    ("tension bottom 2 [N]", "tether_tension_bottom", 1, 1e-3),
+    ("tension bottom 3 [N]", "tether_tension_bottom", 2, 1e-3),
+    ("leash tension [N]", "leash_tension", None, 1e-3),
+    ("aerostat x [m]", "aerostat_position", 0, 1e-6),
+    ("aerostat y [m]", "aerostat_position", 1, 1e-6),
+    ("aerostat z [m]", "aerostat_position", 2, 1e-6),
+    ("aerostat roll [rad]", "aerostat_euler", 0, 1e-6),
+    ("aerostat pitch [rad]", "aerostat_euler", 1, 1e-6),
+    ("aerostat yaw [rad]", "aerostat_euler", 2, 1e-6),
 )
 
 
@@ -63,8 +68,8 @@ class Comparison:
     duration: float
 
     def worst_percent(self) -> float:
-        """The largest |σ difference| [%] over the quantities."""
-        return max(abs(r[3]) for r in self.rows)
+        """The largest |σ difference| [%] over the quantities (0 if none moved)."""
+        return max((abs(r[3]) for r in self.rows), default=0.0)
 
     def markdown(self) -> str:
         """The table as Markdown."""
@@ -97,11 +102,11 @@ def compare(scenario: str, duration: float, overrides: Sequence[str] = (),
         runs[name] = run_in_process(sc, duration=duration, seed=seed)
         walls[name] = time.perf_counter() - t0
     rows = []
-    for label, key, col in QUANTITIES:
+    for label, key, col, floor in QUANTITIES:
         a = _sigma(runs["rk4"], key, col)
         b = _sigma(runs["ros2"], key, col)
-        if not (np.isfinite(a) and a > 0.0):
-            continue  # e.g. no aerostat angles in a tether-only scenario
+        if not (np.isfinite(a) and a > floor):
+            continue  # no aerostat angles in a tether-only scenario, or at rest
         rows.append((label, a, b, 100.0 * (b - a) / a))
     return Comparison(rows, runs["rk4"].wall_time, runs["ros2"].wall_time, duration)
 

@@ -79,6 +79,11 @@ GAMMA = 1.0 - 1.0 / math.sqrt(2.0)
 ERR_POS = 2e-3
 ERR_VEL = 2e-2
 
+#: smallest element strain at both ends of a macro step above which no row inside it is
+#: checked for slack elements: 10⁻³ is ≥ 4 cm on a tether element, far more than the
+#: cubic interpolant can move two nodes apart in 10 ms (≈ a H²/8 ≈ 0.1 mm at 10 m/s²)
+EPS_TAUT = 1e-3
+
 #: at most this many halvings of a macro step before the step is declared failed
 MAX_SPLIT = 6
 
@@ -382,13 +387,22 @@ def _advance(x, t0, dt, m, payout, prate, anchors, EI, E, C, W, wt, wv, P_aero, 
     if leash_top_el >= 0:
         els[n_rep - 2] = leash_top_el
         els[n_rep - 1] = leash_bot_el
+    # the free end nodes of the reported elements (the rows' kinematics)
+    is_end = np.zeros(nfree, dtype=np.bool_)
+    for i in range(n_rep):
+        for c in range(2):
+            if EI[els[i], c] < nfree:
+                is_end[EI[els[i], c]] = True
+    nodes = np.flatnonzero(is_end)
     kg0 = int(round(t0 / dt))
+    eps_lo = 0.0
     if n_steps > 0:
         for w in range(nt):
             uu[w] = payout[0, w]
             ud[w] = prate[0, w]
         _cell_start(W, m, dt, kg0 // m, t0, x, uu, ud, EI, E, C, wt, wv, P_aero, pos, vel,
                     force, mass, tension, w_force, pts, wind_a, fn)
+        eps_lo, _ = kn._strain_min(uu, EI, E, pos)
     j = 0
     while j < n_steps:
         wind = wind_a  # this cell's wind; fn = F(y_n) with it, scratch from that call
@@ -453,6 +467,10 @@ def _advance(x, t0, dt, m, payout, prate, anchors, EI, E, C, W, wt, wv, P_aero, 
         _payout_at(payout, prate, j, rows, dt, rows * dt, uu, ud)
         _cell_start(W, m, dt, cell + 1, tk + rows * dt, xn, uu, ud, EI, E, C, wt, wv, P_aero,
                     pos, vel, force, mass, tension, w_force, pts, wind_b, fn)
+        eps_end, slack_end = kn._strain_min(uu, EI, E, pos)
+        # no element near slack at either end: none goes slack on a row in between
+        taut = min(eps_lo, eps_end) > EPS_TAUT
+        eps_lo = eps_end
         H = rows * dt
         for ir in range(1, rows + 1):
             if ir < rows:
@@ -467,8 +485,15 @@ def _advance(x, t0, dt, m, payout, prate, anchors, EI, E, C, W, wt, wv, P_aero, 
                 for i in range(n):
                     xi[i] = xn[i]
             _payout_at(payout, prate, j, rows, dt, ir * dt, uu, ud)
-            n_slack = kn._reported_tensions(xi, uu, ud, EI, E, C, P_aero, els, rpos, rvel,
-                                            rtension, kin6)
+            kn._reported_tensions(xi, uu, ud, EI, E, C, P_aero, els, nodes, rpos, rvel,
+                                  rtension, kin6)
+            if ir == rows:
+                n_slack = slack_end
+            elif taut:
+                n_slack = 0
+            else:
+                kn._kinematics(xi, EI, C, P_aero, rpos, rvel)
+                _, n_slack = kn._strain_min(uu, EI, E, rpos)
             kn._outputs(j + ir - 1, xi, tk + ir * dt, EI, C, P_aero, rpos, rvel, rtension,
                         wind, n_slack, out_t, out_pp, out_pv, out_ap, out_av, out_eul,
                         out_ttop, out_tbot, out_tleash, out_fleash, out_wind, out_slack,

@@ -303,15 +303,16 @@ def _element_tensions(x, u, udot, EI, E, C, P_aero, pos, vel, tension):
 
 
 @njit(cache=True, fastmath=_FM, error_model="numpy")
-def _reported_tensions(x, u, udot, EI, E, C, P_aero, els, pos, vel, tension, kin6):
-    """Tension [N] (eq. 3.4) of the elements ``els`` only, the ones the step outputs
-    report (top, bottom and leash elements); returns the count of slack elements over
-    all of them (strain ε ≤ 0, from positions only). The interpolated 1 ms rows of the
-    ROS2 loop (:mod:`lar_sim_node.kernels.ros2`) use it: the same element law as
-    :func:`_element_tensions`. ``kin6`` (6,) is work space for the attachment point (the
-    kinematics are those of :func:`_kinematics`, without its allocation)."""
+def _reported_tensions(x, u, udot, EI, E, C, P_aero, els, nodes, pos, vel, tension, kin6):
+    """Tension [N] (eq. 3.4) of the elements ``els`` only — the ones the step outputs
+    report (top, bottom and leash elements) — with the kinematics of the free nodes
+    ``nodes`` (their end nodes) and of the attachment point. The interpolated 1 ms rows of
+    the ROS2 loop (:mod:`lar_sim_node.kernels.ros2`) use it: the element law of
+    :func:`_element_tensions` at a fraction of its cost. ``kin6`` (6,) is work space for
+    the attachment point (the kinematics are those of :func:`_kinematics`)."""
     nfree = int(C[C_NFREE])
-    for i in range(nfree):
+    for ii in range(nodes.shape[0]):
+        i = nodes[ii]
         vel[i, 0] = x[6 * i]
         pos[i, 0] = x[6 * i + 1]
         vel[i, 1] = x[6 * i + 2]
@@ -324,17 +325,6 @@ def _reported_tensions(x, u, udot, EI, E, C, P_aero, els, pos, vel, tension, kin
         for k in range(3):
             pos[att, k] = kin6[k]
             vel[att, k] = kin6[3 + k]
-    n_slack = 0
-    for e in range(EI.shape[0]):
-        a = EI[e, I_A]
-        b = EI[e, I_B]
-        w = EI[e, I_WINCH]
-        lu = E[e, E_LU0] + (u[w] if w >= 0 else 0.0)
-        dx = pos[b, 0] - pos[a, 0]
-        dy = pos[b, 1] - pos[a, 1]
-        dz = pos[b, 2] - pos[a, 2]
-        if dx * dx + dy * dy + dz * dz <= lu * lu:
-            n_slack += 1
     for i in range(els.shape[0]):
         e = els[i]
         a = EI[e, I_A]
@@ -358,7 +348,27 @@ def _reported_tensions(x, u, udot, EI, E, C, P_aero, els, pos, vel, tension, kin
             if T < 0.0:
                 T = 0.0
         tension[e] = T
-    return n_slack
+
+
+@njit(cache=True, error_model="numpy")
+def _strain_min(u, EI, E, pos):
+    """Smallest element strain ε = (l − l_u)/l_u (eq. 3.5) at the positions ``pos``, and
+    the count of slack elements (ε ≤ 0)."""
+    lo = math.inf
+    n_slack = 0
+    for e in range(EI.shape[0]):
+        a = EI[e, I_A]
+        b = EI[e, I_B]
+        w = EI[e, I_WINCH]
+        lu = E[e, E_LU0] + (u[w] if w >= 0 else 0.0)
+        dx = pos[b, 0] - pos[a, 0]
+        dy = pos[b, 1] - pos[a, 1]
+        dz = pos[b, 2] - pos[a, 2]
+        eps = (math.sqrt(dx * dx + dy * dy + dz * dz) - lu) / lu
+        lo = min(lo, eps)
+        if eps <= 0.0:
+            n_slack += 1
+    return lo, n_slack
 
 
 @njit(cache=True, error_model="numpy")
