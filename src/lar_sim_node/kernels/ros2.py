@@ -33,11 +33,16 @@ the platform), so block elimination from the leaves to the root (:func:`tree_ord
 has no fill-in: one 3×3 inverse per node, O(n) per solve.
 
 Output rows. The loop still returns one row per 1 ms output step: rows inside a macro
-step come from the cubic Hermite interpolant of ``(y_n, f_n, y_{n+1}, f_{n+1})`` and
-their tensions from the interpolated state with the row's own payout and payout speed
-(eq. 3.25), so the 100 Hz truth, the 10 Hz GPS and control instants and the 2 ms drive
-ticks all land on exact rows. ``f_{n+1}`` is the next step's first stage, so a step
-costs two right-hand sides. The wind is sampled once per macro step (at the positions
+step are interpolated — node positions by the cubic Hermite interpolant of the positions
+and velocities at both ends, node velocities as its derivative (never from the nodes'
+stiff accelerations: ROS2 is not stiffly accurate, so the fast axial components end a
+step slightly off their slow manifold, where the acceleration is large and a Hermite
+cubic in it would swing by newtons of bottom tension), the aerostat's state by the
+Hermite cubic of ``(y_n, f_n, y_{n+1}, f_{n+1})`` — and their tensions come from the
+interpolated state with the row's own payout and payout speed (eq. 3.25), so the 100 Hz
+truth, the 10 Hz GPS and control instants and the 2 ms drive ticks all land on exact
+rows. ``f_{n+1}`` is the next step's first stage, so a step costs two right-hand
+sides. The wind is sampled once per macro step (at the positions
 of ``y_n`` and the time of the grid cell's midpoint) and held over it.
 
 A step whose embedded first-order error ``‖(k1 + k2)/2‖`` (scaled, :data:`ERR_SCALE`)
@@ -71,8 +76,23 @@ push_cache_dir(KERNEL_SOURCES)
 
 __all__ = ["GAMMA", "advance", "tree_order"]
 
-#: ROS2's γ = 1 + 1/√2 (L-stable with the exact Jacobian)
+#: γ = 1 − 1/√2: with it the method is L-stable (exact Jacobian) and damps a 2 Hz mode
+#: at a 10 ms step by a damping ratio of 7·10⁻⁶ (γ = 1 + 1/√2: 8·10⁻³, which took 1.4 %
+#: off the platform's σ_z)
 GAMMA = 1.0 - 1.0 / math.sqrt(2.0)
+#: the second stage's abscissa α21 = 1/(2γ) (> 1: it extrapolates the step's payout at
+#: its last speed and holds the wind), and the coefficients of the stages U1, U2 in the
+#: form without Jacobian products: a21 = α21/γ, c21 (× γ) = −1/γ, m = ((2 − γ)/γ, 1), and
+#: the step minus the embedded linearly implicit Euler step, ((1 − γ)/γ, 1)
+ALPHA21 = 0.5 / GAMMA
+A21 = ALPHA21 / GAMMA
+C21 = -1.0 / GAMMA
+M1 = (2.0 - GAMMA) / GAMMA
+E1 = (1.0 - GAMMA) / GAMMA
+#: coefficients (× γ) of the explicit time derivative ∂F/∂t in the two stages, γ·γ_i
+#: with γ_1 = γ, γ_2 = γ + γ21 = γ − 1 (Hairer and Wanner, eq. IV.7.25')
+G1 = GAMMA * GAMMA
+G2 = GAMMA * (GAMMA - 1.0)
 
 #: error scales of the step check: position [m], velocity [m/s] per node component;
 #: the aerostat's angles [rad] and rates [rad/s] use the same numbers
@@ -167,6 +187,39 @@ def _element_blocks(u, EI, E, C, pos, tension, gh, g2h2, S, K):
                 kk = ka * qq + kg * ((1.0 if r == s else 0.0) - qq)
                 K[e, 3 * r + s] = kk
                 S[e, 3 * r + s] = gh * ca * qq + g2h2 * kk
+
+
+@njit(cache=True, error_model="numpy")
+def _time_derivative(u, ud, EI, E, C, pos, vel, tension, mass, ft):
+    """``ft = ∂F/∂t`` at fixed state: the payout ``u(t)`` lengthens the winch elements
+    at ``u̇`` (eq. 3.25), which moves their tension by ``(∂T/∂l_u) u̇`` — a stiff term
+    (``EA/l_u`` ≈ 17 kN/m) that a Rosenbrock step must carry explicitly, or the
+    bottom tension lags a steady payout by ≈ 1 N at 10 ms. Zero elsewhere."""
+    nfree = int(C[C_NFREE])
+    for i in range(ft.shape[0]):
+        ft[i] = 0.0
+    for e in range(EI.shape[0]):
+        w = EI[e, I_WINCH]
+        if w < 0 or tension[e] <= 0.0 or ud[w] == 0.0:
+            continue
+        a = EI[e, I_A]
+        b = EI[e, I_B]
+        lu = E[e, E_LU0] + u[w]
+        dx = pos[b, 0] - pos[a, 0]
+        dy = pos[b, 1] - pos[a, 1]
+        dz = pos[b, 2] - pos[a, 2]
+        l = math.sqrt(dx * dx + dy * dy + dz * dz)
+        ldot = ((vel[b, 0] - vel[a, 0]) * dx + (vel[b, 1] - vel[a, 1]) * dy
+                + (vel[b, 2] - vel[a, 2]) * dz) / l
+        bl = E[e, E_BL]
+        dT = (-E[e, E_EA] * l / (lu * lu) - bl * ldot / (lu * lu)
+              + 2.0 * bl * l * ud[w] / (lu * lu * lu)) * ud[w]
+        for k in range(3):
+            qk = (dx if k == 0 else (dy if k == 1 else dz)) / l
+            if a < nfree:
+                ft[6 * a + 2 * k] += dT * qk / mass[a]
+            if b < nfree:
+                ft[6 * b + 2 * k] -= dT * qk / mass[b]
 
 
 @njit(cache=True, inline="always")
@@ -285,7 +338,7 @@ def _solve(nfree, EI, mass, S, K, gh, order, parent, pel, Dinv, r, k, bv):
 def _payout_at(payout, prate, j0, rows, dt, tau, uu, ud):
     """Payout [m] and speed [m/s] at ``tau`` [s] after the start of row ``j0`` (rows
     ``j0 … j0 + rows − 1``, each ``u_j + u̇_j (τ − t_j)``, eq. 3.25)."""
-    i = int(math.floor(tau / dt + 1e-9))
+    i = math.floor(tau / dt + 1e-9)
     if i > rows - 1:
         i = rows - 1
     if i < 0:
@@ -298,12 +351,13 @@ def _payout_at(payout, prate, j0, rows, dt, tau, uu, ud):
 
 @njit(cache=True, error_model="numpy")
 def _err_norm(nfree, k1, k2):
-    """Scaled max-norm of the embedded first-order error (k1 + k2)/2."""
+    """Scaled max-norm of the step minus the embedded linearly implicit Euler step,
+    ``E1 k1 + k2`` (first order)."""
     err = 0.0
     n = k1.shape[0]
     for i in range(n):
         sc = ERR_VEL if (i % 2 == 0) else ERR_POS
-        v = abs(0.5 * (k1[i] + k2[i])) / sc
+        v = abs(E1 * k1[i] + k2[i]) / sc
         if not (v <= err):  # also catches NaN
             err = v if math.isfinite(v) else math.inf
     return err
@@ -363,6 +417,7 @@ def _advance(x, t0, dt, m, payout, prate, anchors, EI, E, C, W, wt, wv, P_aero, 
     wind_b = np.zeros((ne + 2, 3))
     f0 = np.empty(n)
     f1 = np.empty(n)
+    ft = np.zeros(n)
     fn = np.empty(n)
     r = np.empty(n)
     k1 = np.empty(n)
@@ -394,7 +449,7 @@ def _advance(x, t0, dt, m, payout, prate, anchors, EI, E, C, W, wt, wv, P_aero, 
             if EI[els[i], c] < nfree:
                 is_end[EI[els[i], c]] = True
     nodes = np.flatnonzero(is_end)
-    kg0 = int(round(t0 / dt))
+    kg0 = round(t0 / dt)
     eps_lo = 0.0
     if n_steps > 0:
         for w in range(nt):
@@ -432,25 +487,26 @@ def _advance(x, t0, dt, m, payout, prate, anchors, EI, E, C, W, wt, wv, P_aero, 
                             P_aero, f0, pos, vel, force, mass, tension, w_force)
                 for i in range(nn):
                     m0[i] = mass[i]
+                _time_derivative(uu, ud, EI, E, C, pos, vel, tension, m0, ft)
                 gh = GAMMA * h
                 _element_blocks(uu, EI, E, C, pos, tension, gh, gh * gh, S, K)
                 _factor(nfree, EI, m0, S, order, parent, pel, D, Dinv, tmp)
                 for i in range(n):
-                    r[i] = h * f0[i]
+                    r[i] = gh * f0[i] + G1 * h * h * ft[i]
                 _solve(nfree, EI, m0, S, K, gh, order, parent, pel, Dinv, r, k1, bv)
                 for i in range(n):
-                    xn[i] = xs[i] + k1[i]
-                _payout_at(payout, prate, j, rows, dt, ts + h, uu, ud)
-                kn._rhs(tk + ts + h, xn, uu, ud, EI, E, C, wind_el, wind_p, wind_cm, wt, wv,
+                    xn[i] = xs[i] + A21 * k1[i]
+                _payout_at(payout, prate, j, rows, dt, ts + ALPHA21 * h, uu, ud)
+                kn._rhs(tk + ts + ALPHA21 * h, xn, uu, ud, EI, E, C, wind_el, wind_p, wind_cm, wt, wv,
                         P_aero, f1, pos, vel, force, mass, tension, w_force)
                 for i in range(n):
-                    r[i] = h * f1[i] - 2.0 * k1[i]
+                    r[i] = gh * f1[i] + C21 * k1[i] + G2 * h * h * ft[i]
                 _solve(nfree, EI, m0, S, K, gh, order, parent, pel, Dinv, r, k2, bv)
                 if _err_norm(nfree, k1, k2) > 1.0:
                     ok = False
                     break
                 for i in range(n):
-                    xs[i] = xs[i] + 1.5 * k1[i] + 0.5 * k2[i]
+                    xs[i] = xs[i] + M1 * k1[i] + k2[i]
             if ok:
                 break
             n_split *= 2
@@ -464,7 +520,15 @@ def _advance(x, t0, dt, m, payout, prate, anchors, EI, E, C, W, wt, wv, P_aero, 
         # step's first stage (fn keeps F(y_n) until the rows below are written)
         for i in range(n):
             f0[i] = fn[i]
-        _payout_at(payout, prate, j, rows, dt, rows * dt, uu, ud)
+        # (with the next row's payout speed, as the next step starts: F(y_{n+1}) is its
+        # first stage; a window's last step uses its own last row, and the next call
+        # evaluates F again with its first row)
+        if j + rows < n_steps:
+            for w in range(nt):
+                uu[w] = payout[j + rows, w]
+                ud[w] = prate[j + rows, w]
+        else:
+            _payout_at(payout, prate, j, rows, dt, rows * dt, uu, ud)
         _cell_start(W, m, dt, cell + 1, tk + rows * dt, xn, uu, ud, EI, E, C, wt, wv, P_aero,
                     pos, vel, force, mass, tension, w_force, pts, wind_b, fn)
         eps_end, slack_end = kn._strain_min(uu, EI, E, pos)
@@ -479,12 +543,28 @@ def _advance(x, t0, dt, m, payout, prate, anchors, EI, E, C, W, wt, wv, P_aero, 
                 h10 = th * (1.0 - th) * (1.0 - th) * H
                 h01 = th * th * (3.0 - 2.0 * th)
                 h11 = th * th * (th - 1.0) * H
-                for i in range(n):
+                # nodes: the position cubic from the positions and velocities, and the
+                # velocity as its derivative (the stiff accelerations are not used: a
+                # state a hair off the fast axial manifold has a large one)
+                d00 = (6.0 * th * th - 6.0 * th) / H
+                d10 = 3.0 * th * th - 4.0 * th + 1.0
+                d01 = -d00
+                d11 = 3.0 * th * th - 2.0 * th
+                for i in range(0, 6 * nfree, 2):
+                    pa, va, pb, vb = x[i + 1], x[i], xn[i + 1], xn[i]
+                    xi[i + 1] = h00 * pa + h10 * va + h01 * pb + h11 * vb
+                    xi[i] = d00 * pa + d10 * va + d01 * pb + d11 * vb
+                # the aerostat (not stiff): the Hermite cubic of its state and F
+                for i in range(6 * nfree, n):
                     xi[i] = h00 * x[i] + h10 * f0[i] + h01 * xn[i] + h11 * fn[i]
             else:
                 for i in range(n):
                     xi[i] = xn[i]
-            _payout_at(payout, prate, j, rows, dt, ir * dt, uu, ud)
+            # row j + ir − 1 ends here: its payout at the end, its speed (as RK4 reports)
+            jr = j + ir - 1
+            for w in range(nt):
+                ud[w] = prate[jr, w]
+                uu[w] = payout[jr, w] + ud[w] * dt
             kn._reported_tensions(xi, uu, ud, EI, E, C, P_aero, els, nodes, rpos, rvel,
                                   rtension, kin6)
             if ir == rows:
