@@ -5,19 +5,25 @@ The lumped-mass tethers are stiff only through their axial elements: the damper
 explicit RK4 to ≈ 1.1 ms (``docs/integrator.md``), while the motion that matters is below
 ~10 Hz. This loop takes macro steps of ``H = m·dt`` (5–10 ms, aligned to a global grid of
 ``m`` output steps) with the two-stage, second-order Rosenbrock-W method ROS2 (Verwer,
-Spee, Blom and Hundsdorfer 1999, γ = 1 + 1/√2)::
+Spee, Blom and Hundsdorfer 1999) in its non-autonomous form::
 
-    W k1 = H f(t_n, y_n)
-    W k2 = H f(t_n + H, y_n + k1) − 2 k1          W = I − γ H J
+    W k1 = H f(t_n, y_n) + γH² f_t
+    W k2 = H f(t_n + H, y_n + k1) − 2 k1 − γH² f_t          W = I − γ H J
     y_{n+1} = y_n + 3/2 k1 + 1/2 k2
 
-ROS2 is second order for *any* matrix ``J`` (a W-method) and L-stable when ``J`` is the
-exact Jacobian. Here ``J`` is the Jacobian of the axial element forces only (spring
+ROS2 is second order for *any* matrix ``J`` (a W-method), and L-stable for the exact
+Jacobian with either root γ = 1 ± 1/√2 of its stability condition. This loop takes
+γ = 1 − 1/√2: its error constant is far smaller — a 2 Hz mode at H = 10 ms is damped by a
+numerical damping ratio of 7·10⁻⁶ instead of 8·10⁻³, which took 1.4 % off the platform's
+σ_z with γ = 1 + 1/√2. ``J`` is the Jacobian of the axial element forces only (spring
 ``EA/l_u`` and damper ``b·l/l_u`` along the element, plus the geometric stiffness
 ``T/l`` across it) with the element directions, tensions and lumped masses frozen at
 ``y_n``; drag, weight, the platform, the leash force on the aerostat and the aerostat
 body stay explicit (they are slow). ``f`` is the unchanged right-hand side of
 :mod:`lar_sim_node.kernels.tethers` (``_rhs``), so the model is the one RK4 integrates.
+``f_t = ∂f/∂t`` is the payout's: the winch elements lengthen at ``u̇`` (eq. 3.25), a stiff
+forcing (``EA/l_u`` ≈ 17 kN/m) without which the method drops to first order in the stiff
+components (the bottom tension lagged a steady payout by ≈ 1 N).
 
 The linear solves. With ``J = [[D_v, D_p], [I, 0]]`` on each node's ``(v, p)``, the
 position part of ``W k = r`` eliminates (``k_p = r_p + γH k_v``) and leaves the
@@ -37,7 +43,7 @@ step are interpolated — node positions by the cubic Hermite interpolant of the
 and velocities at both ends, node velocities as its derivative (never from the nodes'
 stiff accelerations: ROS2 is not stiffly accurate, so the fast axial components end a
 step slightly off their slow manifold, where the acceleration is large and a Hermite
-cubic in it would swing by newtons of bottom tension), the aerostat's state by the
+cubic in it swung the bottom tension by newtons), the aerostat's state by the
 Hermite cubic of ``(y_n, f_n, y_{n+1}, f_{n+1})`` — and their tensions come from the
 interpolated state with the row's own payout and payout speed (eq. 3.25), so the 100 Hz
 truth, the 10 Hz GPS and control instants and the 2 ms drive ticks all land on exact
@@ -80,20 +86,6 @@ __all__ = ["GAMMA", "advance", "tree_order"]
 #: at a 10 ms step by a damping ratio of 7·10⁻⁶ (γ = 1 + 1/√2: 8·10⁻³, which took 1.4 %
 #: off the platform's σ_z)
 GAMMA = 1.0 - 1.0 / math.sqrt(2.0)
-#: the second stage's abscissa α21 = 1/(2γ) (> 1: it extrapolates the step's payout at
-#: its last speed and holds the wind), and the coefficients of the stages U1, U2 in the
-#: form without Jacobian products: a21 = α21/γ, c21 (× γ) = −1/γ, m = ((2 − γ)/γ, 1), and
-#: the step minus the embedded linearly implicit Euler step, ((1 − γ)/γ, 1)
-ALPHA21 = 0.5 / GAMMA
-A21 = ALPHA21 / GAMMA
-C21 = -1.0 / GAMMA
-M1 = (2.0 - GAMMA) / GAMMA
-E1 = (1.0 - GAMMA) / GAMMA
-#: coefficients (× γ) of the explicit time derivative ∂F/∂t in the two stages, γ·γ_i
-#: with γ_1 = γ, γ_2 = γ + γ21 = γ − 1 (Hairer and Wanner, eq. IV.7.25')
-G1 = GAMMA * GAMMA
-G2 = GAMMA * (GAMMA - 1.0)
-
 #: error scales of the step check: position [m], velocity [m/s] per node component;
 #: the aerostat's angles [rad] and rates [rad/s] use the same numbers
 ERR_POS = 2e-3
@@ -179,14 +171,24 @@ def _element_blocks(u, EI, E, C, pos, tension, gh, g2h2, S, K):
         ca = E[e, E_BL] / lu
         ka = E[e, E_EA] / lu
         kg = T / l
-        for r in range(3):
-            qr = q0 if r == 0 else (q1 if r == 1 else q2)
-            for s in range(3):
-                qs = q0 if s == 0 else (q1 if s == 1 else q2)
-                qq = qr * qs
-                kk = ka * qq + kg * ((1.0 if r == s else 0.0) - qq)
-                K[e, 3 * r + s] = kk
-                S[e, 3 * r + s] = gh * ca * qq + g2h2 * kk
+        # K = (ka − kg) q qᵀ + kg I and S = gh ca q qᵀ + g2h2 K, symmetric
+        kq = ka - kg
+        sq = gh * ca + g2h2 * kq
+        sd = g2h2 * kg
+        q00, q01, q02 = q0 * q0, q0 * q1, q0 * q2
+        q11, q12, q22 = q1 * q1, q1 * q2, q2 * q2
+        K[e, 0] = kq * q00 + kg
+        K[e, 1] = K[e, 3] = kq * q01
+        K[e, 2] = K[e, 6] = kq * q02
+        K[e, 4] = kq * q11 + kg
+        K[e, 5] = K[e, 7] = kq * q12
+        K[e, 8] = kq * q22 + kg
+        S[e, 0] = sq * q00 + sd
+        S[e, 1] = S[e, 3] = sq * q01
+        S[e, 2] = S[e, 6] = sq * q02
+        S[e, 4] = sq * q11 + sd
+        S[e, 5] = S[e, 7] = sq * q12
+        S[e, 8] = sq * q22 + sd
 
 
 @njit(cache=True, error_model="numpy")
@@ -351,13 +353,13 @@ def _payout_at(payout, prate, j0, rows, dt, tau, uu, ud):
 
 @njit(cache=True, error_model="numpy")
 def _err_norm(nfree, k1, k2):
-    """Scaled max-norm of the step minus the embedded linearly implicit Euler step,
-    ``E1 k1 + k2`` (first order)."""
+    """Scaled max-norm of the step minus the embedded linearly implicit Euler step
+    ``y_n + k1``: ``(k1 + k2)/2`` (first order)."""
     err = 0.0
     n = k1.shape[0]
     for i in range(n):
         sc = ERR_VEL if (i % 2 == 0) else ERR_POS
-        v = abs(E1 * k1[i] + k2[i]) / sc
+        v = abs(0.5 * (k1[i] + k2[i])) / sc
         if not (v <= err):  # also catches NaN
             err = v if math.isfinite(v) else math.inf
     return err
@@ -492,21 +494,21 @@ def _advance(x, t0, dt, m, payout, prate, anchors, EI, E, C, W, wt, wv, P_aero, 
                 _element_blocks(uu, EI, E, C, pos, tension, gh, gh * gh, S, K)
                 _factor(nfree, EI, m0, S, order, parent, pel, D, Dinv, tmp)
                 for i in range(n):
-                    r[i] = gh * f0[i] + G1 * h * h * ft[i]
+                    r[i] = h * f0[i] + gh * h * ft[i]
                 _solve(nfree, EI, m0, S, K, gh, order, parent, pel, Dinv, r, k1, bv)
                 for i in range(n):
-                    xn[i] = xs[i] + A21 * k1[i]
-                _payout_at(payout, prate, j, rows, dt, ts + ALPHA21 * h, uu, ud)
-                kn._rhs(tk + ts + ALPHA21 * h, xn, uu, ud, EI, E, C, wind_el, wind_p, wind_cm, wt, wv,
+                    xn[i] = xs[i] + k1[i]
+                _payout_at(payout, prate, j, rows, dt, ts + h, uu, ud)
+                kn._rhs(tk + ts + h, xn, uu, ud, EI, E, C, wind_el, wind_p, wind_cm, wt, wv,
                         P_aero, f1, pos, vel, force, mass, tension, w_force)
                 for i in range(n):
-                    r[i] = gh * f1[i] + C21 * k1[i] + G2 * h * h * ft[i]
+                    r[i] = h * f1[i] - 2.0 * k1[i] - gh * h * ft[i]
                 _solve(nfree, EI, m0, S, K, gh, order, parent, pel, Dinv, r, k2, bv)
                 if _err_norm(nfree, k1, k2) > 1.0:
                     ok = False
                     break
                 for i in range(n):
-                    xs[i] = xs[i] + M1 * k1[i] + k2[i]
+                    xs[i] = xs[i] + 1.5 * k1[i] + 0.5 * k2[i]
             if ok:
                 break
             n_split *= 2

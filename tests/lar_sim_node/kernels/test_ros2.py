@@ -38,16 +38,19 @@ def _pair(overrides: list[str], seconds: float) -> tuple:
 def test_rows_are_exact_1ms_and_grouping_does_not_change_the_result() -> None:
     _, b = _pair([], 1.0)
     c = Plant(b.scenario, wind=b.wind, static=b.equilibrium)
-    z = np.zeros((100, 3))
-    ob = b.advance(z, z)
-    oc = [c.advance(z[:30], z[:30]), c.advance(z[30:100], z[30:100])]
+    # a payout speed that changes every 2 ms drive tick, as the winch rows do
+    rate = np.zeros((100, 3))
+    rate[:, 1] = np.repeat(0.01 * np.arange(50) / 50, 2)
+    u = np.cumsum(rate * 0.001, axis=0) - rate * 0.001
+    ob = b.advance(u, rate)
+    oc = [c.advance(u[:30], rate[:30]), c.advance(u[30:], rate[30:])]
     assert np.allclose(ob.t, 0.001 * np.arange(1, 101), atol=1e-12, rtol=0)
     # macro steps end every 10 rows (substeps > 0 there, 0 inside)
     assert np.array_equal(np.flatnonzero(ob.substeps), np.arange(9, 100, 10))
-    joined = np.concatenate([o.platform_position for o in oc])
-    # windows that start on the 10 ms grid give the same numbers bit for bit; 30 rows is
-    # on it, so only the window split differs
-    assert np.array_equal(joined, ob.platform_position)
+    # windows that start on the 10 ms grid give the same numbers bit for bit
+    for key in ("platform_position", "tether_tension_bottom", "aerostat_euler"):
+        joined = np.concatenate([getattr(o, key) for o in oc])
+        assert np.array_equal(joined, getattr(ob, key)), key
 
 
 def test_payout_ramp_moves_the_platform_like_rk4() -> None:
