@@ -144,7 +144,7 @@ def tree_order(EI: np.ndarray, n_free: int) -> tuple[np.ndarray, np.ndarray, np.
     return np.array(bfs[::-1], dtype=np.int64), parent, pel
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, fastmath=kn._FM, error_model="numpy")
 def _element_blocks(u, EI, E, C, pos, tension, gh, g2h2, S, K):
     """Per element the 3×3 blocks ``S = γH C_e + γ²H² K_e`` and ``K = K_e`` (row-major,
     9 entries) from the node positions and tensions of the last right-hand side."""
@@ -191,7 +191,7 @@ def _element_blocks(u, EI, E, C, pos, tension, gh, g2h2, S, K):
         S[e, 8] = sq * q22 + sd
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, fastmath=kn._FM, error_model="numpy")
 def _time_derivative(u, ud, EI, E, C, pos, vel, tension, mass, ft):
     """``ft = ∂F/∂t`` at fixed state: the payout ``u(t)`` lengthens the winch elements
     at ``u̇`` (eq. 3.25), which moves their tension by ``(∂T/∂l_u) u̇`` — a stiff term
@@ -243,7 +243,7 @@ def _inv3(A, Ai):
     Ai[8] = (a * e - b * d) * inv
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, fastmath=kn._FM, error_model="numpy")
 def _factor(nfree, EI, mass, S, order, parent, pel, D, Dinv, tmp):
     """Block elimination of ``M + Σ L_e(S_e)`` along the tree: ``Dinv[i]`` is the inverse
     of node ``i``'s pivot block after its children were eliminated into it."""
@@ -281,7 +281,7 @@ def _factor(nfree, EI, mass, S, order, parent, pel, D, Dinv, tmp):
                     D[p, 3 * r + s] -= acc
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, fastmath=kn._FM, error_model="numpy")
 def _solve(nfree, EI, mass, S, K, gh, order, parent, pel, Dinv, r, k, bv):
     """``k = W⁻¹ r`` for the node part of the state (the aerostat block, if any, has
     ``W = I``: ``k = r`` there)."""
@@ -376,7 +376,7 @@ def _cell_start(W, m, dt, cell, t, x, u, ud, EI, E, C, wt, wv, P_aero, pos, vel,
             P_aero, f, pos, vel, force, mass, tension, w_force)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, fastmath=kn._FM, error_model="numpy")
 def _advance(x, t0, dt, m, payout, prate, anchors, EI, E, C, W, wt, wv, P_aero, order,
              parent, pel, out_t, out_pp, out_pv, out_ap, out_av, out_eul, out_ttop, out_tbot,
              out_tleash, out_fleash, out_wind, out_slack, out_nsub, top_el, bot_el,
