@@ -56,6 +56,9 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
                         "parent of OUT/ID)")
     r.add_argument("--resume", action="store_true",
                    help="reuse cached cases, compute only the missing ones")
+    r.add_argument("--set", action="append", default=[], dest="overrides", metavar="KEY=VALUE",
+                   help="scenario override appended to every case (e.g. "
+                        "simulation.integrator=ros2, the batch integrator)")
     r.add_argument("--engine", choices=["local", "ray"], default="local",
                    help="local process pool (default) or Ray")
     r.add_argument("--address", default=None,
@@ -102,12 +105,15 @@ def _selected(args: argparse.Namespace) -> list[Study]:
 
 
 def run_run(args: argparse.Namespace) -> int:
+    from lar_sim_node.config.loader import parse_override
     from lar_sim_node.studies import catalog
     from lar_sim_node.studies.engine import EngineKind, EngineOptions, ray_session
     from lar_sim_node.studies.report import write_index
     from lar_sim_node.studies.runner import RunOptions, check_writable, run_study
 
     studies = _selected(args)
+    for item in args.overrides:  # bad syntax is the user's error before anything runs
+        parse_override(item)
     if not studies:
         print("no studies to run")
         return 0
@@ -121,7 +127,7 @@ def run_run(args: argparse.Namespace) -> int:
     with ray_session(engine):  # one Ray for every study (no-op for the local pool)
         for s in studies:
             run = run_study(s, RunOptions(outs[s.id], args.seeds, args.fast, args.resume,
-                                          engine))
+                                          engine, tuple(args.overrides)))
             failed += len(run.failed)
             print(f"{s.id}: {run.report.verdict.value} ({len(run.cases)} cases, "
                   f"{run.n_cached} cached, {len(run.failed)} failed, {run.wall_s:.1f} s) "

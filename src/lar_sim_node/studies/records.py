@@ -27,6 +27,9 @@ class RunOptions:
     resume : bool
         Reuse cached cases; compute only the missing ones.
     engine : EngineOptions
+    overrides : tuple of str
+        ``--set`` overrides appended to every case's (e.g. ``simulation.integrator=ros2``
+        for the batch integrator, docs/integrator.md); they enter each case's cache key.
     """
 
     out_dir: Path
@@ -34,6 +37,7 @@ class RunOptions:
     fast: bool = False
     resume: bool = False
     engine: EngineOptions = field(default_factory=EngineOptions)
+    overrides: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)

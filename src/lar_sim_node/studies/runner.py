@@ -16,6 +16,7 @@ import os
 import tempfile
 import time
 from collections.abc import Sequence
+from dataclasses import replace
 from pathlib import Path
 
 from lar_sim_node.errors import LarConfigError
@@ -76,6 +77,9 @@ def run_study(study: Study, options: RunOptions, *,
     out = Path(options.out_dir)
     check_writable(out)
     todo = tuple(cases if cases is not None else study.cases(seeds, options.fast))
+    if options.overrides:  # --set: appended to every case that loads a scenario
+        todo = tuple(replace(c, overrides=(*c.overrides, *options.overrides))
+                     if c.scenario else c for c in todo)
     keys = [c.key for c in todo]
     if len(set(keys)) != len(keys):
         dup = sorted({k for k in keys if keys.count(k) > 1})

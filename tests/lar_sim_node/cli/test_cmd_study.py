@@ -62,6 +62,7 @@ def _closed_port() -> int:
     (["study", "run"], "name a study"),
     (["study", "run", "toy", "--all"], "not both"),
     (["study", "run", "toy", "--address", "127.0.0.1:1"], "--address needs --engine ray"),
+    (["study", "run", "toy", "--set", "simulation.integrator"], "expected KEY.PATH=VALUE"),
 ])
 def test_user_errors_exit_2_in_one_line(with_toy, capsys, argv, match) -> None:
     _one_line_error(capsys, argv, match)

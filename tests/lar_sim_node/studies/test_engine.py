@@ -84,3 +84,16 @@ def test_ray_local_equals_the_local_pool_and_records_a_dead_worker() -> None:
     assert _values(on_ray) == _values(local)
     assert killed["seed0"].ok and killed["seed0"].values == local["seed0"].values
     assert killed["seed1"].error == DIED
+
+
+def test_run_options_overrides_reach_every_scenario_case(tmp_path) -> None:
+    # `lar study run --set simulation.integrator=ros2`: appended to the cases that load a
+    # scenario (and so part of their cache keys), not to the ones that do not
+    with_sc = Case(study="toy", key="sc", scenario="symmetric", seed=1,
+                   overrides=("wind.speed_mps=4.0",), options=(("n", 50),))
+    bare = toy.make_case(2, 50)
+    run = run_study(toy.STUDY, RunOptions(tmp_path, engine=EngineOptions(workers=1),
+                                          overrides=("simulation.integrator=ros2",)),
+                    cases=[with_sc, bare])
+    got = {c.key: c.overrides for c in run.cases}
+    assert got == {"sc": ("wind.speed_mps=4.0", "simulation.integrator=ros2"), "seed2": ()}
