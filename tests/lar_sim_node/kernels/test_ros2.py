@@ -7,6 +7,7 @@ import pytest
 
 from lar_msgs.errors import UserError
 from lar_sim_node.config.loader import load_scenario
+from lar_sim_node.errors import NumericalInstabilityError
 from lar_sim_node.kernels.ros2 import tree_order
 from lar_sim_node.plant import Plant
 
@@ -76,3 +77,20 @@ def test_bad_step_is_a_config_error() -> None:
                                     "simulation.integrator_step_s=0.004"])
     with pytest.raises(UserError, match="integrator"):
         load_scenario("symmetric", ["simulation.integrator=euler"])
+
+
+def test_a_violent_start_splits_the_step_and_a_broken_state_raises() -> None:
+    a, b = _pair(["aerostat.model=prescribed"], 1.0)
+    x = a.equilibrium.state.copy()
+    x[6 * a.system.platform_node + 5] += 0.05  # platform 5 cm up: a tension shock
+    a.set_state(x, 0.0)
+    b.set_state(x, 0.0)
+    z = np.zeros((100, 3))
+    oa, ob = a.advance(z, z), b.advance(z, z)
+    # the error check split the first 10 ms step (the 1 ms axial transient) and no later one
+    assert ob.substeps[9] > 1 and ob.substeps[99] == 1
+    assert np.abs(oa.platform_position - ob.platform_position).max() < 1e-4
+    x[3] = np.nan
+    b.set_state(x, 0.0)
+    with pytest.raises(NumericalInstabilityError, match="non-finite state"):
+        b.advance(z, z)
