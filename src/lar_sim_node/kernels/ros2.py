@@ -51,10 +51,12 @@ rows. ``f_{n+1}`` is the next step's first stage, so a step costs two right-hand
 sides. The wind is sampled once per macro step (at the positions
 of ``y_n`` and the time of the grid cell's midpoint) and held over it.
 
-A step whose embedded first-order error ``‖(k1 + k2)/2‖`` (scaled, :data:`ERR_SCALE`)
-exceeds 1 is redone as two half steps, down to ``dt / 2^(MAX_SPLIT - log2 m)``; a step
-that still fails returns the failing row (the plant raises a clear error, it never
-returns silent garbage).
+A step whose embedded first-order error ``‖(k1 + k2)/2‖`` (per component, scaled by
+:data:`ERR_POS` and :data:`ERR_VEL`) exceeds 1 is redone as 2, 4, … ``2^MAX_SPLIT``
+sub-steps (a violent start: a 5 cm platform kick splits the first 10 ms step 32-fold,
+the next one 2-fold); a step that still fails returns its row and the plant raises a
+clear error — never silent garbage. Normal runs of every scenario in
+``config/scenarios`` never split (docs/integrator.md).
 """
 
 from __future__ import annotations
