@@ -302,6 +302,75 @@ def _element_tensions(x, u, udot, EI, E, C, P_aero, pos, vel, tension):
     return n_slack
 
 
+@njit(cache=True, fastmath=_FM, error_model="numpy")
+def _reported_tensions(x, u, udot, EI, E, C, P_aero, els, nodes, pos, vel, tension, kin6):
+    """Tension [N] (eq. 3.4) of the elements ``els`` only — the ones the step outputs
+    report (top, bottom and leash elements) — with the kinematics of the free nodes
+    ``nodes`` (their end nodes) and of the attachment point. The interpolated 1 ms rows of
+    the ROS2 loop (:mod:`lar_sim_node.kernels.ros2`) use it: the element law of
+    :func:`_element_tensions` at a fraction of its cost. ``kin6`` (6,) is work space for
+    the attachment point (the kinematics are those of :func:`_kinematics`)."""
+    nfree = int(C[C_NFREE])
+    for ii in range(nodes.shape[0]):
+        i = nodes[ii]
+        vel[i, 0] = x[6 * i]
+        pos[i, 0] = x[6 * i + 1]
+        vel[i, 1] = x[6 * i + 2]
+        pos[i, 1] = x[6 * i + 3]
+        vel[i, 2] = x[6 * i + 4]
+        pos[i, 2] = x[6 * i + 5]
+    if C[C_HASBODY] > 0.5:
+        att = int(C[C_ATTACH])
+        ak.attachment_kinematics(x[6 * nfree:6 * nfree + 12], P_aero, kin6)
+        for k in range(3):
+            pos[att, k] = kin6[k]
+            vel[att, k] = kin6[3 + k]
+    for i in range(els.shape[0]):
+        e = els[i]
+        a = EI[e, I_A]
+        b = EI[e, I_B]
+        w = EI[e, I_WINCH]
+        lu = E[e, E_LU0]
+        du = 0.0
+        if w >= 0:
+            lu += u[w]
+            du = udot[w]
+        dx = pos[b, 0] - pos[a, 0]
+        dy = pos[b, 1] - pos[a, 1]
+        dz = pos[b, 2] - pos[a, 2]
+        l = math.sqrt(dx * dx + dy * dy + dz * dz)
+        ldot = ((vel[b, 0] - vel[a, 0]) * dx + (vel[b, 1] - vel[a, 1]) * dy
+                + (vel[b, 2] - vel[a, 2]) * dz) / l
+        eps = (l - lu) / lu
+        T = 0.0
+        if eps > 0.0:
+            T = E[e, E_EA] * eps + E[e, E_BL] * (ldot - (1.0 + eps) * du) / lu
+            if T < 0.0:
+                T = 0.0
+        tension[e] = T
+
+
+@njit(cache=True, error_model="numpy")
+def _strain_min(u, EI, E, pos):
+    """Smallest element strain ε = (l − l_u)/l_u (eq. 3.5) at the positions ``pos``, and
+    the count of slack elements (ε ≤ 0)."""
+    lo = math.inf
+    n_slack = 0
+    for e in range(EI.shape[0]):
+        a = EI[e, I_A]
+        b = EI[e, I_B]
+        w = EI[e, I_WINCH]
+        lu = E[e, E_LU0] + (u[w] if w >= 0 else 0.0)
+        dx = pos[b, 0] - pos[a, 0]
+        dy = pos[b, 1] - pos[a, 1]
+        dz = pos[b, 2] - pos[a, 2]
+        eps = (math.sqrt(dx * dx + dy * dy + dz * dz) - lu) / lu
+        lo = min(lo, eps)
+        if eps <= 0.0:
+            n_slack += 1
+    return lo, n_slack
+
+
 @njit(cache=True, error_model="numpy")
 def _force_at(t, wt, wv, out):
     """Prescribed leash force w(t) [N]: linear interpolation in a (t, w) series, held
