@@ -35,6 +35,7 @@ from __future__ import annotations
 from collections.abc import Iterable, Iterator, Sequence
 from typing import Any
 
+from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.publisher import Publisher
 from rclpy.subscription import Subscription
@@ -166,5 +167,7 @@ def announce_ready(node: Node, publishers: Iterable[Publisher],
             ready_pub.publish(cv.string_to_msg(role))
             node.get_logger().info(f"ready: announced {role!r} on {tp.GRAPH_READY}")
 
-    timer = node.create_timer(period_s, check)
+    # wall time: with use_sim_time (params.yaml) the node's clock is /clock, which does
+    # not move before the start the handshake leads to
+    timer = node.create_timer(period_s, check, clock=Clock(clock_type=ClockType.STEADY_TIME))
     return extra
