@@ -13,6 +13,7 @@ statistics that measurement noise and a Gauss–Markov disturbance cause.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import NamedTuple
 
 import numpy as np
 import scipy.linalg
@@ -24,7 +25,14 @@ from lar_controller.design.gauss_markov import GaussMarkov, shaping_filter
 from lar_controller.errors import DesignError
 from lar_controller.gains import GainSet
 
-__all__ = ["discrete_modes", "lqg_closed_loop", "lqg_command_std", "pid_closed_loop"]
+__all__ = [
+    "LoopPlant",
+    "discrete_modes",
+    "loop_plant",
+    "lqg_closed_loop",
+    "lqg_command_std",
+    "pid_closed_loop",
+]
 
 
 def lqg_closed_loop(gains: GainSet, A: object, B: object, G: object, C: object) -> np.ndarray:
@@ -52,8 +60,47 @@ def lqg_closed_loop(gains: GainSet, A: object, B: object, G: object, C: object) 
     return _lqg_loop(gains, A, B, G, C)[0]
 
 
+class LoopPlant(NamedTuple):
+    """The plant side of the LQG loop, discretised once for several gain sets.
+
+    ``A_p, B_p, G_p``: the winch-augmented tether model (eq. 6.8) under ZOH at the
+    control rate (eq. 6.15); with a shaping filter, its discrete model ``F_D`` and the
+    factor ``L_n`` of its noise covariance (``Q_D = L_n L_nᵀ``) and ``C_s``. Built by
+    :func:`loop_plant`; the GPS-noise detuning evaluates four gain sets on one.
+    """
+
+    A_p: np.ndarray
+    B_p: np.ndarray
+    G_p: np.ndarray
+    rate_hz: float
+    zeta: float
+    omega_n: float
+    F_d: np.ndarray | None = None
+    L_n: np.ndarray | None = None
+    C_s: np.ndarray | None = None
+
+
+def loop_plant(A: object, B: object, G: object, C: object, *, rate_hz: float, zeta: float,
+               omega_n: float, shaping: Sequence[GaussMarkov] | None = None) -> LoopPlant:
+    """:class:`LoopPlant` of the tether-only model ``A, B, G, C`` (eq. 6.1)."""
+    model = augment_winch(A, B, G, C, zeta=zeta, omega_n=omega_n)
+    m = model.B.shape[1]
+    BG = np.hstack([model.B, model.G])
+    Ap, BGp = zoh_matrices(model.A, BG, 1.0 / rate_hz)
+    Bp, Gp = BGp[:, :m], BGp[:, m:]
+    if not shaping:
+        return LoopPlant(Ap, Bp, Gp, float(rate_hz), float(zeta), float(omega_n))
+    F, H, Cs, Qs = shaping_filter(shaping)
+    Fd = scipy.linalg.expm(F / rate_hz)
+    Qd = noise_covariance_zoh(F, H @ Qs @ H.T, rate_hz)
+    ev, V = np.linalg.eigh(0.5 * (Qd + Qd.T))
+    Ln = V * np.sqrt(np.clip(ev, 0.0, None))  # Qd = Ln Lnᵀ
+    return LoopPlant(Ap, Bp, Gp, float(rate_hz), float(zeta), float(omega_n), Fd, Ln, Cs)
+
+
 def _lqg_loop(gains: GainSet, A: object, B: object, G: object, C: object,
               shaping: Sequence[GaussMarkov] | None = None, ff_scale: float = 1.0,
+              plant: LoopPlant | None = None,
               ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """The LQG loop as ``s' = Φ s + Γ v + Γ_n n``, ``u̇ = Ψ s + D v``.
 
@@ -62,19 +109,27 @@ def _lqg_loop(gains: GainSet, A: object, B: object, G: object, C: object,
     rate, ``d' = F_D d + n``, returned ``Γ_n`` already scaled so that ``n`` has unit
     covariance) and drives the plant through ``G``; the feedforward ``−ff_scale·K_ff w``
     is added for a design that has one. ``v`` is the measurement noise added to ``z``.
+    ``plant`` (from :func:`loop_plant` with the gains' rate and winch model, and
+    ``shaping``) replaces ``A, B, G, C`` and ``shaping``.
     """
     if not gains.has_estimator or gains.K.size == 0:
         msg = f"lqg_closed_loop: needs an LQG design, got {gains.controller!r}"
         raise DesignError(msg)
-    model = augment_winch(A, B, G, C, zeta=gains.winch_zeta, omega_n=gains.winch_omega_n)
-    n, m = model.B.shape
+    if plant is None:
+        plant = loop_plant(A, B, G, C, rate_hz=gains.rate_hz, zeta=gains.winch_zeta,
+                           omega_n=gains.winch_omega_n, shaping=shaping)
+    elif (plant.rate_hz, plant.zeta, plant.omega_n) != (
+            gains.rate_hz, gains.winch_zeta, gains.winch_omega_n):
+        msg = (f"lqg_closed_loop: plant at {plant.rate_hz} Hz, zeta {plant.zeta}, omega_n "
+               f"{plant.omega_n}; gains at {gains.rate_hz} Hz, {gains.winch_zeta}, "
+               f"{gains.winch_omega_n}")
+        raise DesignError(msg)
+    Ap, Bp, Gp = plant.A_p, plant.B_p, plant.G_p
+    n, m = Bp.shape
     if n != gains.n_aug or m != gains.K.shape[0]:
         msg = (f"lqg_closed_loop: plant has {n} augmented states and {m} winches, the gains "
                f"{gains.n_aug} and {gains.K.shape[0]}")
         raise DesignError(msg)
-    BG = np.hstack([model.B, model.G])
-    Ap, BGp = zoh_matrices(model.A, BG, 1.0 / gains.rate_hz)
-    Bp, Gp = BGp[:, :m], BGp[:, m:]
     n_e = gains.Ad.shape[0]
     Czp = gains.Cz[:, :n]
     Kx = np.hstack([gains.K, np.zeros((m, n_e - gains.K.shape[1]))])  # K on x̃ [and ŝ]
@@ -87,14 +142,10 @@ def _lqg_loop(gains: GainSet, A: object, B: object, G: object, C: object,
     Phi = np.vstack([top, bottom])
     Gamma = np.vstack([Bp @ U_v, gains.Ad @ gains.M + gains.Bd @ U_v])
     Psi = np.hstack([U_p, U_e])
-    if not shaping:
+    if plant.F_d is None or plant.L_n is None or plant.C_s is None:
         return Phi, Gamma, np.zeros((Phi.shape[0], 0)), Psi, U_v
-    F, H, Cs, Qs = shaping_filter(shaping)
-    k = F.shape[0]
-    Fd = scipy.linalg.expm(F / gains.rate_hz)
-    Qd = noise_covariance_zoh(F, H @ Qs @ H.T, gains.rate_hz)
-    ev, V = np.linalg.eigh(0.5 * (Qd + Qd.T))
-    Ln = V * np.sqrt(np.clip(ev, 0.0, None))  # Qd = Ln Lnᵀ
+    Fd, Ln, Cs = plant.F_d, plant.L_n, plant.C_s
+    k = Fd.shape[0]
     U_w = (-ff_scale * gains.Kff @ Cs) if gains.has_feedforward else np.zeros((m, k))
     Phi = np.block([[Phi, np.vstack([Gp @ Cs + Bp @ U_w, gains.Bd @ U_w])],
                     [np.zeros((k, Phi.shape[1])), Fd]])
@@ -106,7 +157,8 @@ def _lqg_loop(gains: GainSet, A: object, B: object, G: object, C: object,
 def lqg_command_std(gains: GainSet, A: object, B: object, G: object, C: object, *,
                     sigma_gps: float, sigma_u: float,
                     shaping: Sequence[GaussMarkov] | None = None,
-                    ff_scale: float = 1.0, window_s: float = 0.1) -> dict[str, np.ndarray]:
+                    ff_scale: float = 1.0, window_s: float = 0.1,
+                    plant: LoopPlant | None = None) -> dict[str, np.ndarray]:
     """Steady-state standard deviations of each winch command of the LQG loop.
 
     White, zero-mean noise of ``sigma_gps`` on each platform coordinate and ``sigma_u`` on
@@ -120,6 +172,9 @@ def lqg_command_std(gains: GainSet, A: object, B: object, G: object, C: object, 
     ``N/f`` is the sustained acceleration the rate limiter sees (over one period at
     10 Hz; averaged over 0.1 s at higher rates, where sample-to-sample jitter is clipped
     harmlessly). The drive limits are left out: this is what the linear loop asks for.
+    ``plant`` (:func:`loop_plant`, same shaping) saves discretising the plant again when
+    several gain sets are checked on one model (``A, B, G, C`` and ``shaping`` are then
+    not used).
 
     Returns
     -------
@@ -132,7 +187,7 @@ def lqg_command_std(gains: GainSet, A: object, B: object, G: object, C: object, 
     DesignError
         The loop is not stable (no steady state).
     """
-    Phi, Gamma, Gamma_n, Psi, D = _lqg_loop(gains, A, B, G, C, shaping, ff_scale)
+    Phi, Gamma, Gamma_n, Psi, D = _lqg_loop(gains, A, B, G, C, shaping, ff_scale, plant)
     rho = float(np.max(np.abs(np.linalg.eigvals(Phi))))
     if not rho < 1.0:
         msg = f"lqg_command_std: the closed loop is not stable (max |eig| = {rho:.6f})"

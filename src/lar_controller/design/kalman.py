@@ -19,7 +19,8 @@ from lar_controller.design.discretize import noise_covariance_zoh, zoh_matrices
 from lar_controller.design.gauss_markov import TABLE_6_3, GaussMarkov, shaping_filter
 from lar_controller.errors import DesignError
 
-__all__ = ["KalmanDesign", "kalman_design", "measurement_matrix", "measurement_noise"]
+__all__ = ["KalmanDesign", "KalmanModel", "kalman_design", "kalman_model", "kalman_solve",
+           "measurement_matrix", "measurement_noise"]
 
 
 class KalmanDesign(NamedTuple):
@@ -129,12 +130,52 @@ def kalman_design(
     -----
     Eqs. 6.10–6.23. python-control ``dlqe``/``lqe`` solve the Riccati equations.
     """
+    model = kalman_model(A, B, G, C, shaping=shaping, Q_n=Q_n, state_noise=state_noise,
+                         rate_hz=rate_hz)
+    return kalman_solve(model, R_v)
+
+
+class KalmanModel(NamedTuple):
+    """The part of a Kalman design that does not depend on the measurement noise.
+
+    ``A, B, C`` the (shaping-augmented) continuous estimator model, ``W`` its process
+    noise intensity; with a rate, ``Ad, Bd`` its ZOH model and ``Qd`` the discrete
+    process-noise covariance (Van Loan), else empty. Built once by :func:`kalman_model`
+    and solved for several ``R_v`` by :func:`kalman_solve` (the GPS-noise detuning of
+    ``lar_sim_node.design.gain_design`` designs four filters on one model).
+    """
+
+    A: np.ndarray
+    B: np.ndarray
+    C: np.ndarray
+    W: np.ndarray
+    Ad: np.ndarray
+    Bd: np.ndarray
+    Qd: np.ndarray
+    rate_hz: float | None
+
+
+def kalman_model(
+    A: object,
+    B: object,
+    G: object,
+    C: object,
+    *,
+    shaping: Sequence[GaussMarkov] | None = TABLE_6_3,
+    Q_n: object | None = None,
+    state_noise: object | None = None,
+    rate_hz: float | None = None,
+) -> KalmanModel:
+    """Estimator model of :func:`kalman_design` (eqs. 6.21–6.23) without its solution.
+
+    Same parameters as :func:`kalman_design` less ``R_v``; the ZOH matrices and the
+    discrete noise covariance (eq. 6.15) are computed here, once.
+    """
     A = check_shape("A", A, square=True)
     n = A.shape[0]
     B = check_shape("B", B, n)
     G = check_shape("G", G, n)
     C = check_shape("C", C, None, n)
-    R_v = check_shape("R_v", R_v, C.shape[0], C.shape[0], symmetric=True)
     if shaping:
         if len(shaping) != G.shape[1]:
             msg = (f"shaping: need one model per disturbance column ({G.shape[1]}), "
@@ -153,18 +194,35 @@ def kalman_design(
     if state_noise is not None:
         Wx = check_shape("state_noise", state_noise, n, n, symmetric=True)
         W[:n, :n] += Wx
+    if rate_hz is None:
+        empty = np.zeros((0, 0))
+        return KalmanModel(A, B, C, W, empty, empty, empty, None)
     try:
-        if rate_hz is None:
-            L, P, E = control.lqe(A, np.eye(A.shape[0]), C, W, R_v)
-            return KalmanDesign(A, B, C, np.asarray(L), np.zeros((0, 0)), np.asarray(P),
-                                np.asarray(E))
         Ad, Bd = zoh_matrices(A, B, 1.0 / check_rate(rate_hz))
         Qd = noise_covariance_zoh(A, W, rate_hz)
-        L, P, E = control.dlqe(Ad, np.eye(A.shape[0]), C, Qd, R_v)
+    except (ValueError, np.linalg.LinAlgError) as exc:
+        msg = f"Kalman design failed: {exc}"
+        raise DesignError(msg) from None
+    return KalmanModel(A, B, C, W, Ad, Bd, Qd, float(rate_hz))
+
+
+def kalman_solve(model: KalmanModel, R_v: object) -> KalmanDesign:
+    """Stationary Kalman filter of ``model`` for the measurement noise ``R_v`` [m²].
+
+    python-control ``dlqe`` (discrete model) or ``lqe`` solves the Riccati equation;
+    ``M`` is the innovation gain of the current estimator (discrete only).
+    """
+    A, C = model.A, model.C
+    R_v = check_shape("R_v", R_v, C.shape[0], C.shape[0], symmetric=True)
+    try:
+        if model.rate_hz is None:
+            L, P, E = control.lqe(A, np.eye(A.shape[0]), C, model.W, R_v)
+            return KalmanDesign(A, model.B, C, np.asarray(L), np.zeros((0, 0)),
+                                np.asarray(P), np.asarray(E))
+        L, P, E = control.dlqe(model.Ad, np.eye(A.shape[0]), C, model.Qd, R_v)
     except (ValueError, np.linalg.LinAlgError, control.ControlArgument) as exc:
         msg = f"Kalman design failed: {exc}"
         raise DesignError(msg) from None
     P = np.asarray(P)
     M = np.linalg.solve(C @ P @ C.T + R_v, C @ P).T
-    return KalmanDesign(Ad, Bd, C, np.asarray(L), M, P, np.asarray(E))
-
+    return KalmanDesign(model.Ad, model.Bd, C, np.asarray(L), M, P, np.asarray(E))

@@ -38,7 +38,9 @@ from lar_controller.design.feedforward import friedland_feedforward
 from lar_controller.design.gauss_markov import TABLE_6_3, GaussMarkov
 from lar_controller.design.kalman import (
     KalmanDesign,
-    kalman_design,
+    KalmanModel,
+    kalman_model,
+    kalman_solve,
     measurement_matrix,
     measurement_noise,
 )
@@ -46,7 +48,7 @@ from lar_controller.design.lqr import lqr_output
 from lar_controller.errors import DesignError
 from lar_controller.gains import DesignKind, GainSet
 
-__all__ = ["DEFAULT_WEIGHTS", "design_gains"]
+__all__ = ["DEFAULT_WEIGHTS", "GainDesigner", "design_gains"]
 
 DEFAULT_WEIGHTS: dict[DesignKind, float] = {DesignKind.LQR: 1e6, DesignKind.LQG: 1e6,
                                             DesignKind.FF_LQG: 1e3, DesignKind.FF_PID: 1e2}
@@ -132,61 +134,142 @@ def design_gains(
     -------
     GainSet
     """
-    kind = DesignKind.parse(kind)
-    model = augment_winch(A, B, G, C, zeta=zeta, omega_n=omega_n)
-    n_aug, m = model.B.shape
-    q = model.C.shape[0]
-    Q_y = DEFAULT_WEIGHTS[kind] * np.eye(q) if Q_y is None else check_shape("Q_y", Q_y, q, q)
-    R = np.eye(m) if R is None else check_shape("R", R, m, m)
-    Ts = 1.0 / check_rate(rate_hz)
-    BG = np.hstack([model.B, model.G])
-    Ad, BGd = zoh_matrices(model.A, BG, Ts)
-    Bd, Gd = BGd[:, :m], BGd[:, m:]
-    Qx = np.zeros((n_aug, n_aug))
-    ia = n_aug - 3 * m + 3 * np.arange(m)  # the ü_i winch states
-    Qx[ia, ia] = accel_weight
-    K, _, E = lqr_output(Ad, Bd, model.C, Q_y, R, Q_x=Qx, discrete=True)
-    if np.max(np.abs(E)) >= 1.0:
-        msg = f"LQR closed loop is not stable (max |eig| = {np.max(np.abs(E)):.6f})"
-        raise DesignError(msg)
-    Kff = np.zeros((0, 0))
-    Kff_payout = np.zeros((0, 0))
-    if kind.feeds_forward:
-        Kff = friedland_feedforward(Ad, Bd, Gd, model.C, K, discrete=True)
-    if not kind.has_state_feedback:
-        n_x = model.A.shape[0] - 3 * m
-        Kff_payout = friedland_feedforward(A, B, G, C, np.zeros((m, n_x)))
-    est: KalmanDesign | None = None
-    if kind.estimates:
-        Cz = measurement_matrix(C, m)
-        Wu = np.zeros((n_aug, n_aug))
-        iu = n_aug - 3 * m + 2 + 3 * np.arange(m)  # the u_i winch states
-        Wu[iu, iu] = payout_noise
-        est = kalman_design(model.A, model.B, model.G, Cz,
-                            R_v=measurement_noise(m, sigma_gps=sigma_gps, sigma_u=sigma_u),
-                            shaping=shaping, state_noise=Wu, rate_hz=rate_hz)
-        if kind is DesignKind.LQG and disturbance_feedback and est.A.shape[0] > n_aug:
-            K = _disturbance_feedback_gain(est, model.C, Q_y, R, Qx, K)
-    shaping_notes = [{k: (None if isinstance(v, float) and np.isnan(v) else v)
-                      for k, v in vars(s).items()} for s in shaping] if shaping else None
-    notes = {"shaping": shaping_notes,
-             "lqr_max_abs_eig": float(np.max(np.abs(E))), "payout_noise": payout_noise,
-             "accel_weight": accel_weight,
-             "disturbance_feedback": bool(K.shape[1] > n_aug)}
-    r_op = np.asarray(platform_position, dtype=float).reshape(3)
-    f_op = np.asarray(leash_force, dtype=float).reshape(3)
-    W = np.zeros((0, 0)) if winch_positions is None else np.asarray(winch_positions, float)
-    return GainSet(
-        controller=kind.value, rate_hz=float(rate_hz),
-        K=K if kind.has_state_feedback else np.zeros((0, 0)), Kff=Kff, Kff_payout=Kff_payout,
-        Ad=est.A if est else np.zeros((0, 0)), Bd=est.B if est else np.zeros((0, 0)),
-        Cz=est.C if est else np.zeros((0, 0)), M=est.M if est else np.zeros((0, 0)),
-        P=est.P if est else np.zeros((0, 0)),
-        platform_position=r_op, leash_force=f_op, platform_mass=float(platform_mass),
-        winch_positions=W, Q_y=Q_y, R=R, scenario=scenario, geometry_hash=geometry_hash,
-        sigma_gps=sigma_gps, sigma_u=sigma_u, winch_zeta=zeta, winch_omega_n=omega_n,
-        n_aug=n_aug, notes=json.dumps(notes),
-    )
+    return GainDesigner(
+        kind, A=A, B=B, G=G, C=C, rate_hz=rate_hz, platform_position=platform_position,
+        leash_force=leash_force, platform_mass=platform_mass, winch_positions=winch_positions,
+        scenario=scenario, geometry_hash=geometry_hash, Q_y=Q_y, R=R, shaping=shaping,
+        zeta=zeta, omega_n=omega_n, payout_noise=payout_noise, accel_weight=accel_weight,
+        disturbance_feedback=disturbance_feedback,
+    ).design(sigma_gps=sigma_gps, sigma_u=sigma_u)
+
+
+class GainDesigner:
+    """:func:`design_gains` in two stages, for designs that differ only in their noise.
+
+    The constructor does everything that does not depend on the measurement noise
+    ``(σ_GPS, σ_u)`` of eq. 6.16 — winch augmentation (6.8), ZOH (6.15), the LQR (6.9),
+    the feedforward (6.33), the shaping-augmented estimator model with its discrete
+    process noise (6.21–6.23) — and :meth:`design` only the Kalman filter and the gain
+    set. The GPS-noise detuning of ``lar_sim_node.design.gain_design`` designs up to four
+    filters on one model; each :meth:`design` gives the same numbers, bit for bit, as a
+    :func:`design_gains` call with the same arguments (the same operations on the same
+    arrays). :meth:`design` may be called from several threads at once (the shared
+    arrays are only read; NumPy and LAPACK release the GIL).
+
+    Parameters are those of :func:`design_gains` less ``sigma_gps`` and ``sigma_u``.
+    """
+
+    def __init__(
+        self,
+        kind: str,
+        *,
+        A: object,
+        B: object,
+        G: object,
+        C: object,
+        rate_hz: float,
+        platform_position: object,
+        leash_force: object,
+        platform_mass: float,
+        winch_positions: object | None = None,
+        scenario: str = "",
+        geometry_hash: str = "",
+        Q_y: object | None = None,
+        R: object | None = None,
+        shaping: Sequence[GaussMarkov] | None = TABLE_6_3,
+        zeta: float = 0.44,
+        omega_n: float = 200.0,
+        payout_noise: float = 1e-4,
+        accel_weight: float = 0.0,
+        disturbance_feedback: bool = True,
+    ) -> None:
+        kind = DesignKind.parse(kind)
+        model = augment_winch(A, B, G, C, zeta=zeta, omega_n=omega_n)
+        n_aug, m = model.B.shape
+        q = model.C.shape[0]
+        Q_y = DEFAULT_WEIGHTS[kind] * np.eye(q) if Q_y is None else check_shape("Q_y", Q_y, q, q)
+        R = np.eye(m) if R is None else check_shape("R", R, m, m)
+        Ts = 1.0 / check_rate(rate_hz)
+        BG = np.hstack([model.B, model.G])
+        Ad, BGd = zoh_matrices(model.A, BG, Ts)
+        Bd, Gd = BGd[:, :m], BGd[:, m:]
+        Qx = np.zeros((n_aug, n_aug))
+        ia = n_aug - 3 * m + 3 * np.arange(m)  # the ü_i winch states
+        Qx[ia, ia] = accel_weight
+        K, _, E = lqr_output(Ad, Bd, model.C, Q_y, R, Q_x=Qx, discrete=True)
+        if np.max(np.abs(E)) >= 1.0:
+            msg = f"LQR closed loop is not stable (max |eig| = {np.max(np.abs(E)):.6f})"
+            raise DesignError(msg)
+        Kff = np.zeros((0, 0))
+        Kff_payout = np.zeros((0, 0))
+        if kind.feeds_forward:
+            Kff = friedland_feedforward(Ad, Bd, Gd, model.C, K, discrete=True)
+        if not kind.has_state_feedback:
+            n_x = model.A.shape[0] - 3 * m
+            Kff_payout = friedland_feedforward(A, B, G, C, np.zeros((m, n_x)))
+        self._kalman: KalmanModel | None = None
+        if kind.estimates:
+            Cz = measurement_matrix(C, m)
+            Wu = np.zeros((n_aug, n_aug))
+            iu = n_aug - 3 * m + 2 + 3 * np.arange(m)  # the u_i winch states
+            Wu[iu, iu] = payout_noise
+            self._kalman = kalman_model(model.A, model.B, model.G, Cz, shaping=shaping,
+                                        state_noise=Wu, rate_hz=rate_hz)
+        self.kind, self.rate_hz = kind, float(rate_hz)
+        self.model, self.Ad, self.Bd, self.Gd = model, Ad, Bd, Gd
+        self.K, self.Kff, self.Kff_payout = K, Kff, Kff_payout
+        self._E, self._Qx, self._Q_y, self._R = E, Qx, Q_y, R
+        self._shaping, self._m, self._n_aug = shaping, m, n_aug
+        self._payout_noise, self._accel_weight = payout_noise, accel_weight
+        self._disturbance_feedback = disturbance_feedback
+        self._platform_position, self._leash_force = platform_position, leash_force
+        self._platform_mass, self._winch_positions = platform_mass, winch_positions
+        self._scenario, self._geometry_hash = scenario, geometry_hash
+        self._zeta, self._omega_n = zeta, omega_n
+        self._df_cache: tuple[np.ndarray, np.ndarray] | None = None
+
+    def design(self, *, sigma_gps: float = 0.005, sigma_u: float = 0.001) -> GainSet:
+        """The gain set for measurement noise ``σ_GPS``, ``σ_u`` [m] (eq. 6.16)."""
+        kind, m, n_aug, K, shaping = self.kind, self._m, self._n_aug, self.K, self._shaping
+        est: KalmanDesign | None = None
+        if self._kalman is not None:
+            est = kalman_solve(self._kalman, measurement_noise(m, sigma_gps=sigma_gps,
+                                                               sigma_u=sigma_u))
+            if (kind is DesignKind.LQG and self._disturbance_feedback
+                    and est.A.shape[0] > n_aug):
+                K = self._df_gain(est)
+        shaping_notes = [{k: (None if isinstance(v, float) and np.isnan(v) else v)
+                          for k, v in vars(s).items()} for s in shaping] if shaping else None
+        notes = {"shaping": shaping_notes,
+                 "lqr_max_abs_eig": float(np.max(np.abs(self._E))),
+                 "payout_noise": self._payout_noise, "accel_weight": self._accel_weight,
+                 "disturbance_feedback": bool(K.shape[1] > n_aug)}
+        r_op = np.asarray(self._platform_position, dtype=float).reshape(3)
+        f_op = np.asarray(self._leash_force, dtype=float).reshape(3)
+        W = (np.zeros((0, 0)) if self._winch_positions is None
+             else np.asarray(self._winch_positions, float))
+        return GainSet(
+            controller=kind.value, rate_hz=self.rate_hz,
+            K=K if kind.has_state_feedback else np.zeros((0, 0)), Kff=self.Kff,
+            Kff_payout=self.Kff_payout,
+            Ad=est.A if est else np.zeros((0, 0)), Bd=est.B if est else np.zeros((0, 0)),
+            Cz=est.C if est else np.zeros((0, 0)), M=est.M if est else np.zeros((0, 0)),
+            P=est.P if est else np.zeros((0, 0)),
+            platform_position=r_op, leash_force=f_op, platform_mass=float(self._platform_mass),
+            winch_positions=W, Q_y=self._Q_y, R=self._R, scenario=self._scenario,
+            geometry_hash=self._geometry_hash, sigma_gps=sigma_gps, sigma_u=sigma_u,
+            winch_zeta=self._zeta, winch_omega_n=self._omega_n, n_aug=n_aug,
+            notes=json.dumps(notes),
+        )
+
+    def _df_gain(self, est: KalmanDesign) -> np.ndarray:
+        """``[K_x K_s]`` of :func:`_disturbance_feedback_gain`; its inputs (the
+        estimator's ``A, B``) do not depend on the noise, so it is solved once."""
+        if self._df_cache is None or self._df_cache[0] is not est.A:
+            K = _disturbance_feedback_gain(est, self.model.C, self._Q_y, self._R, self._Qx,
+                                           self.K)
+            self._df_cache = (est.A, K)
+        return self._df_cache[1]
 
 
 def _disturbance_feedback_gain(est: KalmanDesign, C: np.ndarray, Q_y: np.ndarray,

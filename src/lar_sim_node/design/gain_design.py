@@ -39,7 +39,7 @@ from pathlib import Path
 import numpy as np
 
 from lar_controller.design.gauss_markov import TABLE_6_3, GaussMarkov
-from lar_controller.design.pipeline import DEFAULT_WEIGHTS, design_gains
+from lar_controller.design.pipeline import DEFAULT_WEIGHTS, GainDesigner
 from lar_controller.errors import ControllerError
 from lar_controller.gains import DesignKind, GainSet, check_compatible
 from lar_controller.registry import CONTROLLERS
@@ -211,21 +211,25 @@ def auto_detune(
     LarError
         Even 64 × the GPS noise leaves the loop over budget (or unstable).
     """
-    from lar_controller.design.closed_loop import lqg_command_std
+    from lar_controller.design.closed_loop import loop_plant, lqg_command_std
 
     true = max(sc.simulation.gps_sigma, _SIGMA_FLOOR)
     su = float(opt.sigma_u)  # type: ignore[arg-type]
     v_max, a_max = NOISE_BUDGET[0] * sc.winch.max_speed, NOISE_BUDGET[1] * sc.winch.max_accel
     m = design_model(lm)
+    shaping = opt.shaping or TABLE_6_3
+    designer = _designer(sc, kind, rate, lm, opt)  # LQR, feedforward, estimator model: once
+    plant = loop_plant(m["A"], m["B"], m["G"], m["C"], rate_hz=rate, zeta=sc.winch.zeta,
+                       omega_n=sc.winch.omega_n, shaping=shaping)
     tried: dict[int, tuple[GainSet, dict[str, object]]] = {}
 
     def attempt(k: int) -> tuple[GainSet, dict[str, object]]:
         if k not in tried:
             f = _DETUNE_FACTORS[k]
-            g = _design(sc, kind, rate, lm, dataclasses.replace(opt, sigma_gps=f * true))
+            g = _finish(sc, kind, rate, designer, f * true, su)
             try:
                 st = lqg_command_std(g, m["A"], m["B"], m["G"], m["C"], sigma_gps=true,
-                                     sigma_u=su, shaping=opt.shaping or TABLE_6_3)
+                                     sigma_u=su, shaping=shaping, plant=plant)
                 sv, sa = st["command_mps"], st["change_mps2"]
                 ok = bool(np.all(sv <= v_max) and np.all(sa <= a_max))
                 rep = {"factor": f, "sigma_gps_design": f * true,
@@ -256,22 +260,37 @@ def auto_detune(
     return tried[hi]
 
 
-def _design(sc: Scenario, kind: str, rate: float, lm: LinearModel,
-            opt: DesignOptions) -> GainSet:
-    """One call of :func:`design_gains` with resolved options (σ_GPS given)."""
+def _designer(sc: Scenario, kind: str, rate: float, lm: LinearModel,
+              opt: DesignOptions) -> GainDesigner:
+    """The noise-independent stage of :func:`design_gains` with resolved options."""
     try:
-        return design_gains(
+        return GainDesigner(
             kind, **design_model(lm), rate_hz=rate,
             platform_position=lm.platform_position, leash_force=lm.w0,
             platform_mass=lm.platform_mass, winch_positions=lm.winch_positions,
             scenario=sc.name, geometry_hash=lm.geometry_hash,
             Q_y=opt.output_weight(kind), R=opt.r * np.eye(lm.B.shape[1]),
-            shaping=opt.shaping or TABLE_6_3, sigma_gps=float(opt.sigma_gps),  # type: ignore[arg-type]
-            sigma_u=float(opt.sigma_u), zeta=sc.winch.zeta, omega_n=sc.winch.omega_n,  # type: ignore[arg-type]
+            shaping=opt.shaping or TABLE_6_3, zeta=sc.winch.zeta, omega_n=sc.winch.omega_n,
             payout_noise=opt.payout_noise, accel_weight=float(opt.accel_weight),  # type: ignore[arg-type]
             disturbance_feedback=opt.disturbance_feedback)
     except ControllerError as exc:
         raise LarError(f"design {kind} for {sc.name} at {rate:g} Hz: {exc}") from None
+
+
+def _finish(sc: Scenario, kind: str, rate: float, designer: GainDesigner,
+            sigma_gps: float, sigma_u: float) -> GainSet:
+    """The gain set of ``designer`` for the measurement noise ``σ_GPS``, ``σ_u`` [m]."""
+    try:
+        return designer.design(sigma_gps=sigma_gps, sigma_u=sigma_u)
+    except ControllerError as exc:
+        raise LarError(f"design {kind} for {sc.name} at {rate:g} Hz: {exc}") from None
+
+
+def _design(sc: Scenario, kind: str, rate: float, lm: LinearModel,
+            opt: DesignOptions) -> GainSet:
+    """One design (the same as :func:`design_gains`) with resolved options (σ_GPS given)."""
+    return _finish(sc, kind, rate, _designer(sc, kind, rate, lm, opt),
+                   float(opt.sigma_gps), float(opt.sigma_u))  # type: ignore[arg-type]
 
 
 def design_for_scenario(
