@@ -81,13 +81,22 @@ class LoopPlant(NamedTuple):
 
 
 def loop_plant(A: object, B: object, G: object, C: object, *, rate_hz: float, zeta: float,
-               omega_n: float, shaping: Sequence[GaussMarkov] | None = None) -> LoopPlant:
-    """:class:`LoopPlant` of the tether-only model ``A, B, G, C`` (eq. 6.1)."""
-    model = augment_winch(A, B, G, C, zeta=zeta, omega_n=omega_n)
-    m = model.B.shape[1]
-    BG = np.hstack([model.B, model.G])
-    Ap, BGp = zoh_matrices(model.A, BG, 1.0 / rate_hz)
-    Bp, Gp = BGp[:, :m], BGp[:, m:]
+               omega_n: float, shaping: Sequence[GaussMarkov] | None = None,
+               discrete: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None) -> LoopPlant:
+    """:class:`LoopPlant` of the tether-only model ``A, B, G, C`` (eq. 6.1).
+
+    ``discrete``: its ZOH matrices ``(A_D, B_D, G_D)`` at ``rate_hz`` with this winch
+    model, when already computed (``lar_controller.design.pipeline.GainDesigner`` has
+    them); ``A, B, G, C`` are then not used.
+    """
+    if discrete is None:
+        model = augment_winch(A, B, G, C, zeta=zeta, omega_n=omega_n)
+        m = model.B.shape[1]
+        BG = np.hstack([model.B, model.G])
+        Ap, BGp = zoh_matrices(model.A, BG, 1.0 / rate_hz)
+        Bp, Gp = BGp[:, :m], BGp[:, m:]
+    else:
+        Ap, Bp, Gp = discrete
     if not shaping:
         return LoopPlant(Ap, Bp, Gp, float(rate_hz), float(zeta), float(omega_n))
     F, H, Cs, Qs = shaping_filter(shaping)

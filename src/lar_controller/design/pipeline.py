@@ -27,7 +27,8 @@ at the door), and no Riccati equation is solved by hand. Nothing here imports th
 from __future__ import annotations
 
 import json
-from collections.abc import Sequence
+import threading
+from collections.abc import Callable, Sequence
 
 import numpy as np
 
@@ -153,8 +154,10 @@ class GainDesigner:
     set. The GPS-noise detuning of ``lar_sim_node.design.gain_design`` designs up to four
     filters on one model; each :meth:`design` gives the same numbers, bit for bit, as a
     :func:`design_gains` call with the same arguments (the same operations on the same
-    arrays). :meth:`design` may be called from several threads at once (the shared
-    arrays are only read; NumPy and LAPACK release the GIL).
+    arrays). :meth:`design` may be called from several threads at once: the shared parts
+    (:meth:`regulator`, :meth:`estimator_model`) are computed once, by whichever thread
+    needs them first, and only read after; NumPy and LAPACK release the GIL, so two
+    threads can run :meth:`regulator` and a first Kalman filter side by side.
 
     Parameters are those of :func:`design_gains` less ``sigma_gps`` and ``sigma_u``.
     """
@@ -196,7 +199,37 @@ class GainDesigner:
         Qx = np.zeros((n_aug, n_aug))
         ia = n_aug - 3 * m + 3 * np.arange(m)  # the ü_i winch states
         Qx[ia, ia] = accel_weight
-        K, _, E = lqr_output(Ad, Bd, model.C, Q_y, R, Q_x=Qx, discrete=True)
+        self.kind, self.rate_hz = kind, float(rate_hz)
+        self.model, self.Ad, self.Bd, self.Gd = model, Ad, Bd, Gd
+        self._tether = (A, B, G, C)
+        self._Qx, self._Q_y, self._R = Qx, Q_y, R
+        self._shaping, self._m, self._n_aug = shaping, m, n_aug
+        self._payout_noise, self._accel_weight = payout_noise, accel_weight
+        self._disturbance_feedback = disturbance_feedback
+        self._platform_position, self._leash_force = platform_position, leash_force
+        self._platform_mass, self._winch_positions = platform_mass, winch_positions
+        self._scenario, self._geometry_hash = scenario, geometry_hash
+        self._zeta, self._omega_n = zeta, omega_n
+        self._lock = {"regulator": threading.Lock(), "estimator": threading.Lock(),
+                      "df": threading.Lock()}
+        self._done: dict[str, object] = {}
+
+    def _once(self, name: str, compute: Callable[[], object]) -> object:
+        """``compute()`` the first time, its result after (thread-safe: one computes)."""
+        with self._lock[name]:
+            if name not in self._done:
+                self._done[name] = compute()
+            return self._done[name]
+
+    def regulator(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """``(K, E, K_ff, K_ff_payout)``: the LQR of eq. 6.9 on the ZOH model, its
+        closed-loop eigenvalues, and the feedforward gains of eq. 6.33 (computed once)."""
+        return self._once("regulator", self._regulator)  # type: ignore[return-value]
+
+    def _regulator(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        kind, model, m = self.kind, self.model, self._m
+        Ad, Bd, Gd = self.Ad, self.Bd, self.Gd
+        K, _, E = lqr_output(Ad, Bd, model.C, self._Q_y, self._R, Q_x=self._Qx, discrete=True)
         if np.max(np.abs(E)) >= 1.0:
             msg = f"LQR closed loop is not stable (max |eig| = {np.max(np.abs(E)):.6f})"
             raise DesignError(msg)
@@ -205,43 +238,43 @@ class GainDesigner:
         if kind.feeds_forward:
             Kff = friedland_feedforward(Ad, Bd, Gd, model.C, K, discrete=True)
         if not kind.has_state_feedback:
+            A, B, G, C = self._tether
             n_x = model.A.shape[0] - 3 * m
             Kff_payout = friedland_feedforward(A, B, G, C, np.zeros((m, n_x)))
-        self._kalman: KalmanModel | None = None
-        if kind.estimates:
-            Cz = measurement_matrix(C, m)
-            Wu = np.zeros((n_aug, n_aug))
-            iu = n_aug - 3 * m + 2 + 3 * np.arange(m)  # the u_i winch states
-            Wu[iu, iu] = payout_noise
-            self._kalman = kalman_model(model.A, model.B, model.G, Cz, shaping=shaping,
-                                        state_noise=Wu, rate_hz=rate_hz)
-        self.kind, self.rate_hz = kind, float(rate_hz)
-        self.model, self.Ad, self.Bd, self.Gd = model, Ad, Bd, Gd
-        self.K, self.Kff, self.Kff_payout = K, Kff, Kff_payout
-        self._E, self._Qx, self._Q_y, self._R = E, Qx, Q_y, R
-        self._shaping, self._m, self._n_aug = shaping, m, n_aug
-        self._payout_noise, self._accel_weight = payout_noise, accel_weight
-        self._disturbance_feedback = disturbance_feedback
-        self._platform_position, self._leash_force = platform_position, leash_force
-        self._platform_mass, self._winch_positions = platform_mass, winch_positions
-        self._scenario, self._geometry_hash = scenario, geometry_hash
-        self._zeta, self._omega_n = zeta, omega_n
-        self._df_cache: tuple[np.ndarray, np.ndarray] | None = None
+        return K, E, Kff, Kff_payout
+
+    def estimator_model(self) -> KalmanModel | None:
+        """The noise-independent part of the Kalman design (computed once; ``None`` for
+        a design without a filter)."""
+        return self._once("estimator", self._estimator)  # type: ignore[return-value]
+
+    def _estimator(self) -> KalmanModel | None:
+        if not self.kind.estimates:
+            return None
+        model, m, n_aug = self.model, self._m, self._n_aug
+        Cz = measurement_matrix(self._tether[3], m)
+        Wu = np.zeros((n_aug, n_aug))
+        iu = n_aug - 3 * m + 2 + 3 * np.arange(m)  # the u_i winch states
+        Wu[iu, iu] = self._payout_noise
+        return kalman_model(model.A, model.B, model.G, Cz, shaping=self._shaping,
+                            state_noise=Wu, rate_hz=self.rate_hz)
 
     def design(self, *, sigma_gps: float = 0.005, sigma_u: float = 0.001) -> GainSet:
         """The gain set for measurement noise ``σ_GPS``, ``σ_u`` [m] (eq. 6.16)."""
-        kind, m, n_aug, K, shaping = self.kind, self._m, self._n_aug, self.K, self._shaping
+        kind, m, n_aug, shaping = self.kind, self._m, self._n_aug, self._shaping
         est: KalmanDesign | None = None
-        if self._kalman is not None:
-            est = kalman_solve(self._kalman, measurement_noise(m, sigma_gps=sigma_gps,
-                                                               sigma_u=sigma_u))
-            if (kind is DesignKind.LQG and self._disturbance_feedback
-                    and est.A.shape[0] > n_aug):
-                K = self._df_gain(est)
+        km = self.estimator_model()
+        if km is not None:
+            est = kalman_solve(km, measurement_noise(m, sigma_gps=sigma_gps, sigma_u=sigma_u))
+        K, E, Kff, Kff_payout = self.regulator()
+        if (est is not None and kind is DesignKind.LQG and self._disturbance_feedback
+                and est.A.shape[0] > n_aug):
+            K = self._once("df", lambda: _disturbance_feedback_gain(
+                est, self.model.C, self._Q_y, self._R, self._Qx, K))  # type: ignore[assignment]
         shaping_notes = [{k: (None if isinstance(v, float) and np.isnan(v) else v)
                           for k, v in vars(s).items()} for s in shaping] if shaping else None
         notes = {"shaping": shaping_notes,
-                 "lqr_max_abs_eig": float(np.max(np.abs(self._E))),
+                 "lqr_max_abs_eig": float(np.max(np.abs(E))),
                  "payout_noise": self._payout_noise, "accel_weight": self._accel_weight,
                  "disturbance_feedback": bool(K.shape[1] > n_aug)}
         r_op = np.asarray(self._platform_position, dtype=float).reshape(3)
@@ -250,8 +283,8 @@ class GainDesigner:
              else np.asarray(self._winch_positions, float))
         return GainSet(
             controller=kind.value, rate_hz=self.rate_hz,
-            K=K if kind.has_state_feedback else np.zeros((0, 0)), Kff=self.Kff,
-            Kff_payout=self.Kff_payout,
+            K=K if kind.has_state_feedback else np.zeros((0, 0)), Kff=Kff,
+            Kff_payout=Kff_payout,
             Ad=est.A if est else np.zeros((0, 0)), Bd=est.B if est else np.zeros((0, 0)),
             Cz=est.C if est else np.zeros((0, 0)), M=est.M if est else np.zeros((0, 0)),
             P=est.P if est else np.zeros((0, 0)),
@@ -261,15 +294,6 @@ class GainDesigner:
             winch_zeta=self._zeta, winch_omega_n=self._omega_n, n_aug=n_aug,
             notes=json.dumps(notes),
         )
-
-    def _df_gain(self, est: KalmanDesign) -> np.ndarray:
-        """``[K_x K_s]`` of :func:`_disturbance_feedback_gain`; its inputs (the
-        estimator's ``A, B``) do not depend on the noise, so it is solved once."""
-        if self._df_cache is None or self._df_cache[0] is not est.A:
-            K = _disturbance_feedback_gain(est, self.model.C, self._Q_y, self._R, self._Qx,
-                                           self.K)
-            self._df_cache = (est.A, K)
-        return self._df_cache[1]
 
 
 def _disturbance_feedback_gain(est: KalmanDesign, C: np.ndarray, Q_y: np.ndarray,

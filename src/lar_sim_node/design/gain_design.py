@@ -33,6 +33,7 @@ import math
 import os
 import time
 from collections.abc import Mapping
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -198,7 +199,11 @@ def auto_detune(
     ``σ(u̇_c) ≤ NOISE_BUDGET[0]·max_speed`` [m/s] and the σ of the command's change over
     0.1 s ≤ ``NOISE_BUDGET[1]·max_accel`` [m/s²] on every winch. Bisection over
     :data:`_DETUNE_FACTORS` (four designs), assuming larger factors are quieter (they
-    are: the filter trusts the GPS less).
+    are: the filter trusts the GPS less). On a machine with several cores the search
+    probes two factors at a time (splitting the bracket in three, the same boundary under
+    that assumption) in threads; the LQR, the feedforward and the estimator model are
+    computed once for all factors (:class:`~lar_controller.design.pipeline.GainDesigner`),
+    so each probe costs one Kalman filter and one Lyapunov equation.
 
     Returns
     -------
@@ -220,7 +225,8 @@ def auto_detune(
     shaping = opt.shaping or TABLE_6_3
     designer = _designer(sc, kind, rate, lm, opt)  # LQR, feedforward, estimator model: once
     plant = loop_plant(m["A"], m["B"], m["G"], m["C"], rate_hz=rate, zeta=sc.winch.zeta,
-                       omega_n=sc.winch.omega_n, shaping=shaping)
+                       omega_n=sc.winch.omega_n, shaping=shaping,
+                       discrete=(designer.Ad, designer.Bd, designer.Gd))
     tried: dict[int, tuple[GainSet, dict[str, object]]] = {}
 
     def attempt(k: int) -> tuple[GainSet, dict[str, object]]:
@@ -243,12 +249,20 @@ def auto_detune(
         return tried[k]
 
     lo, hi = -1, len(_DETUNE_FACTORS)  # virtual: factor index lo fails, hi passes
-    while hi - lo > 1:  # first passing index, ~4 designs
-        mid = (lo + hi) // 2
-        if attempt(mid)[1]["ok"]:
-            hi = mid
-        else:
-            lo = mid
+    workers = _detune_workers()
+    with ThreadPoolExecutor(workers) as pool:
+        if workers > 1:  # the LQR beside the first filter (LAPACK releases the GIL)
+            started = [pool.submit(designer.regulator), pool.submit(designer.estimator_model)]
+        while hi - lo > 1:  # ~4 designs in 2 rounds of 2 (2 cores), 4 rounds of 1 (1 core)
+            probes = _probes(lo, hi, workers)
+            for k, (_, rep) in zip(probes, pool.map(attempt, probes), strict=True):
+                if rep["ok"]:
+                    hi = k
+                    break
+                lo = k
+        if workers > 1:
+            for f in started:
+                f.result()
     if hi == len(_DETUNE_FACTORS):
         rep = tried[hi - 1][1]
         raise LarError(
@@ -258,6 +272,25 @@ def auto_detune(
             f"{rep.get('command_change_std_mps2', float('nan')):.2f} m/s^2 against "
             f"{v_max:.3f}, {a_max:.2f}); lower --q or raise --accel-weight")
     return tried[hi]
+
+
+def _detune_workers() -> int:
+    """Threads of the detuning search: 2 when the process may use 2 cores or more."""
+    try:
+        cores = len(os.sched_getaffinity(0))
+    except (AttributeError, OSError):  # not Linux
+        cores = os.cpu_count() or 1
+    return 2 if cores >= 2 else 1
+
+
+def _probes(lo: int, hi: int, n: int) -> list[int]:
+    """Up to ``n`` factor indices strictly inside ``(lo, hi)``, splitting it evenly
+    (``n = 1``: the midpoint of plain bisection)."""
+    if n == 1:
+        return [(lo + hi) // 2]
+    span = hi - lo
+    return sorted({min(hi - 1, max(lo + 1, lo + round(span * (i + 1) / (n + 1))))
+                   for i in range(n)})
 
 
 def _designer(sc: Scenario, kind: str, rate: float, lm: LinearModel,
