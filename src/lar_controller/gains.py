@@ -172,6 +172,81 @@ class GainSet:
         np.savez(path, meta=np.array(json.dumps(meta)), **arrays)  # type: ignore[arg-type]
         return path
 
+    def save_mat(self, path: str | Path) -> Path:
+        """Write the set as a MATLAB ``.mat`` file (``scipy.io.savemat``; ``.mat`` appended
+        if missing): one variable per matrix, the scalars and strings as variables of
+        the same names, ``notes`` as its JSON text. For MATLAB users of the thesis'
+        tools (``load('gains.mat')``); :meth:`load` reads ``.npz`` only."""
+        import scipy.io
+
+        path = Path(path)
+        if path.suffix != ".mat":
+            path = path.with_name(path.name + ".mat")
+        data: dict[str, object] = {f.name: getattr(self, f.name) for f in fields(self)}
+        data = {k: (np.asarray(v, dtype=float) if k in _ARRAYS else v) for k, v in data.items()}
+        data["format_version"] = FORMAT_VERSION
+        scipy.io.savemat(path, data, oned_as="column")
+        return path
+
+    def compensator_ss(self, *, feedforward: bool | None = None) -> object:
+        """The LQG compensator as a discrete python-control ``StateSpace`` (``dt = 1/rate``).
+
+        State ``x̂⁻`` (the prior estimate), input the measurement deviation
+        ``z = [platform position − r_op; payouts]`` [m], output the commanded payout
+        rate ``u̇_c`` [m/s] — exactly the update of :mod:`lar_controller.laws.lqg`
+        without the drive limits::
+
+            x̂ = (I − M C_z) x̂⁻ + M z,   u̇_c = −K x̂ (− K_ff w),   x̂⁻' = A_D x̂ + B_D u̇_c
+
+        so ``A_c = (A_D − B_D K)(I − M C_z)``, ``B_c = (A_D − B_D K) M``,
+        ``C_c = −K (I − M C_z)``, ``D_c = −K M`` (``K`` padded with zeros on the
+        shaping states it does not act on). The output already carries the minus sign
+        of ``u = −K x̂``: close the loop with ``control.feedback(plant, comp, sign=1)``.
+
+        Parameters
+        ----------
+        feedforward : bool, optional, keyword-only
+            Add the leash-force inputs ``w_x, w_y, w_z`` [m/s²] (the deviation per unit
+            platform mass, eq. 6.2) through ``D = −K_ff`` (eq. 6.33). Default: when the
+            set has a feedforward gain.
+
+        Returns
+        -------
+        control.StateSpace
+            Inputs ``z_x, z_y, z_z, z_u1 …`` (+ ``w_x, w_y, w_z``), outputs
+            ``udot_c1 …``, states ``xhat0 …``; named ``"<controller>_compensator"``.
+
+        Raises
+        ------
+        ControllerConfigError
+            The set has no estimator (``lqr``, ``ff_pid``): its law is static.
+        """
+        import control
+
+        if not self.has_estimator or self.K.size == 0:
+            msg = (f"compensator_ss: {self.controller!r} gains have no Kalman estimator "
+                   "(lqg or ff_lqg needed)")
+            raise ControllerConfigError(msg)
+        n_e, n_z = self.M.shape
+        m = self.K.shape[0]
+        Kx = np.hstack([self.K, np.zeros((m, n_e - self.K.shape[1]))])
+        T_e = np.eye(n_e) - self.M @ self.Cz
+        F = self.Ad - self.Bd @ Kx
+        A, B, C, D = F @ T_e, F @ self.M, -Kx @ T_e, -Kx @ self.M
+        inputs = ["z_x", "z_y", "z_z"] + [f"z_u{i + 1}" for i in range(n_z - 3)]
+        ff = self.has_feedforward if feedforward is None else bool(feedforward)
+        if ff:
+            if not self.has_feedforward:
+                msg = f"compensator_ss: {self.controller!r} gains have no feedforward gain"
+                raise ControllerConfigError(msg)
+            B = np.hstack([B, -self.Bd @ self.Kff])
+            D = np.hstack([D, -self.Kff])
+            inputs += ["w_x", "w_y", "w_z"]
+        return control.ss(A, B, C, D, 1.0 / self.rate_hz, inputs=inputs,
+                          outputs=[f"udot_c{i + 1}" for i in range(m)],
+                          states=[f"xhat{i}" for i in range(n_e)],
+                          name=f"{self.controller}_compensator")
+
     @classmethod
     def load(cls, path: str | Path) -> GainSet:
         """Read a set written by :meth:`save`.

@@ -82,10 +82,46 @@ class LinearModel:
                             w0=self.w0, platform_rows=self.platform_rows,
                             winch_positions=self.winch_positions,
                             platform_position=self.platform_position,
-                            meta_json=np.array(json.dumps({
-                                "mode": self.mode, "scenario": self.scenario,
-                                "geometry_hash": self.geometry_hash,
-                                "platform_mass": self.platform_mass})))
+                            meta_json=np.array(json.dumps(self._meta())))
+
+
+    def _meta(self) -> dict[str, object]:
+        return {"mode": self.mode, "scenario": self.scenario,
+                "geometry_hash": self.geometry_hash, "platform_mass": self.platform_mass}
+
+    def save_mat(self, path: str) -> None:
+        """Write the matrices, the operating point and the metadata as a MATLAB ``.mat``
+        file (``scipy.io.savemat``): variables ``A, B, G, C, x0, w0, platform_rows``
+        (1-based, as MATLAB indexes), ``winch_positions, platform_position`` and
+        ``mode, scenario, geometry_hash, platform_mass``."""
+        import scipy.io
+
+        scipy.io.savemat(path, {"A": self.A, "B": self.B, "G": self.G, "C": self.C,
+                                "x0": self.x0, "w0": self.w0,
+                                "platform_rows": self.platform_rows + 1,
+                                "winch_positions": self.winch_positions,
+                                "platform_position": self.platform_position, **self._meta()},
+                         oned_as="column")
+
+    def to_ss(self) -> object:
+        """The model as a continuous python-control ``StateSpace`` (eq. 3.32 / 6.1).
+
+        Inputs ``u1 … u_m`` — the change of each bottom element's unstretched length
+        [m] (eq. 3.25) — then ``w_x, w_y, w_z``, the leash force deviation at the
+        platform [N] (``G``; divide by ``platform_mass`` for eq. 6.2's m/s²); outputs
+        ``x, y, z``, the platform position deviation [m]; ``D = 0``. States are named
+        ``x0 …`` in the model's order (the platform's at :attr:`platform_rows`). The
+        winch dynamics of eqs. 6.3–6.8 are not in it; see docs/control.md for closing
+        the loop with a :meth:`lar_controller.gains.GainSet.compensator_ss`.
+        """
+        import control
+
+        m = self.B.shape[1]
+        return control.ss(self.A, np.hstack([self.B, self.G]), self.C,
+                          np.zeros((3, m + 3)),
+                          inputs=[f"u{i + 1}" for i in range(m)] + ["w_x", "w_y", "w_z"],
+                          outputs=["x", "y", "z"], states=[f"x{i}" for i in range(self.n_states)],
+                          name=f"{self.scenario}_{self.mode}")
 
 
 def geometry_hash(sc: Scenario) -> str:

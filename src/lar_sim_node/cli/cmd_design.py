@@ -67,6 +67,10 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
                         "default the LQR also acts on the estimated disturbance states")
     p.add_argument("--out", type=Path, metavar="GAINS",
                    help="gain-set file (default: <scenario>_<kind>_<rate>hz.npz here)")
+    p.add_argument("--format", choices=["npz", "mat"], default=None,
+                   help="file format of --out: the gain-set .npz (what the controllers read), "
+                        "or MATLAB .mat (scipy.io.savemat; for MATLAB users, not readable by "
+                        "the controllers); default from the suffix of --out")
     p.add_argument("--cache", action="store_true",
                    help="write into the automatic-gains cache used by 'controller.gains: "
                         "auto' instead (default designs only)")
@@ -104,6 +108,10 @@ def run(args: argparse.Namespace) -> int:
     rate = float(sc.controller.get("rate_hz", 10.0)) if args.rate is None else args.rate  # type: ignore[arg-type]
     if not (np.isfinite(rate) and rate > 0):
         raise LarConfigError(f"--rate must be > 0 Hz, got {rate}")
+    fmt = args.format or ("mat" if args.out is not None and args.out.suffix == ".mat"
+                          else "npz")
+    if args.cache and fmt == "mat":
+        raise LarConfigError("--cache stores .npz gain sets only (no --format mat)")
     if args.cache and (args.out is not None or opt != DesignOptions()):
         raise LarConfigError("--cache stores the default design only (no --out, --q, --r, "
                              "--accel-weight, --sigma-gps, --payout-noise, --shaping or "
@@ -115,14 +123,15 @@ def run(args: argparse.Namespace) -> int:
         out = cache_path(sc, args.controller, rate_hz=rate, options=opt)
         out.parent.mkdir(parents=True, exist_ok=True)
     else:
-        out = args.out or Path(f"{sc.name}_{args.controller}_{rate:g}hz.npz")
-    path = gains.save(out)
+        out = args.out or Path(f"{sc.name}_{args.controller}_{rate:g}hz.{fmt}")
+    path = gains.save_mat(out) if fmt == "mat" else gains.save(out)
     result: dict[str, object] = {
         "scenario": sc.name, "controller": args.controller, "rate_hz": rate,
         "geometry_hash": gains.geometry_hash, "n_states": lm.n_states, "n_aug": gains.n_aug,
         "Q_y_diag": np.diag(gains.Q_y).tolist(), "R_diag": np.diag(gains.R).tolist(),
         "operating_point_m": lm.platform_position.tolist(),
-        "leash_force_N": lm.w0.tolist(), "design_s": t_design, "out": str(path)}
+        "leash_force_N": lm.w0.tolist(), "design_s": t_design, "out": str(path),
+        "format": fmt}
     if gains.has_estimator:
         result["sigma_gps_design_m"] = gains.sigma_gps  # auto detuning: notes.auto_detune
     if gains.K.size:

@@ -22,7 +22,11 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
                                    "the aerostat (186 states).")
     add_scenario_arguments(p)
     p.add_argument("--full", action="store_true", help="complete model with the aerostat")
-    p.add_argument("--out", type=Path, help="save A, B, G, C, x0 to this .npz")
+    p.add_argument("--out", type=Path, help="save A, B, G, C, x0 to this file (.npz, or .mat "
+                   "with --format mat)")
+    p.add_argument("--format", choices=["npz", "mat"], default=None,
+                   help="file format of --out: NumPy .npz, or MATLAB .mat (scipy.io.savemat); "
+                        "default from the suffix of --out (.mat: mat, else npz)")
     p.add_argument("--fmax", type=positive_float, default=2.0,
                    help="list modes up to this frequency [Hz]")
     p.add_argument("--json", action="store_true", help="print JSON")
@@ -42,7 +46,12 @@ def run(args: argparse.Namespace) -> int:
     if bounce is not None:
         out["vertical_mode"] = bounce
     if args.out:
-        lm.save(str(args.out))
+        fmt = args.format or ("mat" if args.out.suffix == ".mat" else "npz")
+        if fmt == "mat":
+            lm.save_mat(str(args.out))
+        else:
+            lm.save(str(args.out))
         out["out"] = str(args.out)
+        out["format"] = fmt
     emit(out, args.json)
     return 0

@@ -119,3 +119,53 @@ def test_linearize_is_the_plain_kernel_central_difference_bit_for_bit(scenario, 
         e = np.zeros(nt)
         e[j] = d
         np.testing.assert_array_equal(lm.B[:, j], (f(x0, u0 + e) - f(x0, u0 - e)) / (2 * d))
+
+
+def _winch_ss(lm, ct):
+    """The eq. 6.3 winches (ζ = 0.44, ω_n = 200 rad/s) as a python-control system
+    from the commands ``udot_c*`` to the payouts ``u*`` (the names of ``to_ss``)."""
+    from lar_controller.design.augment import winch_model
+
+    m = lm.B.shape[1]
+    Aw, Bw, Cw = winch_model(m)
+    return ct.ss(Aw, Bw, Cw, 0, inputs=[f"udot_c{i + 1}" for i in range(m)],
+                 outputs=[f"u{i + 1}" for i in range(m)], name="winches")
+
+
+def test_python_control_loop_of_to_ss_and_compensator_has_the_closed_loop_eigenvalues(
+        sym_linear) -> None:
+    """The real 168-state model as ``control.StateSpace`` with named signals: winches and
+    tethers connected by name, sampled (ZOH), closed with the LQG compensator by
+    ``ct.feedback`` — the eigenvalues of ``lqg_closed_loop`` (the project's own check)."""
+    import control as ct
+
+    from lar_controller.design.closed_loop import lqg_closed_loop
+    from lar_controller.design.pipeline import design_gains
+    from lar_sim_node.design.gain_design import design_model
+
+    lm = sym_linear
+    P = lm.to_ss()
+    assert P.input_labels == ["u1", "u2", "u3", "w_x", "w_y", "w_z"]
+    assert P.output_labels == ["x", "y", "z"] and P.nstates == 168 and P.isctime()
+    dm = design_model(lm)
+    gains = design_gains("ff_lqg", **dm, rate_hz=10.0, platform_position=lm.platform_position,
+                         leash_force=lm.w0, platform_mass=lm.platform_mass,
+                         Q_y=1e3 * np.eye(3), sigma_gps=0.01)
+    m = lm.B.shape[1]
+    names_z = ["x", "y", "z"] + [f"u{i + 1}" for i in range(m)]
+    plant = ct.interconnect([_winch_ss(lm, ct), P], inputs=[f"udot_c{i + 1}" for i in range(m)],
+                            outputs=names_z, ignore_inputs=["w_x", "w_y", "w_z"])
+    Pd = ct.c2d(plant, 0.1, method="zoh")
+    K = gains.compensator_ss(feedforward=False)
+    assert K.dt == pytest.approx(0.1) and K.input_labels[:4] == ["z_x", "z_y", "z_z", "z_u1"]
+    loop = ct.feedback(Pd, K, sign=1)  # the compensator's output is already −K x̂
+    ours = np.linalg.eigvals(lqg_closed_loop(gains, dm["A"], dm["B"], dm["G"], dm["C"]))
+    theirs = np.linalg.eigvals(loop.A)
+    assert theirs.shape == ours.shape
+    # same spectrum: each of ours has one of theirs within 1e-7 (eigenvalues of a
+    # 358-state matrix built two ways; the ZOH differs by the order of summation only)
+    d = np.abs(ours[:, None] - theirs[None, :]).min(axis=1)
+    assert np.max(d) < 1e-7, np.max(d)
+    assert np.max(np.abs(theirs)) < 1.0  # and the loop is stable
+    _, zeta, _ = ct.damp(loop, doprint=False)  # python-control reads the modes too
+    assert np.all(zeta > 0)

@@ -188,3 +188,27 @@ def test_auto_detune_names_the_budget_it_cannot_meet(monkeypatch: pytest.MonkeyP
     monkeypatch.setattr(gd, "NOISE_BUDGET", (1e-6, 1e-6))  # no loop is that quiet
     with pytest.raises(LarError, match=r"even 64 x the GPS noise .* over budget"):
         gd.design_for_scenario(load_scenario(REF), "lqg")
+
+
+def test_design_and_linearize_write_matlab_files(tmp_path: Path,
+                                                 ff_pid_gains: tuple[Path, dict]) -> None:
+    """``--format mat`` (and a ``.mat`` suffix) write MATLAB files with the same numbers."""
+    import contextlib
+    import io
+
+    import scipy.io
+
+    buf = io.StringIO()
+    with contextlib.redirect_stdout(buf):
+        assert main(["design", str(REF), "--controller", "ff_pid", "--out",
+                     str(tmp_path / "g"), "--format", "mat", "--json"]) == 0
+        assert main(["linearize", str(REF), "--out", str(tmp_path / "lm.mat"), "--json"]) == 0
+    mat = scipy.io.loadmat(tmp_path / "g.mat")
+    npz = GainSet.load(ff_pid_gains[0])
+    np.testing.assert_array_equal(mat["Kff"], npz.Kff)
+    np.testing.assert_array_equal(mat["Kff_payout"], npz.Kff_payout)
+    assert str(mat["controller"][0]) == "ff_pid"
+    lm = scipy.io.loadmat(tmp_path / "lm.mat")
+    assert lm["A"].shape == (168, 168) and lm["B"].shape == (168, 3)
+    np.testing.assert_array_equal(lm["platform_rows"].ravel(), [163, 164, 165, 166, 167, 168])
+    assert str(lm["geometry_hash"][0]) == npz.geometry_hash
