@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 
+from lar_msgs.errors import UserError
 from lar_sim_node.cli.common import emit
 
 __all__ = ["register"]
@@ -21,6 +22,10 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
                    choices=["core", "graph", "design", "record", "studies"])
     p.add_argument("--seconds", type=float, default=None,
                    help="simulated seconds to time (default 20; studies: 240 per case)")
+    p.add_argument("--compare", action="store_true",
+                   help="core: also run MoorDyn (pip moordyn, dev extra) on the same three "
+                        "tethers and end motions at its stable step, and print our/its "
+                        "real-time factor")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=run)
 
@@ -28,10 +33,18 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
 def run(args: argparse.Namespace) -> int:
     seconds = args.seconds if args.seconds is not None else (240.0 if args.what == "studies"
                                                              else 20.0)
+    if args.compare and args.what != "core":
+        raise UserError(f"--compare goes with 'lar bench core', not {args.what!r}")
     if args.what == "core":
         from lar_sim_node.bench.core import bench_core
 
+        if args.compare:
+            from lar_sim_node.bench.compare import compare, require_moordyn
+
+            require_moordyn()  # before the long core run
         result: dict[str, object] = dict(bench_core(seconds))
+        if args.compare:
+            result.update({f"compare_{k}": v for k, v in compare(seconds).items()})
     elif args.what == "graph":
         from lar_sim_node.bench import graph as bench_graph
         result = dict(bench_graph.run(json=args.json))
