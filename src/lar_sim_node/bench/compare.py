@@ -89,7 +89,7 @@ class MoorDynModel:
         md = require_moordyn()
         with quiet_stdout():
             system = md.Create(str(self.path))  # type: ignore[attr-defined]
-            md.SetVerbosity(system, 0)  # type: ignore[attr-defined]
+            md.SetVerbosity(system, md.LEVEL_NONE)  # type: ignore[attr-defined]
         return system
 
     def init(self, system: object, position: np.ndarray | None = None,
@@ -185,13 +185,14 @@ def _run_moordyn(model: MoorDynModel, motion: np.ndarray, velocity: np.ndarray,
         T0 = model.fairlead_tensions(system)
         t0, c0 = time.perf_counter(), time.process_time()
         ok = True
-        for k in range(1, len(motion)):
-            f = md.Step(system, motion[k] - shift, velocity[k], (k - 1) * step,  # type: ignore[attr-defined]
-                        step)
-            if k % 100 == 0 and not (np.all(np.isfinite(f))
-                                     and np.all(model.fairlead_tensions(system) < 5 * T0)):
-                ok = False
-                break
+        with quiet_stdout():  # its core prints the time at every step, even at LEVEL_NONE
+            for k in range(1, len(motion)):
+                f = md.Step(system, motion[k] - shift, velocity[k],  # type: ignore[attr-defined]
+                            (k - 1) * step, step)
+                if k % 100 == 0 and not (np.all(np.isfinite(f))
+                                         and np.all(model.fairlead_tensions(system) < 5 * T0)):
+                    ok = False
+                    break
         wall, cpu = time.perf_counter() - t0, time.process_time() - c0
     except RuntimeError:  # MoorDyn throws on NaN states
         return float("nan"), float("nan"), False
@@ -260,6 +261,7 @@ def compare(seconds: float = 10.0, rounds: int = 2) -> dict[str, object]:
                 raise UserError(f"MoorDyn went unstable at {dt_md * 1e3:.3g} ms over "
                                 f"{sim:g} s (stable over the 2 s trial)")
             theirs.append((sim / wall, sim / cpu))
+        scheme = str(_time_scheme(model))
     finally:
         model.close()
     rtf, rtf_cpu = max(o[0] for o in ours), max(o[1] for o in ours)
@@ -270,7 +272,7 @@ def compare(seconds: float = 10.0, rounds: int = 2) -> dict[str, object]:
             "ours_rk4_step_ms": plant.dt / max(sub, 1) * 1e3, "ours_rtf": rtf,
             "ours_rtf_cpu": rtf_cpu, "moordyn_version": getattr(md, "__version__",
                                                                  MOORDYN_VERSION),
-            "moordyn_time_scheme": str(_time_scheme(model)), "moordyn_step_ms": dt_md * 1e3,
+            "moordyn_time_scheme": scheme, "moordyn_step_ms": dt_md * 1e3,
             "moordyn_rtf": md_rtf, "moordyn_rtf_cpu": md_cpu,
             "ratio_rtf": rtf / md_rtf, "ratio_rtf_cpu": rtf_cpu / md_cpu}
 
@@ -278,8 +280,10 @@ def compare(seconds: float = 10.0, rounds: int = 2) -> dict[str, object]:
 def _time_scheme(model: MoorDynModel) -> object:
     md = require_moordyn()
     system = model.create()
-    try:
-        return md.GetTimeScheme(system)  # type: ignore[attr-defined]
+    try:  # moordyn.GetTimeScheme of 2.7.2 drops the value: ask its C module
+        import cmoordyn
+
+        return cmoordyn.get_tscheme(system)
     except Exception:  # informative only
         return "default"
     finally:
