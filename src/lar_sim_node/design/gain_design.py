@@ -275,12 +275,23 @@ def auto_detune(
 
 
 def _detune_workers() -> int:
-    """Threads of the detuning search: 2 when the process may use 2 cores or more."""
+    """Threads of the detuning search: ``LAR_DESIGN_THREADS`` (1 or 2) if set; else 2 when
+    the process may use 2 cores or more and they are not already busy (1-minute load
+    average below the core count: on an overloaded machine the two threads and their
+    BLAS threads only contend), else 1. Either way the same gains (see
+    :func:`auto_detune`)."""
+    env = os.environ.get("LAR_DESIGN_THREADS", "").strip()
+    if env in ("1", "2"):
+        return int(env)
     try:
         cores = len(os.sched_getaffinity(0))
     except (AttributeError, OSError):  # not Linux
         cores = os.cpu_count() or 1
-    return 2 if cores >= 2 else 1
+    try:
+        busy = os.getloadavg()[0] >= cores
+    except OSError:
+        busy = False
+    return 2 if cores >= 2 and not busy else 1
 
 
 def _probes(lo: int, hi: int, n: int) -> list[int]:
