@@ -127,12 +127,14 @@ def _solve_chain(A: np.ndarray, B: np.ndarray, L: float, N: int, line: LineParam
     every element taut on the way (low-tension, high-drag tethers, e.g. flight 2).
     """
     lu = np.full(N, L / N)
-    cat = _catenary_nodes(A, B, L, N, line, g)
-    starts = [guess, cat] if guess is not None else [cat]
-    for start in starts:
-        P = _newton_chain(A, B, lu, N, line, rho, g, wind, start)
+    if guess is not None:  # the catenary only when the warm start fails (it rarely does)
+        P = _newton_chain(A, B, lu, N, line, rho, g, wind, guess)
         if P is not None:
             return P, _chain(P, lu, line, rho, g, wind)[1]
+    cat = _catenary_nodes(A, B, L, N, line, g)
+    P = _newton_chain(A, B, lu, N, line, rho, g, wind, cat)
+    if P is not None:
+        return P, _chain(P, lu, line, rho, g, wind)[1]
     P = cat
     for frac in (0.25, 0.5, 0.75, 1.0):
         scale = math.sqrt(frac)
