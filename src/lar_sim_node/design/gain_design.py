@@ -33,13 +33,14 @@ import math
 import os
 import time
 from collections.abc import Mapping
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from lar_controller.design.gauss_markov import TABLE_6_3, GaussMarkov
-from lar_controller.design.pipeline import DEFAULT_WEIGHTS, design_gains
+from lar_controller.design.pipeline import DEFAULT_WEIGHTS, GainDesigner
 from lar_controller.errors import ControllerError
 from lar_controller.gains import DesignKind, GainSet, check_compatible
 from lar_controller.registry import CONTROLLERS
@@ -199,7 +200,11 @@ def auto_detune(
     ``σ(u̇_c) ≤ NOISE_BUDGET[0]·max_speed`` [m/s] and the σ of the command's change over
     0.1 s ≤ ``NOISE_BUDGET[1]·max_accel`` [m/s²] on every winch. Bisection over
     :data:`_DETUNE_FACTORS` (four designs), assuming larger factors are quieter (they
-    are: the filter trusts the GPS less).
+    are: the filter trusts the GPS less). On a machine with several cores the search
+    probes two factors at a time (splitting the bracket in three, the same boundary under
+    that assumption) in threads; the LQR, the feedforward and the estimator model are
+    computed once for all factors (:class:`~lar_controller.design.pipeline.GainDesigner`),
+    so each probe costs one Kalman filter and one Lyapunov equation.
 
     Returns
     -------
@@ -212,21 +217,26 @@ def auto_detune(
     LarError
         Even 64 × the GPS noise leaves the loop over budget (or unstable).
     """
-    from lar_controller.design.closed_loop import lqg_command_std
+    from lar_controller.design.closed_loop import loop_plant, lqg_command_std
 
     true = max(sc.simulation.gps_sigma, _SIGMA_FLOOR)
     su = float(opt.sigma_u)  # type: ignore[arg-type]
     v_max, a_max = NOISE_BUDGET[0] * sc.winch.max_speed, NOISE_BUDGET[1] * sc.winch.max_accel
     m = design_model(lm)
+    shaping = opt.shaping or TABLE_6_3
+    designer = _designer(sc, kind, rate, lm, opt)  # LQR, feedforward, estimator model: once
+    plant = loop_plant(m["A"], m["B"], m["G"], m["C"], rate_hz=rate, zeta=sc.winch.zeta,
+                       omega_n=sc.winch.omega_n, shaping=shaping,
+                       discrete=(designer.Ad, designer.Bd, designer.Gd))
     tried: dict[int, tuple[GainSet, dict[str, object]]] = {}
 
     def attempt(k: int) -> tuple[GainSet, dict[str, object]]:
         if k not in tried:
             f = _DETUNE_FACTORS[k]
-            g = _design(sc, kind, rate, lm, dataclasses.replace(opt, sigma_gps=f * true))
+            g = _finish(sc, kind, rate, designer, f * true, su)
             try:
                 st = lqg_command_std(g, m["A"], m["B"], m["G"], m["C"], sigma_gps=true,
-                                     sigma_u=su, shaping=opt.shaping or TABLE_6_3)
+                                     sigma_u=su, shaping=shaping, plant=plant)
                 sv, sa = st["command_mps"], st["change_mps2"]
                 ok = bool(np.all(sv <= v_max) and np.all(sa <= a_max))
                 rep = {"factor": f, "sigma_gps_design": f * true,
@@ -240,12 +250,20 @@ def auto_detune(
         return tried[k]
 
     lo, hi = -1, len(_DETUNE_FACTORS)  # virtual: factor index lo fails, hi passes
-    while hi - lo > 1:  # first passing index, ~4 designs
-        mid = (lo + hi) // 2
-        if attempt(mid)[1]["ok"]:
-            hi = mid
-        else:
-            lo = mid
+    workers = _detune_workers()
+    with ThreadPoolExecutor(workers) as pool:
+        if workers > 1:  # the LQR beside the first filter (LAPACK releases the GIL)
+            started = [pool.submit(designer.regulator), pool.submit(designer.estimator_model)]
+        while hi - lo > 1:  # ~4 designs in 2 rounds of 2 (2 cores), 4 rounds of 1 (1 core)
+            probes = _probes(lo, hi, workers)
+            for k, (_, rep) in zip(probes, pool.map(attempt, probes), strict=True):
+                if rep["ok"]:
+                    hi = k
+                    break
+                lo = k
+        if workers > 1:
+            for f in started:
+                f.result()
     if hi == len(_DETUNE_FACTORS):
         rep = tried[hi - 1][1]
         raise LarError(
@@ -257,22 +275,67 @@ def auto_detune(
     return tried[hi]
 
 
-def _design(sc: Scenario, kind: str, rate: float, lm: LinearModel,
-            opt: DesignOptions) -> GainSet:
-    """One call of :func:`design_gains` with resolved options (σ_GPS given)."""
+def _detune_workers() -> int:
+    """Threads of the detuning search: ``LAR_DESIGN_THREADS`` (1 or 2) if set; else 2 when
+    the process may use 2 cores or more and they are not already busy (1-minute load
+    average below the core count: on an overloaded machine the two threads and their
+    BLAS threads only contend), else 1. Either way the same gains (see
+    :func:`auto_detune`)."""
+    env = os.environ.get("LAR_DESIGN_THREADS", "").strip()
+    if env in ("1", "2"):
+        return int(env)
     try:
-        return design_gains(
+        cores = len(os.sched_getaffinity(0))
+    except (AttributeError, OSError):  # not Linux
+        cores = os.cpu_count() or 1
+    try:
+        busy = os.getloadavg()[0] >= cores
+    except OSError:
+        busy = False
+    return 2 if cores >= 2 and not busy else 1
+
+
+def _probes(lo: int, hi: int, n: int) -> list[int]:
+    """Up to ``n`` factor indices strictly inside ``(lo, hi)``, splitting it evenly
+    (``n = 1``: the midpoint of plain bisection)."""
+    if n == 1:
+        return [(lo + hi) // 2]
+    span = hi - lo
+    return sorted({min(hi - 1, max(lo + 1, lo + round(span * (i + 1) / (n + 1))))
+                   for i in range(n)})
+
+
+def _designer(sc: Scenario, kind: str, rate: float, lm: LinearModel,
+              opt: DesignOptions) -> GainDesigner:
+    """The noise-independent stage of :func:`design_gains` with resolved options."""
+    try:
+        return GainDesigner(
             kind, **design_model(lm), rate_hz=rate,
             platform_position=lm.platform_position, leash_force=lm.w0,
             platform_mass=lm.platform_mass, winch_positions=lm.winch_positions,
             scenario=sc.name, geometry_hash=lm.geometry_hash,
             Q_y=opt.output_weight(kind), R=opt.r * np.eye(lm.B.shape[1]),
-            shaping=opt.shaping or TABLE_6_3, sigma_gps=float(opt.sigma_gps),  # type: ignore[arg-type]
-            sigma_u=float(opt.sigma_u), zeta=sc.winch.zeta, omega_n=sc.winch.omega_n,  # type: ignore[arg-type]
+            shaping=opt.shaping or TABLE_6_3, zeta=sc.winch.zeta, omega_n=sc.winch.omega_n,
             payout_noise=opt.payout_noise, accel_weight=float(opt.accel_weight),  # type: ignore[arg-type]
             disturbance_feedback=opt.disturbance_feedback)
     except ControllerError as exc:
         raise LarError(f"design {kind} for {sc.name} at {rate:g} Hz: {exc}") from None
+
+
+def _finish(sc: Scenario, kind: str, rate: float, designer: GainDesigner,
+            sigma_gps: float, sigma_u: float) -> GainSet:
+    """The gain set of ``designer`` for the measurement noise ``σ_GPS``, ``σ_u`` [m]."""
+    try:
+        return designer.design(sigma_gps=sigma_gps, sigma_u=sigma_u)
+    except ControllerError as exc:
+        raise LarError(f"design {kind} for {sc.name} at {rate:g} Hz: {exc}") from None
+
+
+def _design(sc: Scenario, kind: str, rate: float, lm: LinearModel,
+            opt: DesignOptions) -> GainSet:
+    """One design (the same as :func:`design_gains`) with resolved options (σ_GPS given)."""
+    return _finish(sc, kind, rate, _designer(sc, kind, rate, lm, opt),
+                   float(opt.sigma_gps), float(opt.sigma_u))  # type: ignore[arg-type]
 
 
 def design_for_scenario(
