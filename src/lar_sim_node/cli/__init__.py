@@ -10,7 +10,16 @@ Every error is one line on stderr. Exit status 2 for a user error: a bad command
 scenario, part file, ``--set`` override, controller name or parameter, wind or topic
 name: ``configuration error``); 1 for the other :class:`~lar_sim_node.errors.LarError` (the
 physics or a node failed); any other exception is a bug, reported with exit status 3
-(``LAR_DEBUG=1`` prints the traceback).
+(``LAR_DEBUG=1`` prints the traceback); Ctrl-C ends any command with exit status 130.
+
+Top-level options: ``--version`` (from the installed package metadata), ``-q`` (warnings
+and errors only, no progress bar) and ``-v`` (debug log lines), see
+:func:`lar_sim_node.cli.common.verbosity_level`.
+
+Start-up cost: building the parser imports every ``cmd_*`` module, so those modules and
+:mod:`lar_sim_node.cli.args` import NumPy, SciPy, numba, python-control, rclpy,
+matplotlib, Ray or rosbags only inside the function that runs the command (the test
+``tests/lar_sim_node/cli/test_startup.py`` checks that ``--help`` imports none of them).
 """
 
 from __future__ import annotations
@@ -25,10 +34,39 @@ from collections.abc import Sequence
 from typing import Any, NoReturn
 
 from lar_msgs.errors import UserError
-from lar_sim_node.cli.common import configure_logging
+from lar_sim_node.cli.common import configure_logging, verbosity_level
 from lar_sim_node.errors import LarError
 
-__all__ = ["LarArgumentParser", "build_parser", "main"]
+__all__ = ["LarArgumentParser", "build_parser", "main", "version"]
+
+DISTRIBUTION = "lar-sim"
+"""Name of the installed distribution whose metadata gives ``lar --version``."""
+
+
+def version() -> str:
+    """The installed version of ``lar-sim`` (:mod:`importlib.metadata`), else
+    ``lar_sim_node.__version__`` (a source tree that was not installed)."""
+    from importlib import metadata
+
+    try:
+        return metadata.version(DISTRIBUTION)
+    except metadata.PackageNotFoundError:
+        import lar_sim_node
+
+        return str(lar_sim_node.__version__)
+
+
+class _VersionAction(argparse.Action):
+    """``--version``: print ``lar <version>`` and exit 0 (the metadata is read only then)."""
+
+    def __init__(self, option_strings: Sequence[str], dest: str = argparse.SUPPRESS,
+                 **kwargs: Any) -> None:
+        super().__init__(option_strings, dest, nargs=0, default=argparse.SUPPRESS, **kwargs)
+
+    def __call__(self, parser: argparse.ArgumentParser, namespace: argparse.Namespace,
+                 values: object, option_string: str | None = None) -> None:
+        print(f"{parser.prog} {version()}")
+        parser.exit(0)
 
 
 class LarArgumentParser(argparse.ArgumentParser):
@@ -68,6 +106,11 @@ def build_parser() -> argparse.ArgumentParser:
         prog="lar",
         description="Simulator of the LAR multi-tethered aerostat positioning system.",
     )
+    parser.add_argument("--version", action=_VersionAction, help="print the version and exit")
+    parser.add_argument("-q", "--quiet", action="count", default=0,
+                        help="only warnings and errors on stderr, no progress bar (-qq: errors)")
+    parser.add_argument("-v", "--verbose", action="count", default=0,
+                        help="also debug log lines on stderr")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     package = importlib.import_module(__name__)
     for info in sorted(pkgutil.iter_modules(package.__path__), key=lambda m: m.name):
@@ -84,6 +127,14 @@ def _one_line(exc: BaseException) -> str:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the ``lar`` command line; returns the process exit status."""
+    try:
+        return _main(argv)
+    except KeyboardInterrupt:  # while the parser is built or before a command started
+        print("lar: interrupted", file=sys.stderr)
+        return 130
+
+
+def _main(argv: Sequence[str] | None) -> int:
     parser = build_parser()
     try:
         args = parser.parse_args(argv)
@@ -92,7 +143,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     if not getattr(args, "func", None):
         parser.print_help()
         return 2
-    configure_logging()
+    configure_logging(verbosity_level(args.quiet, args.verbose))
     try:
         return int(args.func(args) or 0)
     except UserError as exc:

@@ -5,20 +5,41 @@ Each function is an ``argparse`` ``type=``: it takes the option's text and retur
 value, or raises :class:`argparse.ArgumentTypeError` whose message continues the option's
 name (``"must be >= 0, got -1"``); the parser of :mod:`lar_sim_node.cli` prints it as
 ``lar simulate: configuration error: --seed must be >= 0, got -1``.
+
+Values that can only be judged against the scenario (a duration shorter than one
+control period, ``--skip`` past the end of the run, a control rate the multi-rate loop
+cannot run) are checked by the ``check_*`` functions, which each command calls right
+after loading the scenario and before anything is computed or started; they raise
+:class:`~lar_sim_node.errors.LarConfigError` (exit status 2).
+
+This module imports only the standard library at module level (the controller registry
+and the loop inside the functions that need them): the parser of every subcommand is
+built from it on each ``lar`` call, ``lar --help`` included.
 """
 
 from __future__ import annotations
 
 import argparse
 import math
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from lar_sim_node.model.scenario import Scenario
 
 __all__ = [
+    "DESIGN_CHOICES",
+    "LOCALHOST_DOMAINS",
     "REPLAY_CHOICES",
+    "add_scenario_arguments",
+    "check_control_rate",
+    "check_domain",
+    "check_run_window",
     "controller_name",
     "domain_id",
     "nonnegative_float",
     "nonnegative_int",
     "positive_float",
+    "positive_int",
     "positive_seconds",
     "replay_controller",
     "run_seed",
@@ -26,6 +47,17 @@ __all__ = [
 
 #: ``--controller`` words of ``lar replay`` besides the controller names
 REPLAY_CHOICES = ("as-flown", "opposite")
+
+#: ``lar design --controller`` choices: the values of ``lar_controller.gains.DesignKind``
+#: (spelled here so the parser needs no NumPy; a test keeps the two equal)
+DESIGN_CHOICES = ("lqr", "lqg", "ff_lqg", "ff_pid")
+
+#: Domain ids whose DDS ports (7400 + 250·id + offsets, RTPS port mapping) stay outside
+#: Linux' default ephemeral port range 32768–60999 and below 65536: 0–101 and 215–232
+#: (the "About Domain ID" page of the ROS 2 documentation). An id in 102–214 shares its
+#: ports with the ones the kernel hands out to any program, so a graph on it may fail
+#: to start at random; ``lar`` refuses it unless ``--network`` (the user's own setup).
+LOCALHOST_DOMAINS = ((0, 101), (215, 232))
 
 
 def _float(text: str) -> float:
@@ -66,6 +98,14 @@ def nonnegative_float(text: str) -> float:
     return value
 
 
+def positive_int(text: str) -> int:
+    """A whole number >= 1 (a count of points, workers, messages)."""
+    value = _int(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be >= 1, got {value}")
+    return value
+
+
 def nonnegative_int(text: str) -> int:
     """A whole number >= 0 (a count, a priority)."""
     value = _int(text)
@@ -80,11 +120,99 @@ def run_seed(text: str) -> int:
 
 
 def domain_id(text: str) -> int:
-    """A ROS_DOMAIN_ID: a whole number in 0..232 (the DDS range for UDP ports)."""
+    """A ROS_DOMAIN_ID: a whole number in 0..232 (the DDS range for UDP ports; see
+    :func:`check_domain` for the ids usable on loopback)."""
     value = nonnegative_int(text)
     if value > 232:
         raise argparse.ArgumentTypeError(f"must be in 0..232, got {value}")
     return value
+
+
+def check_domain(value: int | None, network: bool = False) -> None:
+    """Refuse a ``--domain-id`` in 102..214 unless ``--network`` (:data:`LOCALHOST_DOMAINS`).
+
+    Raises
+    ------
+    LarConfigError
+        ``"--domain-id 150: its DDS ports overlap Linux' ephemeral ports ..."``.
+    """
+    if value is None or network or any(lo <= value <= hi for lo, hi in LOCALHOST_DOMAINS):
+        return
+    from lar_sim_node.errors import LarConfigError
+
+    raise LarConfigError(f"--domain-id {value}: its DDS ports ({7400 + 250 * value}..) overlap "
+                         "Linux' ephemeral ports 32768-60999; use 0..101 or 215..232")
+
+
+def add_scenario_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the positional ``SCENARIO`` and the repeatable ``--set KEY=VALUE`` options.
+
+    The same options as :func:`lar_sim_node.config.loader.add_scenario_arguments`, without
+    importing the loader (NumPy, numba) to list the scenario names in the help.
+    """
+    parser.add_argument("scenario", metavar="SCENARIO",
+                        help="scenario YAML file, or a name in config/scenarios/ "
+                             "(see 'lar config --list')")
+    parser.add_argument("--set", dest="overrides", metavar="KEY=VALUE", action="append",
+                        default=[], help="override a scenario key, e.g. --set wind.speed_mps=3.2 "
+                                         "or --set leash_force.steady_N=[0,0,2000] (repeatable)")
+
+
+def _control_rate(scenario: Scenario) -> float:
+    return float(scenario.controller.get("rate_hz", 10.0))  # type: ignore[arg-type]
+
+
+def check_control_rate(scenario: Scenario, rate_hz: float, option: str = "--rate") -> None:
+    """Refuse a control rate the multi-rate loop cannot run (before a design for it).
+
+    The loop (:func:`lar_sim_node.sim.loop.loop_timing`) needs the drive rate to be a
+    whole multiple of the control rate (500 Hz: 10, 20, 25, 50, ... Hz).
+
+    Raises
+    ------
+    LarConfigError
+        ``"--rate 7 Hz: the loop cannot run it: drive rate / control rate must be ..."``.
+    """
+    import dataclasses
+
+    from lar_sim_node.errors import LarConfigError
+    from lar_sim_node.sim.loop import loop_timing
+
+    try:
+        loop_timing(dataclasses.replace(scenario, controller={**scenario.controller,
+                                                              "rate_hz": float(rate_hz)}))
+    except LarConfigError as exc:
+        raise LarConfigError(f"{option} {rate_hz:g} Hz: the loop cannot run it: {exc}") from None
+
+
+def check_run_window(scenario: Scenario, duration: float, skip: float = 0.0) -> None:
+    """Refuse a run shorter than one control period or a ``--skip`` that leaves nothing.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The loaded scenario (its control rate and loop rates).
+    duration : float
+        Simulated time [s] (``--duration`` or the scenario's).
+    skip : float
+        Seconds left out of the statistics [s].
+
+    Raises
+    ------
+    LarConfigError
+        The loop's rates do not divide, ``duration`` < 1/rate, or ``skip`` >= ``duration``.
+    """
+    from lar_sim_node.errors import LarConfigError
+    from lar_sim_node.sim.loop import loop_timing
+
+    loop_timing(scenario, duration)
+    rate = _control_rate(scenario)
+    if duration < 1.0 / rate - 1e-12:
+        raise LarConfigError(f"--duration must be at least one control period "
+                             f"({1.0 / rate:g} s at {rate:g} Hz), got {duration:g}")
+    if skip >= duration:
+        raise LarConfigError(f"--skip {skip:g} s leaves nothing of the {duration:g} s run "
+                             "for the statistics")
 
 
 def _known(text: str, names: tuple[str, ...]) -> str:

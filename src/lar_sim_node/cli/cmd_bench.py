@@ -1,9 +1,11 @@
-"""``lar bench [core|graph|design|record|studies]``: benchmarks that print figures (not tests)."""
+"""``lar bench [core|graph|design|record|studies|cli]``: benchmarks that print figures (not
+tests)."""
 
 from __future__ import annotations
 
 import argparse
 
+from lar_sim_node.cli.args import positive_int, positive_seconds
 from lar_sim_node.cli.common import emit
 
 __all__ = ["register"]
@@ -16,11 +18,15 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
                                    "linearize + FF+LQG design time and µs per LQG step; "
                                    "record: recorder throughput and drops; studies: the study "
                                    "engine's speed-up (--workers 1, local pool, Ray) on a "
-                                   "10-case study of --seconds passive runs.")
+                                   "10-case study of --seconds passive runs; cli: wall time "
+                                   "(min, median of --runs) of 'lar --help' and other short "
+                                   "command lines.")
     p.add_argument("what", nargs="?", default="core",
-                   choices=["core", "graph", "design", "record", "studies"])
-    p.add_argument("--seconds", type=float, default=None,
+                   choices=["core", "graph", "design", "record", "studies", "cli"])
+    p.add_argument("--seconds", type=positive_seconds, default=None,
                    help="simulated seconds to time (default 20; studies: 240 per case)")
+    p.add_argument("--runs", type=positive_int, default=10,
+                   help="cli: processes per command line (10)")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=run)
 
@@ -38,6 +44,9 @@ def run(args: argparse.Namespace) -> int:
     elif args.what == "design":
         from lar_sim_node.bench import design as bench_design
         result = dict(bench_design.run())
+    elif args.what == "cli":
+        from lar_sim_node.bench import startup as bench_startup
+        result = dict(bench_startup.run(args.runs))
     elif args.what == "studies":
         from lar_sim_node.bench import studies as bench_studies
         result = dict(bench_studies.run(10, seconds))

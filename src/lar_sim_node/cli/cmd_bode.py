@@ -11,13 +11,16 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-import numpy as np
-
-from lar_sim_node.analysis.linearize import LinearModel, linearize
-from lar_sim_node.cli.common import emit
-from lar_sim_node.config.loader import add_scenario_arguments, scenario_from_args
+from lar_sim_node.cli.args import add_scenario_arguments, positive_float, positive_int
+from lar_sim_node.cli.common import emit, output_file
 from lar_sim_node.errors import LarConfigError, LarError
+
+if TYPE_CHECKING:
+    import numpy as np
+
+    from lar_sim_node.analysis.linearize import LinearModel
 
 __all__ = ["frequency_response", "register", "run"]
 
@@ -28,12 +31,12 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
                                    "of winch I (1-based, the thesis' tether #I) from the "
                                    "linear model; writes a PNG like Figure 5.1.")
     add_scenario_arguments(p)
-    p.add_argument("--winch", type=int, required=True, metavar="I", help="winch 1..n")
+    p.add_argument("--winch", type=positive_int, required=True, metavar="I", help="winch 1..n")
     p.add_argument("--out", type=Path, required=True, metavar="FILE.png", help="figure file")
     p.add_argument("--full", action="store_true", help="complete model with the aerostat")
-    p.add_argument("--fmin", type=float, default=0.01, help="lowest frequency [Hz]")
-    p.add_argument("--fmax", type=float, default=3.0, help="highest frequency [Hz]")
-    p.add_argument("--points", type=int, default=400, help="frequencies (log spaced)")
+    p.add_argument("--fmin", type=positive_float, default=0.01, help="lowest frequency [Hz]")
+    p.add_argument("--fmax", type=positive_float, default=3.0, help="highest frequency [Hz]")
+    p.add_argument("--points", type=positive_int, default=400, help="frequencies (log spaced)")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=run)
 
@@ -58,6 +61,7 @@ def frequency_response(lm: LinearModel, winch: int, freqs_hz: np.ndarray
         Phase [deg], unwrapped along frequency.
     """
     import control
+    import numpy as np
 
     sys = control.ss(lm.A, lm.B[:, [winch]], lm.C, np.zeros((3, 1)))
     resp = sys.frequency_response(2.0 * np.pi * np.asarray(freqs_hz, dtype=float))
@@ -69,7 +73,6 @@ def _plot(path: Path, f: np.ndarray, mag: np.ndarray, ph: np.ndarray, title: str
     from lar_sim_node.studies.figures import bode_figure
 
     fig = bode_figure(f, mag, ph, title)
-    path.parent.mkdir(parents=True, exist_ok=True)
     try:
         fig.savefig(path, dpi=110)
     except OSError as exc:
@@ -77,6 +80,11 @@ def _plot(path: Path, f: np.ndarray, mag: np.ndarray, ph: np.ndarray, title: str
 
 
 def run(args: argparse.Namespace) -> int:
+    import numpy as np
+
+    from lar_sim_node.analysis.linearize import linearize
+    from lar_sim_node.config.loader import scenario_from_args
+
     sc = scenario_from_args(args)
     n = sc.geometry.n_tethers
     if not 1 <= args.winch <= n:
@@ -86,6 +94,7 @@ def run(args: argparse.Namespace) -> int:
                              f"{args.fmin}, {args.fmax}, {args.points}")
     if args.out.suffix.lower() not in (".png", ".svg", ".pdf"):
         raise LarConfigError(f"--out must end in .png, .svg or .pdf, got {args.out.name!r}")
+    output_file(args.out)
     lm = linearize(sc, full=args.full)
     f = np.logspace(np.log10(args.fmin), np.log10(args.fmax), args.points)
     mag, ph = frequency_response(lm, args.winch - 1, f)

@@ -58,8 +58,6 @@ def _show(args: argparse.Namespace) -> int:
 
 def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add the ``config`` subcommand."""
-    from lar_sim_node.config.loader import available_scenarios
-
     p = subparsers.add_parser(
         "config",
         help="validate a scenario and show its resolved values",
@@ -67,8 +65,7 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         "print the values the simulator will use (SI, radians). Keys: config/README.md.",
     )
     p.add_argument("scenario", metavar="SCENARIO", nargs="?", default=None,
-                   help="scenario YAML file, or a name in config/scenarios/ "
-                        f"({', '.join(available_scenarios())})")
+                   help="scenario YAML file, or a name in config/scenarios/ (see --list)")
     p.add_argument("--set", dest="overrides", metavar="KEY=VALUE", action="append", default=[],
                    help="override a scenario key, e.g. --set wind.speed_mps=3.2 (repeatable)")
     p.add_argument("--json", action="store_true", help="print every value as JSON")

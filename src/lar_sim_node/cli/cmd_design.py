@@ -12,21 +12,23 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import time
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-import numpy as np
-
-from lar_sim_node.cli.common import emit
-from lar_sim_node.config.loader import add_scenario_arguments, scenario_from_args
-from lar_sim_node.design.gain_design import (
-    DESIGN_KINDS,
-    DesignOptions,
-    cache_path,
-    design_for_scenario,
+from lar_sim_node.cli.args import (
+    DESIGN_CHOICES,
+    add_scenario_arguments,
+    check_control_rate,
+    nonnegative_float,
+    positive_float,
 )
+from lar_sim_node.cli.common import emit, output_file
 from lar_sim_node.errors import LarConfigError
-from lar_sim_node.studies.chapter6 import closed_loop_spectral_radius, shaping_from_record
+
+if TYPE_CHECKING:
+    from lar_sim_node.design.gain_design import DesignOptions
 
 __all__ = ["register", "run"]
 
@@ -41,22 +43,22 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         epilog="Defaults are the thesis' weights: Q_y = 1e6 I for lqr/lqg, 1e3 I for ff_lqg, "
                "1e2 I for ff_pid (the fictitious LQR of section 6.4.2); R = I.")
     add_scenario_arguments(p)
-    p.add_argument("--controller", required=True, choices=DESIGN_KINDS,
+    p.add_argument("--controller", required=True, choices=DESIGN_CHOICES,
                    help="what to design (lqr: the full-state gain only)")
-    p.add_argument("--rate", type=float, metavar="HZ",
+    p.add_argument("--rate", type=positive_float, metavar="HZ",
                    help="control rate [Hz] (default: the scenario's controller.rate_hz)")
-    p.add_argument("--q", type=float, nargs="+", metavar="Q",
+    p.add_argument("--q", type=positive_float, nargs="+", metavar="Q",
                    help="output weight: one value (Q_y = q I) or three (diag q_x q_y q_z) [1/m^2]")
-    p.add_argument("--r", type=float, default=1.0, help="input weight R = r I [s^2/m^2]")
-    p.add_argument("--accel-weight", type=float,
+    p.add_argument("--r", type=positive_float, default=1.0, help="input weight R = r I [s^2/m^2]")
+    p.add_argument("--accel-weight", type=nonnegative_float,
                    help="LQR weight on the winch accelerations (not in the thesis; default "
                         "0 up to 10 Hz, 0.3 above)")
-    p.add_argument("--sigma-gps", type=float, metavar="M",
+    p.add_argument("--sigma-gps", type=positive_float, metavar="M",
                    help="GPS noise assumed by the Kalman filter [m] (default: automatic "
                         "detuning, the smallest multiple of the scenario's gps_sigma_m whose "
                         "loop keeps the predicted commands within budget; the thesis' eq. "
                         "6.16 uses the true 0.005)")
-    p.add_argument("--payout-noise", type=float, default=1e-6, metavar="M2_PER_S",
+    p.add_argument("--payout-noise", type=nonnegative_float, default=1e-6, metavar="M2_PER_S",
                    help="fictitious process noise on the payout states [m^2/s]")
     p.add_argument("--shaping", default="table6.3", metavar="table6.3|RECORD",
                    help="disturbance shaping filter: Table 6.3 or a fit to a leash-force "
@@ -75,19 +77,12 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
 
 
 def _options(args: argparse.Namespace, platform_mass: float) -> DesignOptions:
+    from lar_sim_node.design.gain_design import DesignOptions
+    from lar_sim_node.studies.chapter6 import shaping_from_record
+
     q = args.q
     if q is not None and len(q) not in (1, 3):
         raise LarConfigError(f"--q takes one or three values, got {len(q)}")
-    if q is not None and not all(np.isfinite(v) and v > 0 for v in q):
-        raise LarConfigError(f"--q must be > 0, got {q}")
-    if not (np.isfinite(args.r) and args.r > 0):
-        raise LarConfigError(f"--r must be > 0, got {args.r}")
-    if args.accel_weight is not None and not (np.isfinite(args.accel_weight)
-                                              and args.accel_weight >= 0):
-        raise LarConfigError(f"--accel-weight must be >= 0, got {args.accel_weight}")
-    if not ((args.sigma_gps is None or args.sigma_gps > 0) and args.payout_noise >= 0):
-        raise LarConfigError(f"--sigma-gps must be > 0 and --payout-noise >= 0, got "
-                             f"{args.sigma_gps}, {args.payout_noise}")
     shaping = None
     if args.shaping != "table6.3":
         shaping = shaping_from_record(args.shaping, platform_mass)
@@ -99,23 +94,30 @@ def _options(args: argparse.Namespace, platform_mass: float) -> DesignOptions:
 
 
 def run(args: argparse.Namespace) -> int:
+    import numpy as np
+
+    from lar_sim_node.config.loader import scenario_from_args
+    from lar_sim_node.design.gain_design import DesignOptions, cache_path, design_for_scenario
+    from lar_sim_node.studies.chapter6 import closed_loop_spectral_radius
+
     sc = scenario_from_args(args)
     opt = _options(args, sc.platform.mass)
     rate = float(sc.controller.get("rate_hz", 10.0)) if args.rate is None else args.rate  # type: ignore[arg-type]
-    if not (np.isfinite(rate) and rate > 0):
+    if not (math.isfinite(rate) and rate > 0):
         raise LarConfigError(f"--rate must be > 0 Hz, got {rate}")
+    check_control_rate(sc, rate, "--rate" if args.rate is not None else "controller.rate_hz")
     if args.cache and (args.out is not None or opt != DesignOptions()):
         raise LarConfigError("--cache stores the default design only (no --out, --q, --r, "
                              "--accel-weight, --sigma-gps, --payout-noise, --shaping or "
                              "--no-disturbance-feedback)")
-    t0 = time.perf_counter()
-    gains, lm = design_for_scenario(sc, args.controller, rate_hz=rate, options=opt)
-    t_design = time.perf_counter() - t0
     if args.cache:
         out = cache_path(sc, args.controller, rate_hz=rate, options=opt)
         out.parent.mkdir(parents=True, exist_ok=True)
-    else:
-        out = args.out or Path(f"{sc.name}_{args.controller}_{rate:g}hz.npz")
+    else:  # checked before the design (it takes up to a minute)
+        out = output_file(args.out or Path(f"{sc.name}_{args.controller}_{rate:g}hz.npz"))
+    t0 = time.perf_counter()
+    gains, lm = design_for_scenario(sc, args.controller, rate_hz=rate, options=opt)
+    t_design = time.perf_counter() - t0
     path = gains.save(out)
     result: dict[str, object] = {
         "scenario": sc.name, "controller": args.controller, "rate_hz": rate,

@@ -15,11 +15,9 @@ import argparse
 import math
 from pathlib import Path
 
-from lar_controller.design.gauss_markov import TABLE_6_3, fit_disturbance
-from lar_controller.errors import ControllerError
+from lar_sim_node.cli.args import nonnegative_float, positive_float
 from lar_sim_node.cli.common import emit
 from lar_sim_node.errors import LarConfigError
-from lar_sim_node.studies.chapter6 import read_force_record
 
 __all__ = ["register", "run"]
 
@@ -31,12 +29,14 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("record", type=Path, help="CSV t_s,wx_N,wy_N,wz_N or .npz (t, w)")
     p.add_argument("--orders", default="1,2,1",
                    help="model order per axis x,y,z (Table 6.3: 1,2,1)")
-    p.add_argument("--mass", type=float, default=17.9,
+    p.add_argument("--mass", type=positive_float, default=17.9,
                    help="platform mass m_p [kg]: w = F/m_p (eq. 6.2); 1 keeps newtons")
-    p.add_argument("--rate", type=float, default=10.0, help="resample to this rate [Hz]")
-    p.add_argument("--max-lag", type=float, help="longest lag fitted [s] (default: a tenth "
-                                                 "of the record)")
-    p.add_argument("--skip", type=float, default=0.0, help="seconds left out at the start")
+    p.add_argument("--rate", type=positive_float, default=10.0,
+                   help="resample to this rate [Hz]")
+    p.add_argument("--max-lag", type=positive_float,
+                   help="longest lag fitted [s] (default: a tenth of the record)")
+    p.add_argument("--skip", type=nonnegative_float, default=0.0,
+                   help="seconds left out at the start")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=run)
 
@@ -63,6 +63,10 @@ def _row(gm: object) -> dict[str, object]:
 
 
 def run(args: argparse.Namespace) -> int:
+    from lar_controller.design.gauss_markov import TABLE_6_3, fit_disturbance
+    from lar_controller.errors import ControllerError
+    from lar_sim_node.studies.chapter6 import read_force_record
+
     orders = _orders(args.orders)
     if not (args.mass > 0 and args.rate > 0 and args.skip >= 0):
         raise LarConfigError(f"--mass and --rate must be > 0 and --skip >= 0, got "

@@ -6,10 +6,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from lar_sim_node.analysis.linearize import linearize, modes
-from lar_sim_node.cli.args import positive_float
-from lar_sim_node.cli.common import emit
-from lar_sim_node.config.loader import add_scenario_arguments, scenario_from_args
+from lar_sim_node.cli.args import add_scenario_arguments, positive_float
+from lar_sim_node.cli.common import emit, output_file
 
 __all__ = ["register"]
 
@@ -30,7 +28,12 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
 
 
 def run(args: argparse.Namespace) -> int:
+    from lar_sim_node.analysis.linearize import linearize, modes
+    from lar_sim_node.config.loader import scenario_from_args
+
     sc = scenario_from_args(args)
+    if args.out:
+        output_file(args.out)
     lm = linearize(sc, full=args.full)
     ms = modes(lm, fmax=args.fmax)
     bounce = max(ms, key=lambda m: m["platform_share_xyz"][2] * m["platform_amplitude"],

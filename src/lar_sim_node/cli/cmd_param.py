@@ -5,8 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 
-import yaml
-
+from lar_sim_node.cli.args import check_domain, positive_seconds
 from lar_sim_node.cli.cmd_topic import add_domain_arguments
 
 __all__ = ["parse_value", "register"]
@@ -14,6 +13,8 @@ __all__ = ["parse_value", "register"]
 
 def parse_value(text: str) -> object:
     """A command-line value as YAML: ``0.5`` → float, ``[0, 0, 175]`` → list, ``pid`` → str."""
+    import yaml
+
     value = yaml.safe_load(text)
     if isinstance(value, list) and value and all(isinstance(v, int | float) for v in value):
         return [float(v) for v in value]
@@ -32,7 +33,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     s.add_argument("name")
     s.add_argument("value", help="YAML value: 0.5, true, [0.0, 0.0, 175.0], pid")
     for q in (g, s):
-        q.add_argument("--timeout", type=float, default=30.0,
+        q.add_argument("--timeout", type=positive_seconds, default=30.0,
                        help="seconds to wait for the node and its parameter services")
         add_domain_arguments(q)
     p.set_defaults(func=run)
@@ -42,6 +43,7 @@ def run(args: argparse.Namespace) -> int:
     """Dispatch ``lar param ACTION``."""
     from lar_sim_node.ros import introspect as ri
 
+    check_domain(args.domain_id, args.network)
     with ri.session(args.domain_id, network=args.network) as node:
         if args.param_command == "get":
             print(json.dumps(ri.get_param(node, args.node, args.name, args.timeout)))

@@ -10,6 +10,8 @@ import argparse
 import os
 from pathlib import Path
 
+from lar_sim_node.cli.args import check_domain, domain_id, nonnegative_float, positive_float
+
 __all__ = ["register"]
 
 
@@ -18,6 +20,7 @@ def _play(args: argparse.Namespace) -> int:
 
     # bag and topic errors before ROS starts
     next(iter(schedule(args.bag, playback_options(args))), None)
+    check_domain(args.domain_id)
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     if args.domain_id is not None:
         os.environ["ROS_DOMAIN_ID"] = str(args.domain_id)
@@ -33,14 +36,15 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         description="Publish the stored serialized messages paced by their log times.",
     )
     p.add_argument("bag", type=Path)
-    p.add_argument("--rate", type=float, default=1.0, help="speed factor (default 1)")
-    p.add_argument("--start-offset", type=float, default=0.0, metavar="S", help="skip S s")
+    p.add_argument("--rate", type=positive_float, default=1.0, help="speed factor (default 1)")
+    p.add_argument("--start-offset", type=nonnegative_float, default=0.0, metavar="S",
+                   help="skip S s")
     p.add_argument("--topics", nargs="+", default=None, help="only these topics")
     p.add_argument("--clock", action="store_true", help="publish /clock from the bag time")
-    p.add_argument("--clock-hz", type=float, default=1000.0, help="max /clock rate [Hz]")
+    p.add_argument("--clock-hz", type=positive_float, default=1000.0, help="max /clock rate [Hz]")
     p.add_argument(
         "--wait-for-subscribers",
-        type=float,
+        type=nonnegative_float,
         default=0.0,
         metavar="S",
         help="wait up to S s until every topic has a subscriber",
@@ -52,6 +56,6 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         metavar="ROLE",
         help="also wait until these roles (e.g. recorder) announced /lar/graph/ready",
     )
-    p.add_argument("--domain-id", type=int, default=None, help="ROS_DOMAIN_ID of the graph")
+    p.add_argument("--domain-id", type=domain_id, default=None, help="ROS_DOMAIN_ID of the graph")
     p.add_argument("--node-name", default="lar_player")
     p.set_defaults(func=_play)

@@ -12,6 +12,9 @@ import argparse
 import os
 from pathlib import Path
 
+from lar_sim_node.cli.args import check_domain, domain_id, positive_seconds
+from lar_sim_node.cli.common import new_folder, output_file
+
 __all__ = ["register"]
 
 
@@ -19,6 +22,10 @@ def _record(args: argparse.Namespace) -> int:
     from lar_sim_node.io.recorder import TopicFilter
 
     TopicFilter.from_args(args.topics)  # bad names are a configuration error (exit 2)
+    check_domain(args.domain_id)
+    new_folder(args.out, "OUT")
+    if args.stats is not None:
+        output_file(args.stats, "--stats")
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     if args.domain_id is not None:
         os.environ["ROS_DOMAIN_ID"] = str(args.domain_id)
@@ -37,7 +44,8 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     p.add_argument("out", type=Path, help="new bag folder")
     p.add_argument("--topics", nargs="+", help="names or patterns, e.g. /lar/gps/* /clock")
     p.add_argument("--storage", choices=["mcap", "sqlite3"], default="mcap")
-    p.add_argument("--duration", type=float, default=None, metavar="S", help="stop after S s")
+    p.add_argument("--duration", type=positive_seconds, default=None, metavar="S",
+                   help="stop after S s")
     p.add_argument(
         "--stamp",
         choices=["auto", "sim", "receive", "header"],
@@ -46,9 +54,10 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         "or each message's header.stamp (header)",
     )
     p.add_argument("--stats", type=Path, default=None, help="write JSON counts here on exit")
-    p.add_argument("--domain-id", type=int, default=None, help="ROS_DOMAIN_ID of the graph")
+    p.add_argument("--domain-id", type=domain_id, default=None, help="ROS_DOMAIN_ID of the graph")
     p.add_argument(
-        "--flush-period", type=float, default=1.0, metavar="S", help="flush every S s (1)"
+        "--flush-period", type=positive_seconds, default=1.0, metavar="S",
+        help="flush every S s (1)",
     )
     p.add_argument("--node-name", default="lar_recorder")
     p.set_defaults(func=_record)

@@ -13,7 +13,7 @@ import argparse
 from pathlib import Path
 
 from lar_sim_node.cli.args import nonnegative_float, replay_controller, run_seed
-from lar_sim_node.cli.common import emit
+from lar_sim_node.cli.common import Progress, emit, output_folder
 
 __all__ = ["register"]
 
@@ -22,12 +22,15 @@ def _run(args: argparse.Namespace) -> int:
     from lar_sim_node.studies.replay import load_flight, replay_flight, write_report
 
     record = load_flight(args.input)
-    out = args.out if args.out is not None else Path(f"replay_{Path(args.input).stem}")
+    out = output_folder(args.out if args.out is not None
+                        else Path(f"replay_{Path(args.input).stem}"))
+    progress = Progress(1.0, f"lar replay {Path(args.input).name}")
     res = replay_flight(record, args.scenario, controller=args.controller, seed=args.seed,
                         skip=args.skip, detrend_z=args.detrend_z,
                         sensor_noise=not args.no_sensor_noise, overrides=args.overrides,
                         source=Path(args.input).name,
-                        leash_direction=args.leash_direction)
+                        leash_direction=args.leash_direction, progress=progress)
+    progress.close()
     paths = write_report(res, out)
     if args.json:
         emit({**res.numbers(), "report": str(paths["md"]), "wall_s": res.wall_time}, True)

@@ -9,6 +9,9 @@ from pathlib import Path
 
 from lar_msgs.inbox import ClockMode
 from lar_sim_node.cli.args import (
+    add_scenario_arguments,
+    check_domain,
+    check_run_window,
     controller_name,
     domain_id,
     nonnegative_float,
@@ -16,8 +19,7 @@ from lar_sim_node.cli.args import (
     positive_seconds,
     run_seed,
 )
-from lar_sim_node.cli.common import Progress, emit
-from lar_sim_node.config.loader import add_scenario_arguments
+from lar_sim_node.cli.common import Progress, emit, new_folder, output_folder
 
 __all__ = ["register", "run"]
 
@@ -62,8 +64,16 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
 
 def run(args: argparse.Namespace) -> int:
     """Run the graph; exit 0 when it completed, 1 when a node died."""
+    from lar_sim_node.config.loader import scenario_from_args
     from lar_sim_node.launch import LaunchOptions, node_command, prepare, run_graph
 
+    check_domain(args.domain_id, args.network)
+    sc = scenario_from_args(args)  # every value checked before a process starts
+    check_run_window(sc, sc.simulation.duration if args.duration is None else args.duration)
+    if args.run_dir is not None:
+        output_folder(args.run_dir, "--run-dir")
+    if args.record is not None:
+        new_folder(args.record, "--record")
     progress = Progress(1.0, "lar run")
     opts = LaunchOptions(
         scenario=args.scenario, overrides=tuple(args.overrides or ()),

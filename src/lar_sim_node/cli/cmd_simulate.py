@@ -8,15 +8,20 @@ import dataclasses
 import json
 import time
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-import numpy as np
+from lar_sim_node.cli.args import (
+    add_scenario_arguments,
+    check_run_window,
+    controller_name,
+    nonnegative_float,
+    positive_seconds,
+    run_seed,
+)
+from lar_sim_node.cli.common import Progress, emit, output_file
 
-from lar_sim_node.cli.args import controller_name, nonnegative_float, positive_seconds, run_seed
-from lar_sim_node.cli.common import Progress, emit
-from lar_sim_node.config.loader import add_scenario_arguments, scenario_from_args
-from lar_sim_node.io.jsonable import to_jsonable
-from lar_sim_node.sim.summary import histories_of, summarize
-from lar_sim_node.studies.passive import run_passive
+if TYPE_CHECKING:
+    import numpy as np
 
 __all__ = ["register", "save_histories"]
 
@@ -41,15 +46,26 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
 def save_histories(path: Path, histories: dict[str, np.ndarray], meta: dict[str, object]) -> None:
     """Write histories as ``.npz``: one array per key (SI units, world frame, see
     docs/outputs.md) plus ``meta_json`` (scenario, seed, duration, units)."""
+    import numpy as np
+
+    from lar_sim_node.io.jsonable import to_jsonable
+
     path.parent.mkdir(parents=True, exist_ok=True)
     np.savez_compressed(path, **histories, meta_json=np.array(json.dumps(to_jsonable(meta))))
 
 
 def run(args: argparse.Namespace) -> int:
+    from lar_sim_node.config.loader import scenario_from_args
+    from lar_sim_node.sim.summary import histories_of, summarize
+    from lar_sim_node.studies.passive import run_passive
+
     sc = scenario_from_args(args)
     duration = sc.simulation.duration if args.duration is None else args.duration
     seed = sc.simulation.seed if args.seed is None else args.seed
     controller = args.controller or str(sc.controller.get("name", "none"))
+    check_run_window(sc, duration, args.skip)  # before anything is computed
+    if args.out:
+        output_file(args.out)
     progress = Progress(duration, f"lar simulate {sc.name}")
     t0 = time.perf_counter()
     if controller == "none":

@@ -3,13 +3,13 @@
 from __future__ import annotations
 
 import argparse
+from typing import TYPE_CHECKING
 
-import numpy as np
-
+from lar_sim_node.cli.args import add_scenario_arguments
 from lar_sim_node.cli.common import emit
-from lar_sim_node.config.loader import add_scenario_arguments, scenario_from_args
-from lar_sim_node.plant import build_scenario_wind
-from lar_sim_node.statics.equilibrium import StaticSolution, solve_static
+
+if TYPE_CHECKING:
+    from lar_sim_node.statics.equilibrium import StaticSolution
 
 __all__ = ["register", "static_report"]
 
@@ -31,6 +31,8 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
 
 def static_report(sol: StaticSolution, sc: object, *, nodes: bool = False) -> dict[str, object]:
     """The ``lar static`` keys of a solution."""
+    import numpy as np
+
     out: dict[str, object] = {
         "scenario": getattr(sc, "name", ""),
         "mode": sol.mode.value,
@@ -61,6 +63,10 @@ def static_report(sol: StaticSolution, sc: object, *, nodes: bool = False) -> di
 
 
 def run(args: argparse.Namespace) -> int:
+    from lar_sim_node.config.loader import scenario_from_args
+    from lar_sim_node.plant import build_scenario_wind
+    from lar_sim_node.statics.equilibrium import solve_static
+
     sc = scenario_from_args(args)
     wind = build_scenario_wind(sc, duration=1.0, steady=True)
     sol = solve_static(sc, wind=lambda pts: wind.mean_velocity(pts, t=0.0))

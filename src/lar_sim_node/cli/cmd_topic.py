@@ -7,6 +7,13 @@ import json
 import sys
 from typing import Any
 
+from lar_sim_node.cli.args import (
+    check_domain,
+    domain_id,
+    nonnegative_float,
+    positive_int,
+    positive_seconds,
+)
 from lar_sim_node.cli.common import emit
 
 __all__ = ["register"]
@@ -14,7 +21,7 @@ __all__ = ["register"]
 
 def add_domain_arguments(p: argparse.ArgumentParser) -> None:
     """``--domain-id`` (default: ``ROS_DOMAIN_ID``) and ``--network``."""
-    p.add_argument("--domain-id", type=int, default=None,
+    p.add_argument("--domain-id", type=domain_id, default=None,
                    help="the graph's ROS_DOMAIN_ID (default: the environment's)")
     p.add_argument("--network", action="store_true",
                    help="do not force LOCALHOST discovery")
@@ -25,16 +32,16 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p = sub.add_parser("topic", help="list, echo or measure the rate of topics of a graph")
     tsub = p.add_subparsers(dest="topic_command", metavar="ACTION", required=True)
     lp = tsub.add_parser("list", help="topics and types seen on the graph")
-    lp.add_argument("--wait", type=float, default=5.0,
+    lp.add_argument("--wait", type=nonnegative_float, default=5.0,
                     help="longest discovery time [s]; returns once the list is stable")
     lp.add_argument("--json", action="store_true")
     ep = tsub.add_parser("echo", help="print messages of a topic")
     ep.add_argument("topic")
-    ep.add_argument("--count", type=int, default=1)
-    ep.add_argument("--timeout", type=float, default=10.0)
+    ep.add_argument("--count", type=positive_int, default=1)
+    ep.add_argument("--timeout", type=positive_seconds, default=10.0)
     hp = tsub.add_parser("hz", help="message rate of a topic (wall and sim time)")
     hp.add_argument("topic")
-    hp.add_argument("--window", type=float, default=3.0, help="measuring window [s]")
+    hp.add_argument("--window", type=positive_seconds, default=3.0, help="measuring window [s]")
     hp.add_argument("--json", action="store_true")
     for q in (lp, ep, hp):
         add_domain_arguments(q)
@@ -57,6 +64,7 @@ def run(args: argparse.Namespace) -> int:
     """Dispatch ``lar topic ACTION``."""
     from lar_sim_node.ros import introspect as ri
 
+    check_domain(args.domain_id, args.network)
     with ri.session(args.domain_id, network=args.network) as node:
         if args.topic_command == "list":
             topics = ri.list_topics(node, args.wait)

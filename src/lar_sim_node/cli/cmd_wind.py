@@ -38,12 +38,22 @@ import json
 import math
 from collections.abc import Callable
 from pathlib import Path
-
-import numpy as np
+from typing import TYPE_CHECKING
 
 from lar_msgs.errors import UserError
-from lar_sim_node.cli.args import positive_seconds, run_seed
+from lar_sim_node.cli.args import (
+    add_scenario_arguments,
+    nonnegative_float,
+    nonnegative_int,
+    positive_float,
+    positive_int,
+    positive_seconds,
+    run_seed,
+)
 from lar_sim_node.errors import LarConfigError, LarError
+
+if TYPE_CHECKING:
+    import numpy as np
 
 __all__ = ["register"]
 
@@ -56,9 +66,10 @@ class WindCommandError(LarError, UserError, ValueError):
 
 def _wind_errors(fn: Callable[[argparse.Namespace], int]) -> Callable[[argparse.Namespace], int]:
     """Turn lar_wind's ValueErrors into one-line configuration errors."""
-    from lar_wind.errors import WindError
 
     def run(args: argparse.Namespace) -> int:
+        from lar_wind.errors import WindError  # lar_wind imports numba: only when run
+
         try:
             return int(fn(args))
         except WindError as exc:
@@ -68,6 +79,8 @@ def _wind_errors(fn: Callable[[argparse.Namespace], int]) -> Callable[[argparse.
 
 
 def _heights(text: str | None, h_ref: float) -> np.ndarray:
+    import numpy as np
+
     if text is None:
         base = list(DEFAULT_HEIGHTS)
     else:
@@ -84,6 +97,8 @@ def _heights(text: str | None, h_ref: float) -> np.ndarray:
 
 
 def _generate(args: argparse.Namespace) -> int:
+    import numpy as np
+
     from lar_sim_node.cli.common import output_file
     from lar_sim_node.config.loader import scenario_from_args
     from lar_sim_node.plant import build_scenario_wind
@@ -131,6 +146,8 @@ def _generate(args: argparse.Namespace) -> int:
 
 
 def _load_npz(path: str) -> dict[str, np.ndarray]:
+    import numpy as np
+
     try:
         with np.load(path) as z:
             data = {k: z[k] for k in z.files}
@@ -145,6 +162,7 @@ def _load_npz(path: str) -> dict[str, np.ndarray]:
 
 
 def _psd(args: argparse.Namespace) -> int:
+    import numpy as np
     from scipy import signal
 
     from lar_sim_node.cli.common import output_file
@@ -186,6 +204,8 @@ def _psd(args: argparse.Namespace) -> int:
 
 
 def _fit(args: argparse.Namespace) -> int:
+    import numpy as np
+
     from lar_sim_node.cli.common import emit
     from lar_wind.fit import fit_record, read_record
 
@@ -210,8 +230,6 @@ def _fit(args: argparse.Namespace) -> int:
 
 def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     """Add ``lar wind generate | psd | fit``."""
-    from lar_sim_node.config.loader import add_scenario_arguments
-
     p = subparsers.add_parser("wind", help="generate, inspect and fit winds (section 3.6, 4.2.2)",
                               description="Wind model tools: generate a scenario's seeded "
                                           "turbulent wind, plot its PSD, fit a measured record.")
@@ -234,7 +252,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
                                    "against eq. 3.29 and the -5/3 slope (like Figure 4.6).")
     q.add_argument("file", metavar="FILE", help=".npz written by 'lar wind generate'")
     q.add_argument("--out", default=None, help="output PNG (default FILE with .png)")
-    q.add_argument("--height", type=float, default=None,
+    q.add_argument("--height", type=nonnegative_float, default=None,
                    help="height [m] to analyse (default: the reference height)")
     q.set_defaults(func=_wind_errors(_psd))
     f = sub.add_parser("fit", help="fit a measured wind record (section 4.2.2)",
@@ -242,9 +260,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
                                    "CSV record (time_s, speed_mps, direction_deg or "
                                    "direction_from_deg), and the scenario wind keys.")
     f.add_argument("record", metavar="RECORD.csv")
-    f.add_argument("--height", type=float, default=175.0,
+    f.add_argument("--height", type=positive_float, default=175.0,
                    help="measurement height [m] (175, the platform)")
-    f.add_argument("--degree", type=int, default=2, help="trend polynomial degree (2)")
-    f.add_argument("--knots", type=int, default=11, help="trend knots for the scenario (11)")
+    f.add_argument("--degree", type=nonnegative_int, default=2, help="trend polynomial degree (2)")
+    f.add_argument("--knots", type=positive_int, default=11,
+                   help="trend knots for the scenario (11)")
     f.add_argument("--json", action="store_true", help="print JSON")
     f.set_defaults(func=_wind_errors(_fit))

@@ -1,33 +1,56 @@
 """Helpers shared by the CLI subcommands: JSON output, progress bar, number formatting, and
-the stderr handler that shows the library's progress log lines to the user."""
+the stderr handler that shows the library's progress log lines to the user.
+
+Imports only the standard library at module level (NumPy and tqdm inside the functions
+that use them), so that ``lar --help`` stays fast.
+"""
 
 from __future__ import annotations
 
 import json
 import logging
+import os
 import sys
 import time
 from collections.abc import Mapping
 from pathlib import Path
+from typing import Any
 
 from lar_sim_node.errors import LarConfigError
-from lar_sim_node.io.jsonable import to_jsonable
 
-__all__ = ["Progress", "configure_logging", "emit", "output_file"]
+__all__ = ["LOGGERS", "Progress", "configure_logging", "emit", "new_folder", "output_file",
+           "output_folder", "progress_enabled", "verbosity_level"]
+
+#: Loggers of the library packages whose records the ``lar`` command shows.
+LOGGERS = ("lar_sim_node", "lar_controller", "lar_wind", "lar_msgs")
+
+
+def verbosity_level(quiet: int = 0, verbose: int = 0) -> int:
+    """The :mod:`logging` level of ``-q``/``-v`` counts: INFO by default (progress lines),
+    ``-q`` WARNING (errors and warnings only, no progress bar), ``-qq`` ERROR, ``-v`` DEBUG."""
+    return min(max(logging.INFO + 10 * (quiet - verbose), logging.DEBUG), logging.CRITICAL)
 
 
 def configure_logging(level: int = logging.INFO) -> None:
-    """Show the log lines of ``lar_sim_node`` (e.g. "lar: designing lqg gains ...") on stderr.
+    """Show the log lines of the library (e.g. "lar: designing lqg gains ...") on stderr.
 
-    The library logs through :mod:`logging` and never prints; the ``lar`` command adds one
-    handler that writes each message as it is, on its own line. Idempotent.
+    The library logs through :mod:`logging` (``logging.getLogger(__name__)``) and never
+    prints its progress; the ``lar`` command adds one handler per package of
+    :data:`LOGGERS` that writes each message as it is, on its own line, at ``level`` and
+    above (``-q``/``-v``, :func:`verbosity_level`). Idempotent.
     """
-    root = logging.getLogger("lar_sim_node")
-    if not any(isinstance(h, _StderrHandler) for h in root.handlers):
-        handler = _StderrHandler()
-        handler.setFormatter(logging.Formatter("%(message)s"))
-        root.addHandler(handler)
-    root.setLevel(level)
+    for name in LOGGERS:
+        root = logging.getLogger(name)
+        if not any(isinstance(h, _StderrHandler) for h in root.handlers):
+            handler = _StderrHandler()
+            handler.setFormatter(logging.Formatter("%(message)s"))
+            root.addHandler(handler)
+        root.setLevel(level)
+
+
+def progress_enabled() -> bool:
+    """True when a progress bar may be drawn: stderr is a terminal and not ``-q``."""
+    return sys.stderr.isatty() and logging.getLogger("lar_sim_node").isEnabledFor(logging.INFO)
 
 
 class _StderrHandler(logging.StreamHandler):  # type: ignore[type-arg]
@@ -52,10 +75,50 @@ def output_file(path: str | Path, option: str = "--out") -> Path:
                              f"({exc.strerror or exc})") from None
     if out.is_dir():
         raise LarConfigError(f"{option} {out}: is a directory, expected a file name")
-    import os
-
     if not os.access(out.parent, os.W_OK):
         raise LarConfigError(f"{option} {out}: folder {out.parent} is not writable")
+    return out
+
+
+def _creatable(out: Path, option: str) -> None:
+    """Raise unless ``out`` can be created: its nearest existing ancestor is a writable folder."""
+    base = out.parent
+    while not base.exists() and base != base.parent:
+        base = base.parent
+    if not base.is_dir():
+        raise LarConfigError(f"{option} {out}: {base} is not a folder")
+    if not os.access(base, os.W_OK | os.X_OK):
+        raise LarConfigError(f"{option} {out}: folder {base} is not writable")
+
+
+def new_folder(path: str | Path, option: str) -> Path:
+    """``path`` ready to be created as a new folder (a bag): it must not exist yet and its
+    nearest existing ancestor must be a writable folder; checked before any work is done,
+    nothing is created.
+
+    Raises :class:`LarConfigError` (exit 2, one line) naming ``option``.
+    """
+    out = Path(path)
+    if out.exists():
+        raise LarConfigError(f"{option} {out}: exists already; give a new folder name")
+    _creatable(out, option)
+    return out
+
+
+def output_folder(path: str | Path, option: str = "--out") -> Path:
+    """``path`` ready to hold output files (a report folder): an existing writable folder,
+    or one that can be created; checked before any work is done, nothing is created.
+
+    Raises :class:`LarConfigError` (exit 2, one line) naming ``option``.
+    """
+    out = Path(path)
+    if out.exists():
+        if not out.is_dir():
+            raise LarConfigError(f"{option} {out}: is a file, expected a folder")
+        if not os.access(out, os.W_OK | os.X_OK):
+            raise LarConfigError(f"{option} {out}: is not writable")
+    else:
+        _creatable(out, option)
     return out
 
 
@@ -69,6 +132,8 @@ def _fmt(v: object) -> str:
 
 def emit(result: Mapping[str, object], as_json: bool) -> None:
     """Print a result as JSON (``--json``) or as aligned ``key: value`` lines."""
+    from lar_sim_node.io.jsonable import to_jsonable
+
     data = to_jsonable(result)
     if as_json:
         print(json.dumps(data, indent=2))
@@ -80,32 +145,45 @@ def emit(result: Mapping[str, object], as_json: bool) -> None:
 
 
 class Progress:
-    """A one-line progress bar on stderr, drawn only when stderr is a terminal."""
+    """A progress bar with ETA on stderr (:mod:`tqdm`), drawn only when
+    :func:`progress_enabled` (a terminal, not ``-q``).
 
-    def __init__(self, total: float, label: str = "") -> None:
+    Called as ``progress(done)`` or ``progress(done, total)`` with ``done`` in the units of
+    ``total`` (simulated seconds for ``lar simulate`` and ``lar run``); the bar shows the
+    simulated seconds, the real-time factor and the estimated time left.
+    """
+
+    def __init__(self, total: float, label: str = "", unit: str = "s") -> None:
         self.total = max(float(total), 1e-12)
         self.label = label
-        self.enabled = sys.stderr.isatty()
-        self._last = 0.0
+        self.unit = unit
+        self.enabled = progress_enabled()
+        self._bar: Any = None
         self._t0 = time.perf_counter()
 
     def __call__(self, done: float, total: float | None = None) -> None:
-        """Report ``done`` seconds simulated (of ``total``, default the constructor's)."""
+        """Report ``done`` (of ``total``, default the constructor's)."""
         if total is not None:
             self.total = max(float(total), 1e-12)
         if not self.enabled:
             return
-        now = time.perf_counter()
-        if now - self._last < 0.1 and done < self.total:
-            return
-        self._last = now
-        frac = min(done / self.total, 1.0)
-        bar = "#" * int(30 * frac)
-        rtf = done / max(now - self._t0, 1e-9)
-        sys.stderr.write(f"\r{self.label} [{bar:<30}] {100 * frac:5.1f}%  {rtf:6.1f}x real time")
-        sys.stderr.flush()
+        if self._bar is None:
+            from tqdm import tqdm
+
+            tqdm.monitor_interval = 0  # no monitor thread
+            self._bar = tqdm(total=self.total, desc=self.label, unit=f" {self.unit}",
+                             file=sys.stderr, dynamic_ncols=True, leave=False, mininterval=0.2,
+                             bar_format="{desc} {percentage:3.0f}%|{bar}| {n:.1f}/{total:.1f}"
+                                        "{unit} [{elapsed}<{remaining}{postfix}]")
+        elif self._bar.total != self.total:
+            self._bar.total = self.total
+        done = min(float(done), self.total)
+        rtf = done / max(time.perf_counter() - self._t0, 1e-9)
+        self._bar.set_postfix_str(f"{rtf:.1f}x real time", refresh=False)
+        self._bar.update(done - self._bar.n)
 
     def close(self) -> None:
-        if self.enabled:
-            sys.stderr.write("\n")
-            sys.stderr.flush()
+        """Remove the bar (the summary follows on stdout)."""
+        if self._bar is not None:
+            self._bar.close()
+            self._bar = None

@@ -7,12 +7,15 @@ changes; a caller in ``kernel.py`` keeps the old inlined copy of a callee from
 any change to any of them starts a fresh cache (compiled once, ~20 s, then loaded).
 
 The base directory is ``$LAR_NUMBA_CACHE`` or ``$NUMBA_CACHE_DIR`` or
-``~/.cache/lar-sim/numba``.
+``~/.cache/lar-sim/numba``. When a keyed directory holds no compiled index yet (a cold
+cache: first run after an install or an edit), :func:`push_cache_dir` logs one INFO line
+before numba compiles, so that the user of ``lar`` knows why the first run waits.
 """
 
 from __future__ import annotations
 
 import hashlib
+import logging
 import os
 import tempfile
 from collections.abc import Iterable
@@ -20,9 +23,17 @@ from pathlib import Path
 
 import numba
 
-__all__ = ["keyed_cache_dir", "pop_cache_dir", "push_cache_dir"]
+__all__ = ["is_cold", "keyed_cache_dir", "pop_cache_dir", "push_cache_dir"]
 
 _stack: list[str] = []
+_told = False  # the cold-cache notice is given once per process
+
+logger = logging.getLogger(__name__)
+
+
+def is_cold(cache_dir: str | Path) -> bool:
+    """True when ``cache_dir`` holds no numba index file (``*.nbi``): nothing compiled yet."""
+    return not any(Path(cache_dir).rglob("*.nbi"))
 
 
 def keyed_cache_dir(files: Iterable[str | Path]) -> str:
@@ -46,8 +57,14 @@ def keyed_cache_dir(files: Iterable[str | Path]) -> str:
 def push_cache_dir(files: Iterable[str | Path]) -> None:
     """Use the keyed directory for the ``@njit(cache=True)`` decorations that follow
     (numba picks the cache location when a function is decorated)."""
+    global _told
     _stack.append(numba.config.CACHE_DIR)
     numba.config.CACHE_DIR = keyed_cache_dir(files)
+    if not _told and is_cold(numba.config.CACHE_DIR):
+        _told = True
+        logger.info("lar: compiling the numba kernels (first run after an install or an "
+                    "edit, about a minute; cached in %s for later runs)",
+                    Path(numba.config.CACHE_DIR).parent)
 
 
 def pop_cache_dir() -> None:

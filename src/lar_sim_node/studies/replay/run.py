@@ -39,7 +39,7 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from enum import StrEnum
 from pathlib import Path
@@ -363,7 +363,8 @@ def replay_flight(record: FlightRecord, scenario: str | Path, *,
                   skip: float = 0.0, detrend_z: bool = False, sensor_noise: bool = True,
                   overrides: Sequence[str] = (), workdir: str | Path | None = None,
                   source: str = "",
-                  leash_direction: LeashDirection | str = LeashDirection.CHORD) -> ReplayResult:
+                  leash_direction: LeashDirection | str = LeashDirection.CHORD,
+                  progress: Callable[[float, float], None] | None = None) -> ReplayResult:
     """Drive the tether-only plant with the record's leash force and compare.
 
     Parameters
@@ -391,6 +392,8 @@ def replay_flight(record: FlightRecord, scenario: str | Path, *,
         Name of the replayed file, for the report.
     leash_direction : LeashDirection or str
         ``chord`` (eq. 4.2, default) or ``sag`` (:func:`applied_leash_force`).
+    progress : callable, optional
+        ``progress(t, T)`` after each control period of the run (simulated seconds).
 
     Returns
     -------
@@ -435,7 +438,7 @@ def replay_flight(record: FlightRecord, scenario: str | Path, *,
                                    w0=w[0]) + list(overrides)
             sc = load_scenario(scenario, ovr)
         wall0 = time.perf_counter()
-        run = run_in_process(sc, duration=run_T, seed=seed, controller=name)
+        run = run_in_process(sc, duration=run_T, seed=seed, controller=name, progress=progress)
         wall = time.perf_counter() - wall0
     h = run.histories
     truth = _hold(h["t"], t, h["platform_position"])
