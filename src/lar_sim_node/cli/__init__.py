@@ -30,14 +30,14 @@ import os
 import pkgutil
 import sys
 import traceback
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from typing import Any, NoReturn
 
 from lar_msgs.errors import UserError
 from lar_sim_node.cli.common import configure_logging, verbosity_level
 from lar_sim_node.errors import LarError
 
-__all__ = ["LarArgumentParser", "build_parser", "main", "version"]
+__all__ = ["LarArgumentParser", "build_parser", "iter_commands", "main", "version"]
 
 DISTRIBUTION = "lar-sim"
 """Name of the installed distribution whose metadata gives ``lar --version``."""
@@ -118,6 +118,22 @@ def build_parser() -> argparse.ArgumentParser:
             module = importlib.import_module(f"{__name__}.{info.name}")
             module.register(sub)
     return parser
+
+
+def iter_commands(parser: argparse.ArgumentParser, path: tuple[str, ...] = ()
+                  ) -> Iterator[tuple[tuple[str, ...], argparse.ArgumentParser]]:
+    """Every runnable subcommand of ``parser``: ``(("bag", "info"), its parser), ...``.
+
+    Walks the subparsers recursively and yields the leaves (a parser without further
+    subcommands), so tests and docs can cover each command without a list to keep.
+    """
+    subs = [a for a in parser._actions if isinstance(a, argparse._SubParsersAction)]
+    if not subs:
+        yield path, parser
+        return
+    for action in subs:
+        for name, sub in action.choices.items():
+            yield from iter_commands(sub, (*path, name))
 
 
 def _one_line(exc: BaseException) -> str:

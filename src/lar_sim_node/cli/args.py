@@ -231,6 +231,8 @@ def controller_name(text: str) -> str:
 
 def replay_controller(text: str) -> str:
     """``as-flown``, ``opposite`` or a registered controller name (``lar replay``)."""
+    if text in REPLAY_CHOICES:  # argparse converts the default too: no registry for it
+        return text
     from lar_controller.registry import available_controllers
 
     return _known(text, (*REPLAY_CHOICES, *available_controllers()))

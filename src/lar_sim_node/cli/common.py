@@ -75,9 +75,23 @@ def output_file(path: str | Path, option: str = "--out") -> Path:
                              f"({exc.strerror or exc})") from None
     if out.is_dir():
         raise LarConfigError(f"{option} {out}: is a directory, expected a file name")
-    if not os.access(out.parent, os.W_OK):
+    if not _can_write_in(out.parent):
         raise LarConfigError(f"{option} {out}: folder {out.parent} is not writable")
     return out
+
+
+def _can_write_in(folder: Path) -> bool:
+    """True when a file can be created in ``folder`` (tried, then removed: permission bits
+    alone say yes to root on a read-only or virtual file system such as /proc)."""
+    import tempfile
+
+    try:
+        fd, name = tempfile.mkstemp(dir=folder, prefix=".lar-write-check-")
+    except OSError:
+        return False
+    os.close(fd)
+    os.unlink(name)
+    return True
 
 
 def _creatable(out: Path, option: str) -> None:
@@ -87,7 +101,7 @@ def _creatable(out: Path, option: str) -> None:
         base = base.parent
     if not base.is_dir():
         raise LarConfigError(f"{option} {out}: {base} is not a folder")
-    if not os.access(base, os.W_OK | os.X_OK):
+    if not _can_write_in(base):
         raise LarConfigError(f"{option} {out}: folder {base} is not writable")
 
 
@@ -115,7 +129,7 @@ def output_folder(path: str | Path, option: str = "--out") -> Path:
     if out.exists():
         if not out.is_dir():
             raise LarConfigError(f"{option} {out}: is a file, expected a folder")
-        if not os.access(out, os.W_OK | os.X_OK):
+        if not _can_write_in(out):
             raise LarConfigError(f"{option} {out}: is not writable")
     else:
         _creatable(out, option)

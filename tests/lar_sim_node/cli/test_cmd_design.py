@@ -98,7 +98,8 @@ def test_auto_gains_use_the_cache(monkeypatch: pytest.MonkeyPatch, tmp_path: Pat
 @pytest.mark.parametrize(("argv", "message"), [
     (["design", "chapter6_may27", "--controller", "lqg", "--q", "1", "2"],
      "--q takes one or three values"),
-    (["design", "chapter6_may27", "--controller", "lqg", "--rate", "0"], "--rate must be finite and > 0"),
+    (["design", "chapter6_may27", "--controller", "lqg", "--rate", "0"],
+     "--rate must be finite and > 0"),
     (["design", "chapter6_may27", "--controller", "lqg", "--cache", "--q", "5"],
      "--cache stores the default design only"),
     (["bode", "chapter6_may27", "--winch", "4", "--out", "x.png"], r"--winch must be in 1\.\.3"),
