@@ -63,7 +63,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
 
 
 def run(args: argparse.Namespace) -> int:
-    """Run the graph; exit 0 when it completed, 1 when a node died."""
+    """Run the graph; exit 0 when it completed, 1 when a node died, 130 on Ctrl-C."""
     from lar_sim_node.config.loader import scenario_from_args
     from lar_sim_node.launch import LaunchOptions, node_command, prepare, run_graph
 
@@ -90,6 +90,9 @@ def run(args: argparse.Namespace) -> int:
     out = run_graph(opts)
     progress.close()
     emit(out.summary, args.json)
+    if out.message == "interrupted":  # Ctrl-C: the graph was stopped, partial results kept
+        print("lar run: interrupted", file=sys.stderr)
+        return 130
     if out.message:
         print(f"lar run: error: {out.message}", file=sys.stderr)
         return 1

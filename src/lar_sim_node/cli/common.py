@@ -167,10 +167,12 @@ class Progress:
     simulated seconds, the real-time factor and the estimated time left.
     """
 
-    def __init__(self, total: float, label: str = "", unit: str = "s") -> None:
+    def __init__(self, total: float, label: str = "", unit: str = "s", *,
+                 min_interval: float = 0.2) -> None:
         self.total = max(float(total), 1e-12)
         self.label = label
         self.unit = unit
+        self.min_interval = min_interval  # [s] between redraws
         self.enabled = progress_enabled()
         self._bar: Any = None
         self._t0 = time.perf_counter()
@@ -186,7 +188,8 @@ class Progress:
 
             tqdm.monitor_interval = 0  # no monitor thread
             self._bar = tqdm(total=self.total, desc=self.label, unit=f" {self.unit}",
-                             file=sys.stderr, dynamic_ncols=True, leave=False, mininterval=0.2,
+                             file=sys.stderr, dynamic_ncols=True, leave=False,
+                             mininterval=self.min_interval,
                              bar_format="{desc} {percentage:3.0f}%|{bar}| {n:.1f}/{total:.1f}"
                                         "{unit} [{elapsed}<{remaining}{postfix}]")
         elif self._bar.total != self.total:

@@ -63,7 +63,7 @@ def push_cache_dir(files: Iterable[str | Path]) -> None:
     if not _told and is_cold(numba.config.CACHE_DIR):
         _told = True
         logger.info("lar: compiling the numba kernels (first run after an install or an "
-                    "edit, about a minute; cached in %s for later runs)",
+                    "edit; cached in %s for later runs)",
                     Path(numba.config.CACHE_DIR).parent)
 
 

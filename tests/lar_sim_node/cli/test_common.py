@@ -2,14 +2,18 @@
 
 from __future__ import annotations
 
+import io
 import json
 import logging
+import re
+import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from lar_sim_node.cli.common import configure_logging, emit
+from lar_sim_node.cli import main
+from lar_sim_node.cli.common import Progress, configure_logging, emit, verbosity_level
 from lar_sim_node.config.loader import load_scenario
 from lar_sim_node.design import gain_design as gd
 
@@ -52,3 +56,82 @@ def test_design_progress_is_logged_not_printed(monkeypatch: pytest.MonkeyPatch,
 def test_emit_json_is_strict(capsys: pytest.CaptureFixture[str]) -> None:
     emit({"a": np.float64(np.nan), "b": np.arange(3), "c": np.int64(4)}, True)
     assert json.loads(capsys.readouterr().out) == {"a": None, "b": [0, 1, 2], "c": 4}
+
+
+class _Tty(io.StringIO):
+    """A stderr that says it is a terminal (the progress bar draws only on one)."""
+
+    def isatty(self) -> bool:
+        return True
+
+
+def test_quiet_and_verbose_set_the_log_level() -> None:
+    assert verbosity_level() == logging.INFO
+    assert verbosity_level(quiet=1) == logging.WARNING
+    assert verbosity_level(quiet=2) == logging.ERROR
+    assert verbosity_level(verbose=1) == logging.DEBUG
+    assert verbosity_level(verbose=3) == logging.DEBUG
+    assert main(["-q", "config", "--list"]) == 0
+    assert logging.getLogger("lar_sim_node").level == logging.WARNING
+    assert logging.getLogger("lar_controller").level == logging.WARNING
+    assert main(["-v", "config", "--list"]) == 0
+    assert logging.getLogger("lar_sim_node").level == logging.DEBUG
+    configure_logging()
+
+
+def test_progress_bar_shows_eta_on_a_terminal_only(monkeypatch: pytest.MonkeyPatch) -> None:
+    tty = _Tty()
+    monkeypatch.setattr(sys, "stderr", tty)
+    configure_logging()
+    bar = Progress(20.0, "lar simulate calm", min_interval=0.0)
+    assert bar.enabled
+    for t in (5.0, 10.0, 20.0):
+        bar(t)
+    bar.close()
+    text = tty.getvalue()
+    assert "lar simulate calm" in text and "20.0/20.0 s" in text
+    assert re.search(r"\[\d\d:\d\d<\d\d:\d\d, +[\d.]+x real time\]", text), text  # elapsed<ETA
+    configure_logging(verbosity_level(quiet=1))  # -q: no bar
+    quiet = _Tty()
+    monkeypatch.setattr(sys, "stderr", quiet)
+    bar = Progress(20.0, "lar simulate calm")
+    bar(10.0)
+    bar.close()
+    assert not bar.enabled and quiet.getvalue() == ""
+    configure_logging()
+    monkeypatch.setattr(sys, "stderr", io.StringIO())  # not a terminal: no bar
+    assert not Progress(1.0).enabled
+
+
+def test_cold_numba_cache_is_announced_once(monkeypatch: pytest.MonkeyPatch, tmp_path: Path,
+                                            caplog: pytest.LogCaptureFixture) -> None:
+    import numba
+
+    from lar_sim_node.kernels import jitcache
+
+    monkeypatch.setenv("LAR_NUMBA_CACHE", str(tmp_path))
+    monkeypatch.setattr(jitcache, "_told", False)
+    src = tmp_path / "kernel_source.py"
+    src.write_text("x = 1\n")
+    previous_dir = numba.config.CACHE_DIR
+    with caplog.at_level(logging.INFO, logger="lar_sim_node"):
+        jitcache.push_cache_dir([src])
+        keyed = numba.config.CACHE_DIR
+        jitcache.pop_cache_dir()
+        jitcache.push_cache_dir([src])  # still cold, but said once per process
+        jitcache.pop_cache_dir()
+    restored_dir = numba.config.CACHE_DIR
+    assert restored_dir == previous_dir
+    notices = [r.getMessage() for r in caplog.records if "compiling the numba" in r.getMessage()]
+    assert notices == [f"lar: compiling the numba kernels (first run after an install or an "
+                       f"edit; cached in {tmp_path} for later runs)"]
+    assert jitcache.is_cold(keyed)
+    (Path(keyed) / "sub").mkdir()
+    (Path(keyed) / "sub" / "tethers.advance-1.py311.nbi").write_bytes(b"")
+    assert not jitcache.is_cold(keyed)  # a compiled index: warm, no notice
+    monkeypatch.setattr(jitcache, "_told", False)
+    caplog.clear()
+    with caplog.at_level(logging.INFO, logger="lar_sim_node"):
+        jitcache.push_cache_dir([src])
+        jitcache.pop_cache_dir()
+    assert not [r for r in caplog.records if "compiling the numba" in r.getMessage()]

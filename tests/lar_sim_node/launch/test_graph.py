@@ -120,7 +120,7 @@ def test_gain_changed_through_parameters_takes_effect(tmp_path: Path) -> None:
     finally:
         if proc.poll() is None:
             proc.kill()
-    assert proc.returncode == 1 and "interrupted" in stderr
+    assert proc.returncode == 130 and "interrupted" in stderr
     ctrl = np.load(tmp_path / "run" / "controller.npz")
     n = len(ctrl["control_t"]) - 1
     assert n > 20
@@ -256,7 +256,7 @@ def _switch_during_run(tmp_path: Path, run_args: list[str], before_s: float,
     finally:
         if proc.poll() is None:
             proc.kill()
-    assert proc.returncode == 1 and "interrupted" in stderr, stderr
+    assert proc.returncode == 130 and "interrupted" in stderr, stderr
     return stdout, t_set
 
 
