@@ -48,10 +48,14 @@ def save_histories(path: Path, histories: dict[str, np.ndarray], meta: dict[str,
     docs/outputs.md) plus ``meta_json`` (scenario, seed, duration, units)."""
     import numpy as np
 
+    from lar_sim_node.errors import LarError
     from lar_sim_node.io.jsonable import to_jsonable
 
-    path.parent.mkdir(parents=True, exist_ok=True)
-    np.savez_compressed(path, **histories, meta_json=np.array(json.dumps(to_jsonable(meta))))
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        np.savez_compressed(path, **histories, meta_json=np.array(json.dumps(to_jsonable(meta))))
+    except OSError as exc:  # e.g. the disk filled up during the run
+        raise LarError(f"--out {path}: cannot write ({exc.strerror or exc})") from None
 
 
 def run(args: argparse.Namespace) -> int:

@@ -138,11 +138,13 @@ def execute_case(run_case: RunCase, case: Case) -> CaseResult:
 
 
 class _Bar:
-    """tqdm on a terminal (cases done, ETA), nothing otherwise."""
+    """tqdm on a terminal (cases done, ETA), nothing otherwise or with ``lar -q`` (the
+    ``lar_sim_node`` logger set above INFO)."""
 
     def __init__(self, total: int, label: str) -> None:
         self._bar: Any = None
-        if total and sys.stderr.isatty():
+        quiet = logging.getLogger("lar_sim_node").level > logging.INFO  # lar -q
+        if total and sys.stderr.isatty() and not quiet:
             from tqdm import tqdm
 
             tqdm.monitor_interval = 0  # no monitor thread
