@@ -22,10 +22,12 @@ import importlib
 from collections.abc import Mapping
 from dataclasses import dataclass
 from types import MappingProxyType
-from typing import cast
+from typing import TYPE_CHECKING, cast
 
 from lar_controller.errors import UnknownControllerError
-from lar_controller.interface import Controller
+
+if TYPE_CHECKING:  # NumPy: not needed to list or check controller names (lar --help)
+    from lar_controller.interface import Controller
 
 __all__ = ["CONTROLLERS", "ControllerInfo", "available_controllers", "controller_info",
            "make_controller"]
@@ -112,4 +114,4 @@ def make_controller(name: str) -> Controller:
     UnknownControllerError
         If ``name`` is not registered (a ``ValueError`` and a ``KeyError``).
     """
-    return cast(Controller, controller_info(name).load()())
+    return cast("Controller", controller_info(name).load()())

@@ -5,7 +5,7 @@ Each command line runs ``runs`` times as a fresh ``python -m lar_sim_node.cli`` 
 per command line, beside a bare ``python -c pass`` (the interpreter's own start-up) for
 scale. The target of issue 15.4 is <= 0.3 s for ``--help``, ``<cmd> --help`` and
 argument errors: those must not import NumPy, SciPy, numba, python-control, rclpy,
-matplotlib, Ray or rosbags (``tests/lar_sim_node/cli/test_startup.py`` checks the
+matplotlib, Ray or rosbags (``tests/lar_sim_node/cli/test_help_imports.py`` checks the
 imports, this bench the time).
 """
 
@@ -20,12 +20,13 @@ from collections.abc import Sequence
 
 __all__ = ["COMMAND_LINES", "run", "time_command"]
 
-#: Command lines timed by default: help, a subcommand's help, two argument errors.
+#: Command lines timed by default: help, a subcommand's help, three argument errors, version.
 COMMAND_LINES: tuple[tuple[str, ...], ...] = (
     ("--help",),
     ("simulate", "--help"),
     ("simulate", "--bogus"),
     ("simulate", "calm", "--seed", "-1"),
+    ("simulate", "calm", "--controller", "pidd"),
     ("--version",),
 )
 

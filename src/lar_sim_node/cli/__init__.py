@@ -19,7 +19,7 @@ and errors only, no progress bar) and ``-v`` (debug log lines), see
 Start-up cost: building the parser imports every ``cmd_*`` module, so those modules and
 :mod:`lar_sim_node.cli.args` import NumPy, SciPy, numba, python-control, rclpy,
 matplotlib, Ray or rosbags only inside the function that runs the command (the test
-``tests/lar_sim_node/cli/test_startup.py`` checks that ``--help`` imports none of them).
+``tests/lar_sim_node/cli/test_help_imports.py`` checks that ``--help`` imports none of them).
 """
 
 from __future__ import annotations

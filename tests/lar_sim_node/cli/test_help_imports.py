@@ -36,6 +36,8 @@ with contextlib.redirect_stdout(out), contextlib.redirect_stderr(out):
         codes[name + " --help"] = main([*path, "--help"])
         codes[name + " --bogus"] = main([*path, "--bogus"])
     codes["simulate calm --seed -1"] = main(["simulate", "calm", "--seed", "-1"])
+    codes["simulate calm --controller pidd"] = main(["simulate", "calm", "--controller", "pidd"])
+    codes["run calm --domain-id 233"] = main(["run", "calm", "--domain-id", "233"])
 heavy = sorted({m.split(".")[0] for m in sys.modules} & set(json.loads(sys.argv[1])))
 print(json.dumps({"codes": codes, "heavy": heavy}))
 """
