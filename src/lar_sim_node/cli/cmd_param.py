@@ -15,7 +15,13 @@ def parse_value(text: str) -> object:
     """A command-line value as YAML: ``0.5`` → float, ``[0, 0, 175]`` → list, ``pid`` → str."""
     import yaml
 
-    value = yaml.safe_load(text)
+    from lar_sim_node.errors import LarConfigError
+
+    try:
+        value = yaml.safe_load(text)
+    except yaml.YAMLError:
+        raise LarConfigError(f"VALUE {text!r}: not a YAML value (e.g. 0.5, true, [0.0, 0.0, "
+                             "175.0], pid)") from None
     if isinstance(value, list) and value and all(isinstance(v, int | float) for v in value):
         return [float(v) for v in value]
     return value
@@ -44,11 +50,11 @@ def run(args: argparse.Namespace) -> int:
     from lar_sim_node.ros import introspect as ri
 
     check_domain(args.domain_id, args.network)
+    value = parse_value(args.value) if args.param_command == "set" else None  # before ROS
     with ri.session(args.domain_id, network=args.network) as node:
         if args.param_command == "get":
             print(json.dumps(ri.get_param(node, args.node, args.name, args.timeout)))
         else:
-            value = parse_value(args.value)
             current = ri.get_param(node, args.node, args.name, args.timeout)
             if isinstance(current, float) and isinstance(value, int) \
                     and not isinstance(value, bool):

@@ -207,6 +207,8 @@ SPECIFIC = [
      r"--out /proc/r: folder /proc is not writable$"),
     (["record", str(REPO)], r"OUT .*: exists already"),
     (["param", "get", "controller", "kp", "--domain-id", "120"], r"--domain-id 120: its DDS"),
+    (["param", "set", "controller", "kp", "[0.3", "--domain-id", "47"],
+     r"VALUE '\[0.3': not a YAML value"),
 ]
 
 
