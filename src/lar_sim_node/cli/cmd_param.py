@@ -47,10 +47,10 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
 
 def run(args: argparse.Namespace) -> int:
     """Dispatch ``lar param ACTION``."""
-    from lar_sim_node.ros import introspect as ri
-
     check_domain(args.domain_id, args.network)
     value = parse_value(args.value) if args.param_command == "set" else None  # before ROS
+    from lar_sim_node.ros import introspect as ri  # rclpy: only once the values are good
+
     with ri.session(args.domain_id, network=args.network) as node:
         if args.param_command == "get":
             print(json.dumps(ri.get_param(node, args.node, args.name, args.timeout)))

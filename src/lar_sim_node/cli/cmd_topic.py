@@ -62,9 +62,9 @@ def _to_dict(msg: Any) -> object:
 
 def run(args: argparse.Namespace) -> int:
     """Dispatch ``lar topic ACTION``."""
-    from lar_sim_node.ros import introspect as ri
-
     check_domain(args.domain_id, args.network)
+    from lar_sim_node.ros import introspect as ri  # rclpy: only once the values are good
+
     with ri.session(args.domain_id, network=args.network) as node:
         if args.topic_command == "list":
             topics = ri.list_topics(node, args.wait)
