@@ -34,10 +34,12 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from functools import cache
 from types import MappingProxyType
-from typing import cast
+from typing import TYPE_CHECKING, cast
 
 from lar_controller.errors import ControllerPluginError, UnknownControllerError
-from lar_controller.interface import Controller
+
+if TYPE_CHECKING:  # NumPy: not needed to list or check controller names (lar --help)
+    from lar_controller.interface import Controller
 
 __all__ = ["CONTROLLERS", "ENTRY_POINT_GROUP", "RESERVED_NAMES", "ControllerInfo",
            "all_controllers", "available_controllers", "controller_info", "make_controller",
@@ -199,9 +201,9 @@ def make_controller(name: str) -> Controller:
     info = controller_info(name)
     cls = info.load()
     if info.plugin is None:
-        return cast(Controller, cls())
+        return cast("Controller", cls())
     try:
-        return cast(Controller, cls())
+        return cast("Controller", cls())
     except Exception as exc:
         raise info._plugin_error(f"could not be created: {type(exc).__name__}: "
                                  f"{' '.join(str(exc).split())}") from None

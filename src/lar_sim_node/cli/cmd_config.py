@@ -95,11 +95,7 @@ def _show(args: argparse.Namespace) -> int:
 
 def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add the ``config`` subcommand."""
-    from lar_sim_node.config.loader import (
-        add_config_dir_argument,
-        available_scenarios,
-        default_config_dir,
-    )
+    from lar_sim_node.cli.args import add_config_dir_argument
 
     p = subparsers.add_parser(
         "config",
@@ -109,8 +105,7 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         "(shipped in the package, lar_sim_node/resources/config/README.md).",
     )
     p.add_argument("scenario", metavar="SCENARIO", nargs="?", default=None,
-                   help="scenario YAML file, or a scenario name (shipped: "
-                        f"{', '.join(available_scenarios(default_config_dir()))})")
+                   help="scenario YAML file, or a scenario name (see lar config --list)")
     p.add_argument("--set", dest="overrides", metavar="KEY=VALUE", action="append", default=[],
                    help="override a scenario key, e.g. --set wind.speed_mps=3.2 (repeatable)")
     p.add_argument("--json", action="store_true", help="print every value as JSON")

@@ -8,8 +8,7 @@ from __future__ import annotations
 import argparse
 import json
 
-import yaml
-
+from lar_sim_node.cli.args import check_domain, positive_seconds
 from lar_sim_node.cli.cmd_topic import add_domain_arguments
 
 __all__ = ["parse_value", "register"]
@@ -17,7 +16,15 @@ __all__ = ["parse_value", "register"]
 
 def parse_value(text: str) -> object:
     """A command-line value as YAML: ``0.5`` → float, ``[0, 0, 175]`` → list, ``pid`` → str."""
-    value = yaml.safe_load(text)
+    import yaml
+
+    from lar_sim_node.errors import LarConfigError
+
+    try:
+        value = yaml.safe_load(text)
+    except yaml.YAMLError:
+        raise LarConfigError(f"VALUE {text!r}: not a YAML value (e.g. 0.5, true, [0.0, 0.0, "
+                             "175.0], pid)") from None
     if isinstance(value, list) and value and all(isinstance(v, int | float) for v in value):
         return [float(v) for v in value]
     return value
@@ -44,7 +51,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     s.add_argument("name")
     s.add_argument("value", help="YAML value: 0.5, true, [0.0, 0.0, 175.0], pid")
     for q in (ls, d, du, g, s):
-        q.add_argument("--timeout", type=float, default=30.0,
+        q.add_argument("--timeout", type=positive_seconds, default=30.0,
                        help="seconds to wait for the node and its parameter services")
         add_domain_arguments(q)
     p.set_defaults(func=run)
@@ -52,7 +59,9 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
 
 def run(args: argparse.Namespace) -> int:
     """Dispatch ``lar param ACTION``."""
-    from lar_sim_node.ros import introspect as ri
+    check_domain(args.domain_id, args.network)
+    value = parse_value(args.value) if args.param_command == "set" else None  # before ROS
+    from lar_sim_node.ros import introspect as ri  # rclpy: only once the values are good
 
     with ri.session(args.domain_id, network=args.network) as node:
         if args.param_command == "list":
@@ -61,12 +70,13 @@ def run(args: argparse.Namespace) -> int:
             rows = ri.describe_params(node, args.node, list(args.names), args.timeout)
             print(json.dumps(rows, indent=1) if args.json else _table(rows))
         elif args.param_command == "dump":
+            import yaml
+
             print(yaml.safe_dump(ri.dump_params(node, args.node, args.timeout),
                                  sort_keys=True), end="")
         elif args.param_command == "get":
             print(json.dumps(ri.get_param(node, args.node, args.name, args.timeout)))
         else:
-            value = parse_value(args.value)
             current = ri.get_param(node, args.node, args.name, args.timeout)
             if isinstance(current, float) and isinstance(value, int) \
                     and not isinstance(value, bool):

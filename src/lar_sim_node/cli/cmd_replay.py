@@ -13,7 +13,7 @@ import argparse
 from pathlib import Path
 
 from lar_sim_node.cli.args import nonnegative_float, replay_controller, run_seed
-from lar_sim_node.cli.common import emit
+from lar_sim_node.cli.common import Progress, emit, output_folder
 
 __all__ = ["register"]
 
@@ -24,12 +24,15 @@ def _run(args: argparse.Namespace) -> int:
 
     scenario = resolve_scenario_path(args.scenario, args.config_dirs)  # --config-dir first
     record = load_flight(args.input)
-    out = args.out if args.out is not None else Path(f"replay_{Path(args.input).stem}")
+    out = output_folder(args.out if args.out is not None
+                        else Path(f"replay_{Path(args.input).stem}"))
+    progress = Progress(1.0, f"lar replay {Path(args.input).name}")
     res = replay_flight(record, str(scenario), controller=args.controller, seed=args.seed,
                         skip=args.skip, detrend_z=args.detrend_z,
                         sensor_noise=not args.no_sensor_noise, overrides=args.overrides,
                         source=Path(args.input).name,
-                        leash_direction=args.leash_direction)
+                        leash_direction=args.leash_direction, progress=progress)
+    progress.close()
     paths = write_report(res, out)
     if args.json:
         emit({**res.numbers(), "report": str(paths["md"]), "wall_s": res.wall_time}, True)
@@ -48,7 +51,7 @@ def _run(args: argparse.Namespace) -> int:
 
 def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add the ``replay`` subcommand."""
-    from lar_sim_node.config.loader import add_config_dir_argument
+    from lar_sim_node.cli.args import add_config_dir_argument
 
     p = subparsers.add_parser(
         "replay",

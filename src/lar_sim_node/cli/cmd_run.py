@@ -9,6 +9,9 @@ from pathlib import Path
 
 from lar_msgs.inbox import ClockMode
 from lar_sim_node.cli.args import (
+    add_scenario_arguments,
+    check_domain,
+    check_run_window,
     domain_id,
     nonnegative_float,
     nonnegative_int,
@@ -16,8 +19,7 @@ from lar_sim_node.cli.args import (
     run_controller,
     run_seed,
 )
-from lar_sim_node.cli.common import Progress, emit
-from lar_sim_node.config.loader import add_scenario_arguments
+from lar_sim_node.cli.common import Progress, emit, new_folder, output_folder
 
 __all__ = ["register", "run"]
 
@@ -67,10 +69,17 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
 
 
 def run(args: argparse.Namespace) -> int:
-    """Run the graph; exit 0 when it completed, 1 when a node died."""
-    from lar_sim_node.config.loader import resolve_scenario_path
+    """Run the graph; exit 0 when it completed, 1 when a node died, 130 on Ctrl-C."""
+    from lar_sim_node.config.loader import resolve_scenario_path, scenario_from_args
     from lar_sim_node.launch import LaunchOptions, node_command, prepare, run_graph
 
+    check_domain(args.domain_id, args.network)
+    sc = scenario_from_args(args)  # every value checked before a process starts
+    check_run_window(sc, sc.simulation.duration if args.duration is None else args.duration)
+    if args.run_dir is not None:
+        output_folder(args.run_dir, "--run-dir")
+    if args.record is not None:
+        new_folder(args.record, "--record")
     progress = Progress(1.0, "lar run")
     scenario = resolve_scenario_path(args.scenario, args.config_dirs)  # --config-dir first
     opts = LaunchOptions(
@@ -97,6 +106,9 @@ def run(args: argparse.Namespace) -> int:
             f"lar run {plan.scenario.name}, {plan.controller}, seed {plan.seed}")
         out.summary["summary_png"] = str(save_summary_png(series, plan.run_dir / "summary.png"))
     emit(out.summary, args.json)
+    if out.message == "interrupted":  # Ctrl-C: the graph was stopped, partial results kept
+        print("lar run: interrupted", file=sys.stderr)
+        return 130
     if out.message:
         print(f"lar run: error: {out.message}", file=sys.stderr)
         return 1

@@ -8,16 +8,20 @@ import dataclasses
 import json
 import time
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import numpy as np
+from lar_sim_node.cli.args import (
+    add_scenario_arguments,
+    check_run_window,
+    controller_name,
+    nonnegative_float,
+    positive_seconds,
+    run_seed,
+)
+from lar_sim_node.cli.common import Progress, emit, new_folder, output_file, output_folder
 
-from lar_sim_node.cli.args import controller_name, nonnegative_float, positive_seconds, run_seed
-from lar_sim_node.cli.common import Progress, emit
-from lar_sim_node.config.loader import add_scenario_arguments, scenario_from_args
-from lar_sim_node.io.jsonable import to_jsonable
-from lar_sim_node.sim.summary import histories_of, summarize
-from lar_sim_node.studies.passive import run_passive
+if TYPE_CHECKING:
+    import numpy as np
 
 __all__ = ["register", "save_histories"]
 
@@ -50,18 +54,35 @@ def save_histories(path: Path, histories: dict[str, np.ndarray], meta: dict[str,
     """Write histories as ``.npz``: one array per key (SI units, world frame, see
     docs/outputs.md) plus ``meta_json`` (scenario, seed, duration, units, version) and
     ``lar_sim_version``."""
-    from lar_sim_node.io.jsonable import version_array, with_version
+    import numpy as np
 
-    path.parent.mkdir(parents=True, exist_ok=True)
-    np.savez_compressed(path, **histories, **version_array(),
-                        meta_json=np.array(json.dumps(to_jsonable(with_version(meta)))))
+    from lar_sim_node.errors import LarError
+    from lar_sim_node.io.jsonable import to_jsonable, version_array, with_version
+
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        np.savez_compressed(path, **histories, **version_array(),
+                            meta_json=np.array(json.dumps(to_jsonable(with_version(meta)))))
+    except OSError as exc:  # e.g. the disk filled up during the run
+        raise LarError(f"--out {path}: cannot write ({exc.strerror or exc})") from None
 
 
 def run(args: argparse.Namespace) -> int:
+    from lar_sim_node.config.loader import scenario_from_args
+    from lar_sim_node.sim.summary import histories_of, summarize
+    from lar_sim_node.studies.passive import run_passive
+
     sc = scenario_from_args(args)
     duration = sc.simulation.duration if args.duration is None else args.duration
     seed = sc.simulation.seed if args.seed is None else args.seed
     controller = args.controller or str(sc.controller.get("name", "none"))
+    check_run_window(sc, duration, args.skip)  # before anything is computed
+    if args.out:
+        output_file(args.out)
+    if args.run_dir is not None:
+        output_folder(args.run_dir, "--run-dir")
+    if args.record is not None:
+        new_folder(args.record, "--record")
     run_dir = (args.run_dir or Path("runs") / f"{sc.name}-{time.strftime('%Y%m%d-%H%M%S')}")
     recorder = _bag_recorder(args, sc, controller, seed, duration, run_dir) \
         if args.record else None
@@ -111,7 +132,9 @@ def _bag_recorder(args: argparse.Namespace, sc: object, controller: str, seed: i
     from lar_sim_node.io.sim_bag import SimBagRecorder
     from lar_sim_node.launch.plan import LaunchOptions, prepare
 
-    plan = prepare(LaunchOptions(args.scenario, overrides=tuple(args.overrides or ()),
+    source = getattr(sc, "source_path", None)  # a --config-dir scenario by its path
+    plan = prepare(LaunchOptions(str(source) if source else args.scenario,
+                                 overrides=tuple(args.overrides or ()),
                                  controller=controller, duration=duration, seed=seed,
                                  run_dir=run_dir, record=args.record))
     prov = provenance_of(plan.scenario, producer="lar simulate",
