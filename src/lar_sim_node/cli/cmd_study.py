@@ -105,7 +105,7 @@ def _selected(args: argparse.Namespace) -> list[Study]:
 
 
 def run_run(args: argparse.Namespace) -> int:
-    from lar_sim_node.config.loader import parse_override
+    from lar_sim_node.config.loader import load_scenario, parse_override
     from lar_sim_node.studies import catalog
     from lar_sim_node.studies.engine import EngineKind, EngineOptions, ray_session
     from lar_sim_node.studies.report import write_index
@@ -114,6 +114,8 @@ def run_run(args: argparse.Namespace) -> int:
     studies = _selected(args)
     for item in args.overrides:  # bad syntax is the user's error before anything runs
         parse_override(item)
+    if args.overrides:  # an unknown key or a bad value too (against a shipped scenario)
+        load_scenario("symmetric", list(args.overrides))
     if not studies:
         print("no studies to run")
         return 0

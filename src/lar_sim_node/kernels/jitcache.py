@@ -17,6 +17,7 @@ from __future__ import annotations
 import hashlib
 import logging
 import os
+import sys
 import tempfile
 from collections.abc import Iterable
 from pathlib import Path
@@ -60,7 +61,9 @@ def push_cache_dir(files: Iterable[str | Path]) -> None:
     global _told
     _stack.append(numba.config.CACHE_DIR)
     numba.config.CACHE_DIR = keyed_cache_dir(files)
-    if not _told and is_cold(numba.config.CACHE_DIR):
+    # for a person waiting at a terminal; a log or a test's captured stderr keeps its
+    # one-line errors whatever the state of the cache
+    if not _told and sys.stderr.isatty() and is_cold(numba.config.CACHE_DIR):
         _told = True
         logger.info("lar: compiling the numba kernels (first run after an install or an "
                     "edit; cached in %s for later runs)",

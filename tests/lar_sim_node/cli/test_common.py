@@ -133,6 +133,7 @@ def test_cold_numba_cache_is_announced_once(monkeypatch: pytest.MonkeyPatch, tmp
 
     monkeypatch.setenv("LAR_NUMBA_CACHE", str(tmp_path))
     monkeypatch.setattr(jitcache, "_told", False)
+    monkeypatch.setattr(sys, "stderr", _Tty())  # the notice is for a terminal only
     src = tmp_path / "kernel_source.py"
     src.write_text("x = 1\n")
     previous_dir = numba.config.CACHE_DIR
@@ -153,6 +154,13 @@ def test_cold_numba_cache_is_announced_once(monkeypatch: pytest.MonkeyPatch, tmp
     assert not jitcache.is_cold(keyed)  # a compiled index: warm, no notice
     monkeypatch.setattr(jitcache, "_told", False)
     caplog.clear()
+    with caplog.at_level(logging.INFO, logger="lar_sim_node"):
+        jitcache.push_cache_dir([src])
+        jitcache.pop_cache_dir()
+    assert not [r for r in caplog.records if "compiling the numba" in r.getMessage()]
+    monkeypatch.setattr(sys, "stderr", io.StringIO())  # not a terminal (a log, a test): none
+    (Path(keyed) / "sub" / "tethers.advance-1.py311.nbi").unlink()
+    assert jitcache.is_cold(keyed)
     with caplog.at_level(logging.INFO, logger="lar_sim_node"):
         jitcache.push_cache_dir([src])
         jitcache.pop_cache_dir()

@@ -21,7 +21,8 @@ from lar_sim_node.cli import args as cli_args
 from lar_sim_node.cli import build_parser, iter_commands, main
 
 REPO = Path(__file__).resolve().parents[3]
-RECORD = str(REPO / "data" / "flights" / "flight_2004_03_11_synthetic.csv")
+RECORD = str(REPO / "src" / "lar_sim_node" / "resources" / "data" / "flights"
+             / "flight_2004_03_11_synthetic.csv")
 
 COMMANDS = dict(iter_commands(build_parser()))
 
@@ -35,7 +36,7 @@ FILLERS: dict[tuple[str, ...], list[str]] = {
 }
 
 #: Scenario of the commands whose SCENARIO is an option (``lar replay --scenario``)
-GOOD_SCENARIO = {("replay",): "flight_2004_03_11"}
+GOOD_SCENARIO = {("replay",): "flight_2004_03_11", ("study", "run"): "bounce"}
 
 
 def _option(parser: argparse.ArgumentParser, name: str) -> argparse.Action | None:
@@ -124,7 +125,8 @@ def test_bad_set(path: tuple[str, ...], tmp_path: Path,
 
 RANGED = [(p, a.option_strings[0]) for p, parser in COMMANDS.items() for a in parser._actions
           if a.option_strings and a.type not in (None, Path, cli_args.controller_name,
-                                                 cli_args.replay_controller)]
+                                                 cli_args.replay_controller,
+                                                 cli_args.run_controller)]
 
 
 def test_no_numeric_option_is_unchecked() -> None:
