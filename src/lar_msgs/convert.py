@@ -19,7 +19,14 @@ from typing import Any
 import numpy as np
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from geometry_msgs.msg import PointStamped, PoseStamped, TwistStamped, Vector3Stamped
+from geometry_msgs.msg import (
+    PointStamped,
+    Pose,
+    PoseArray,
+    PoseStamped,
+    TwistStamped,
+    Vector3Stamped,
+)
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension, String
@@ -51,6 +58,8 @@ __all__ = [
     "time_from_msg",
     "time_to_msg",
     "time_to_ns",
+    "truth_batch_from_msg",
+    "truth_batch_to_msg",
     "twist_from_msg",
     "twist_to_msg",
     "vector3_from_msg",
@@ -178,6 +187,51 @@ def pose_from_msg(msg: PoseStamped) -> tuple[float, np.ndarray, np.ndarray]:
     pos, o = msg.pose.position, msg.pose.orientation
     return (time_from_msg(msg.header.stamp), np.array([pos.x, pos.y, pos.z]),
             quaternion_to_euler(np.array([o.x, o.y, o.z, o.w])))
+
+
+def truth_batch_to_msg(t0: float, platform: np.ndarray, aerostat: np.ndarray,
+                       aerostat_euler: np.ndarray, frame_id: str = WORLD_FRAME) -> PoseArray:
+    """The truth samples of one window → one ``geometry_msgs/PoseArray``.
+
+    ``platform``, ``aerostat`` [m] and ``aerostat_euler`` [rad] have shape ``(k, 3)``;
+    the poses alternate platform (identity orientation), aerostat: ``2 k`` poses, stamp =
+    ``t0`` [s], the time of the first sample. One message instead of ``2 k`` ``PoseStamped``
+    (the lockstep graph's GPS input, see :mod:`lar_msgs.topics`).
+    """
+    P, A, E = (np.atleast_2d(np.asarray(x, dtype=float)) for x in
+               (platform, aerostat, aerostat_euler))
+    if not (P.shape == A.shape == E.shape and P.shape[1:] == (3,)):
+        raise ValueError(f"truth batch: platform {P.shape}, aerostat {A.shape} and attitude "
+                         f"{E.shape} must all be (k, 3)")
+    msg = PoseArray()
+    msg.header.stamp = time_to_msg(t0)
+    msg.header.frame_id = frame_id
+    poses = []
+    for p, a, e in zip(P.tolist(), A.tolist(), E, strict=True):
+        pp, pa = Pose(), Pose()
+        pp.position.x, pp.position.y, pp.position.z = p
+        pp.orientation.w = 1.0
+        pa.position.x, pa.position.y, pa.position.z = a
+        o = pa.orientation
+        o.x, o.y, o.z, o.w = euler_to_quaternion(e).tolist()
+        poses += (pp, pa)
+    msg.poses = poses
+    return msg
+
+
+def truth_batch_from_msg(msg: PoseArray, period_ns: int) -> tuple[list[int], np.ndarray,
+                                                                  np.ndarray]:
+    """``PoseArray`` truth batch → ``(stamps [ns], platform (k, 3) [m], aerostat (k, 3) [m])``.
+
+    Sample i is stamped ``t0 + i · period_ns`` in integer ns (exactly the stamps the
+    per-sample ``PoseStamped`` carry). The attitude is not decoded (the GPS needs positions).
+    """
+    if len(msg.poses) % 2:
+        raise ValueError(f"truth batch: {len(msg.poses)} poses are not platform/aerostat pairs")
+    xyz = np.array([(q.position.x, q.position.y, q.position.z) for q in msg.poses],
+                   dtype=float).reshape(-1, 2, 3)
+    t0 = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
+    return [t0 + i * int(period_ns) for i in range(len(xyz))], xyz[:, 0], xyz[:, 1]
 
 
 def twist_to_msg(t: float, linear: np.ndarray, angular: np.ndarray | None = None,

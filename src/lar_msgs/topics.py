@@ -14,6 +14,10 @@ Batching (measured on loopback: a lockstep round trip costs ≈ 1.2 ms): ``/lar/
 carries a *batch* of consecutive 500 Hz drive samples in one ``JointState``. The drive
 model (eq. 6.3) does not depend on the load, so the drive node integrates a whole
 controller period ahead and sends it at once; see :func:`lar_msgs.convert.winch_state_to_msg`.
+Likewise the plant sends the GPS the truth of a whole window as one ``PoseArray`` on
+``/lar/truth/batch`` (:func:`lar_msgs.convert.truth_batch_to_msg`) instead of 20
+``PoseStamped``; the per-sample truth topics are published only while someone (the
+recorder, a viewer, ``lar topic echo``) subscribes to them.
 """
 
 from __future__ import annotations
@@ -40,6 +44,7 @@ __all__ = [
     "TOPIC_BY_NAME",
     "TRUTH_AEROSTAT",
     "TRUTH_AEROSTAT_TWIST",
+    "TRUTH_BATCH",
     "TRUTH_PLATFORM",
     "TRUTH_PLATFORM_TWIST",
     "WINCH_STATE",
@@ -62,6 +67,7 @@ TRUTH_PLATFORM = "/lar/truth/platform"
 TRUTH_AEROSTAT = "/lar/truth/aerostat"
 TRUTH_PLATFORM_TWIST = "/lar/truth/platform_twist"
 TRUTH_AEROSTAT_TWIST = "/lar/truth/aerostat_twist"
+TRUTH_BATCH = "/lar/truth/batch"
 GPS_PLATFORM = "/lar/gps/platform"
 GPS_AEROSTAT = "/lar/gps/aerostat"
 LOAD_CELLS = "/lar/load_cells"
@@ -115,11 +121,18 @@ TOPICS: tuple[Topic, ...] = (
           ("winch", "controller", "recorder", "launcher"), None,
           "sim time; published at every plant window boundary and truth sample"),
     Topic(TRUTH_PLATFORM, "geometry_msgs/msg/PoseStamped", "lockstep", WORLD_FRAME, "m",
-          "plant", ("gps", "recorder"), 100.0,
-          "platform position (orientation identity: point mass, section 3.4)"),
+          "plant", ("recorder",), 100.0,
+          "platform position (orientation identity: point mass, section 3.4); published "
+          "while subscribed"),
     Topic(TRUTH_AEROSTAT, "geometry_msgs/msg/PoseStamped", "lockstep", WORLD_FRAME, "m, -",
-          "plant", ("gps", "recorder"), 100.0,
-          "aerostat confluence-point position and attitude quaternion (NaN without aerostat)"),
+          "plant", ("recorder",), 100.0,
+          "aerostat confluence-point position and attitude quaternion (NaN without aerostat); "
+          "published while subscribed"),
+    Topic(TRUTH_BATCH, "geometry_msgs/msg/PoseArray", "lockstep", WORLD_FRAME, "m, -",
+          "plant", ("gps",), None,
+          "the truth samples of one plant window (10 in lockstep, one per realtime window): "
+          "poses = platform_0, aerostat_0, platform_1, …; stamp = time of the first sample, "
+          "sample i at stamp + i · 10 ms"),
     Topic(TRUTH_PLATFORM_TWIST, "geometry_msgs/msg/TwistStamped", "lockstep", WORLD_FRAME,
           "m/s", "plant", ("recorder",), 100.0, "platform velocity (linear)"),
     Topic(TRUTH_AEROSTAT_TWIST, "geometry_msgs/msg/TwistStamped", "lockstep", WORLD_FRAME,

@@ -38,6 +38,12 @@ def _case(name: str) -> tuple[Callable[[], Any], Callable[[Any], Any], Any]:
                                       (T, v, np.zeros(3))),
         "/lar/truth/aerostat_twist": (lambda: cv.twist_to_msg(T, v, e), cv.twist_from_msg,
                                       (T, v, e)),
+        "/lar/truth/batch": (
+            lambda: cv.truth_batch_to_msg(T, np.stack([p, v]), np.stack([v, p]),
+                                          np.stack([e, -e])),
+            lambda m: cv.truth_batch_from_msg(m, 10_000_000),
+            ([cv.time_to_ns(T), cv.time_to_ns(T) + 10_000_000], np.stack([p, v]),
+             np.stack([v, p]))),
         "/lar/gps/platform": (lambda: cv.point_to_msg(T, p), cv.point_from_msg, (T, p)),
         "/lar/gps/aerostat": (lambda: cv.point_to_msg(T, p), cv.point_from_msg, (T, p)),
         "/lar/load_cells": (lambda: cv.load_cells_to_msg(T, tens, leash), cv.load_cells_from_msg,

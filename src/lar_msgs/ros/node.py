@@ -36,7 +36,8 @@ from lar_msgs.inbox import ClockMode
 from lar_msgs.ros.qos import to_rclpy
 from lar_msgs.topics import DIAGNOSTICS, GRAPH_READY, GRAPH_START, TOPIC_BY_NAME
 
-__all__ = ["DEFAULT_ROLES", "GraphNode", "LarNode", "apply_realtime_priority", "run_node"]
+__all__ = ["DEFAULT_ROLES", "GraphNode", "LarNode", "apply_realtime_priority", "make_executor",
+           "run_node"]
 
 DEFAULT_ROLES = ("plant", "gps", "winch", "controller")
 
@@ -198,6 +199,28 @@ def apply_realtime_priority(node: Node, priority: int) -> bool:
     return True
 
 
+def make_executor(context: Any = None) -> Any:
+    """The executor every LAR process spins: rclpy's C++ ``EventsExecutor``.
+
+    Measured on the lockstep graph (docs/graph.md, "Profile"): the Python
+    ``SingleThreadedExecutor`` rebuilds its wait set on every ``spin_once``, about half of
+    the GPS, controller and drive processes' CPU time; the events executor dispatches
+    each message from the middleware's listener without that. Falls back to the
+    ``SingleThreadedExecutor`` where rclpy has no events executor (``LAR_EXECUTOR=single``
+    forces it, to compare).
+    """
+    import os
+
+    if os.environ.get("LAR_EXECUTOR", "events") != "single":
+        try:
+            from rclpy.experimental import EventsExecutor
+        except ImportError:  # pragma: no cover - rclpy before Kilted
+            pass
+        else:
+            return EventsExecutor(context=context)
+    return SingleThreadedExecutor(context=context)
+
+
 def run_node(factory: Callable[[], Node], args: Sequence[str] | None = None) -> int:
     """Create the node with ``factory`` inside ``rclpy.init``, spin it, shut down.
 
@@ -213,7 +236,10 @@ def run_node(factory: Callable[[], Node], args: Sequence[str] | None = None) -> 
         with rclpy.init(args=argv):
             try:
                 node = factory()
-                executor = SingleThreadedExecutor()
+                # the rig's nodes: the events executor; the recorder and player keep the
+                # Python one (their drain loops and futures are written against it)
+                executor = make_executor() if isinstance(node, LarNode) \
+                    else SingleThreadedExecutor()
                 executor.add_node(node)
                 spin = getattr(node, "spin", None)
                 if callable(spin):

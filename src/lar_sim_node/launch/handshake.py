@@ -30,12 +30,12 @@ class LauncherNode:
     def __init__(self, env: Mapping[str, str],
                  on_clock: Callable[[float], None] | None = None) -> None:
         import rclpy
-        from rclpy.executors import SingleThreadedExecutor
         from rclpy.node import Node
         from rclpy.signals import SignalHandlerOptions
 
         from lar_msgs import convert as cv
         from lar_msgs import topics as tp
+        from lar_msgs.ros.node import make_executor
         from lar_msgs.ros.qos import to_rclpy
 
         self.cv = cv
@@ -45,7 +45,7 @@ class LauncherNode:
                    domain_id=int(env["ROS_DOMAIN_ID"]) if "ROS_DOMAIN_ID" in env else None,
                    signal_handler_options=SignalHandlerOptions.NO)  # Ctrl-C is ours
         self.node = Node("lar_launcher", context=self.ctx, start_parameter_services=False)
-        self.executor = SingleThreadedExecutor(context=self.ctx)
+        self.executor = make_executor(context=self.ctx)
         self.executor.add_node(self.node)
         self.ready: set[str] = set()
         self.diagnostics: list[Event] = []

@@ -5,7 +5,8 @@ The plant's ``plant.npz`` and ``plant_timing.json`` and the controller's
 (:func:`collect`); :func:`graph_summary` has the keys of ``lar simulate``
 (:func:`lar_sim_node.sim.summary.summarize`) plus ``rtf``, ``late_steps_fraction``,
 ``step_lateness_p99_ms``, the warnings seen on ``/diagnostics`` and the nodes' exit
-status.
+status; a realtime run adds ``step_lateness_max_ms`` and ``realtime`` (the scheduler,
+CPUs, GC and deadline wait the plant had in effect, :mod:`lar_sim_node.sim.realtime`).
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 
+from lar_msgs.inbox import ClockMode
 from lar_sim_node.launch.plan import Plan
 from lar_sim_node.sim.loop import RunResult
 from lar_sim_node.sim.summary import Event, summarize
@@ -41,7 +43,14 @@ def collect(plan: Plan, diagnostics: Sequence[Event]) -> RunResult | None:
     wall = float(timing.get("wall_time_s", math.nan))
     return RunResult(plan.scenario, plan.controller, plan.seed, T, wall, hist,
                      [e for e in diagnostics if e.is_warning],
-                     {k: float(v) for k, v in timing.items()})
+                     {k: float(v) for k, v in timing.items() if isinstance(v, int | float)})
+
+
+def _realtime_setup(plan: Plan) -> dict[str, object] | None:
+    """What the realtime plant had in effect (scheduler, CPUs, GC, wait), from its timing."""
+    f = plan.run_dir / "plant_timing.json"
+    rt = json.loads(f.read_text()).get("realtime") if f.exists() else None
+    return rt if isinstance(rt, dict) else None
 
 
 def graph_summary(plan: Plan, result: RunResult | None, diagnostics: Sequence[Event],
@@ -57,6 +66,9 @@ def graph_summary(plan: Plan, result: RunResult | None, diagnostics: Sequence[Ev
     for key in ("rtf", "late_steps_fraction", "step_lateness_p99_ms"):
         out[key] = timing.get(key, math.nan)
     out["wall_s"] = timing.get("wall_time_s", math.nan)  # same key as lar simulate
+    if plan.options.clock is ClockMode.REALTIME:
+        out["step_lateness_max_ms"] = timing.get("step_lateness_max_ms", math.nan)
+        out["realtime"] = _realtime_setup(plan)
     warnings = [e for e in diagnostics if e.is_warning]
     out["watchdog_tripped"] = any(e.name == "winch: watchdog" for e in warnings)
     out["warnings"] = [e.line() for e in warnings]

@@ -1,16 +1,15 @@
 """GPS node: 10 Hz fixes of the platform and aerostat antennas (RTKnav on PC #2).
 
-Thin shell over :class:`~lar_sim_node.devices.gps.GpsEmulator`: it pairs the plant's truth poses
-by stamp, feeds them to the emulator and publishes the released fixes, stamped with
-their measurement time. Driven by the truth stream in both clock modes (the truth is the
-sky the receivers see), so lockstep and in-process runs draw the same noise.
+Thin shell over :class:`~lar_sim_node.devices.gps.GpsEmulator`: it feeds the truth samples
+of each of the plant's window batches (``/lar/truth/batch``) to the emulator in order and
+publishes the released fixes, stamped with their measurement time. Driven by the truth
+stream in both clock modes (the truth is the sky the receivers see), so lockstep and
+in-process runs draw the same noise.
 """
 
 from __future__ import annotations
 
 from typing import Any
-
-import numpy as np
 
 from lar_msgs import convert as cv
 from lar_msgs import topics as tp
@@ -39,18 +38,14 @@ class GpsNode(LarNode):
                                sigma=sc.simulation.gps_sigma if sigma < 0 else sigma,
                                rate_hz=tm.control_rate_hz,
                                latency=float(p("latency_s", 0.0).value))
-        self._platform: dict[int, np.ndarray] = {}
-        self._aerostat: dict[int, np.ndarray] = {}
+        self.period_ns = cv.time_to_ns(tm.truth_every * tm.dt)  # truth sample spacing
         self.pub(tp.GPS_PLATFORM)
         self.pub(tp.GPS_AEROSTAT)
-        self.sub(tp.TRUTH_PLATFORM, lambda m: self._on_truth(m, self._platform))
-        self.sub(tp.TRUTH_AEROSTAT, lambda m: self._on_truth(m, self._aerostat))
+        self.sub(tp.TRUTH_BATCH, self._on_truth)
 
-    def _on_truth(self, msg: Any, store: dict[int, np.ndarray]) -> None:
-        store[cv.time_to_ns(cv.time_from_msg(msg.header.stamp))] = \
-            cv.pose_from_msg(msg)[1]
-        for ns in sorted(set(self._platform) & set(self._aerostat)):
-            p, a = self._platform.pop(ns), self._aerostat.pop(ns)
+    def _on_truth(self, msg: Any) -> None:
+        stamps, platform, aerostat = cv.truth_batch_from_msg(msg, self.period_ns)
+        for ns, p, a in zip(stamps, platform, aerostat, strict=True):
             for fix in self.gps.push(cv.ns_to_time(ns), p, a):
                 self._pubs[tp.GPS_PLATFORM].publish(cv.point_to_msg(fix.t, fix.platform))
                 self._pubs[tp.GPS_AEROSTAT].publish(cv.point_to_msg(fix.t, fix.aerostat))

@@ -5,8 +5,10 @@ drive batches; publishes the truth (100 Hz), the load cells, the eq. 4.2 leash f
 the anemometer (control rate) and ``/clock``. ``clock`` = ``lockstep``: one control
 period per drive batch (reproduces :func:`lar_sim_node.sim.loop.run_in_process`);
 ``realtime``: wall-paced windows of ``realtime_window_s`` (10 ms), lateness measured,
-optional ``realtime_priority`` (SCHED_FIFO). At the end: ``plant.npz`` and
-``plant_timing.json`` in ``run_dir``, exit 0.
+under ``SCHED_FIFO`` ``realtime_priority`` (default 20, 0 = off) on the last CPU when
+permitted (:mod:`lar_sim_node.sim.realtime`). The GPS gets each window's truth as one
+batch; the per-sample truth, twist and wind topics go out while someone subscribes.
+At the end: ``plant.npz`` and ``plant_timing.json`` in ``run_dir``, exit 0.
 """
 
 from __future__ import annotations
@@ -18,11 +20,12 @@ from typing import Any
 from lar_msgs import convert as cv
 from lar_msgs import topics as tp
 from lar_msgs.inbox import ClockMode
-from lar_msgs.ros.node import LarNode, apply_realtime_priority, run_node
+from lar_msgs.ros.node import LarNode, run_node
 from lar_sim_node.config.loader import load_scenario
-from lar_sim_node.devices.sensors import sample_sensors
+from lar_sim_node.nodes.plant_topics import publish_sensors, publish_truth
 from lar_sim_node.plant import PlantOutputs
 from lar_sim_node.sim.plant_stepper import PlantStepper
+from lar_sim_node.sim.realtime import DEFAULT_PRIORITY, setup_realtime, wait_until
 
 __all__ = ["PlantNode", "main"]
 
@@ -38,12 +41,13 @@ class PlantNode(LarNode):
         self.clock = self.declare_clock()
         self.run_dir = str(p("run_dir", "").value)
         self.window_s, self.rt_priority = (float(p("realtime_window_s", 0.01).value),
-                                           int(p("realtime_priority", 0).value))
+                                           int(p("realtime_priority", DEFAULT_PRIORITY).value))
         self.seed = self.sc.simulation.seed if seed < 0 else seed
         self.core = PlantStepper(self.sc, self.seed, duration if duration > 0 else None)
         self.done = False
-        for name in (tp.CLOCK, tp.TRUTH_PLATFORM, tp.TRUTH_AEROSTAT, tp.TRUTH_PLATFORM_TWIST,
-                     tp.TRUTH_AEROSTAT_TWIST, tp.LOAD_CELLS, tp.LEASH_FORCE, tp.WIND_PLATFORM):
+        for name in (tp.CLOCK, tp.TRUTH_BATCH, tp.TRUTH_PLATFORM, tp.TRUTH_AEROSTAT,
+                     tp.TRUTH_PLATFORM_TWIST, tp.TRUTH_AEROSTAT_TWIST, tp.LOAD_CELLS,
+                     tp.LEASH_FORCE, tp.WIND_PLATFORM):
             self.pub(name)
         self.sub(tp.WINCH_STATE, self._on_winch)
         self.get_logger().info(f"scenario {self.sc.name}, seed {self.seed}, {self.core.T} s, "
@@ -63,8 +67,7 @@ class PlantNode(LarNode):
 
     def _advance(self) -> None:  # lockstep: every window whose drive samples are in
         for out in self.core.windows() if not self.done else ():
-            for i in self.core.truth_rows(out):
-                self._truth(out, i)
+            self._truth(out, list(self.core.truth_rows(out)))
             self._sensors(out, len(out.t) - 1)
             self._pubs[tp.CLOCK].publish(cv.clock_to_msg(float(out.t[-1])))
             self._slack(out)
@@ -76,15 +79,13 @@ class PlantNode(LarNode):
         while not self.done:
             executor.spin_once(timeout_sec=0.05)
             if self.started and self.clock is ClockMode.REALTIME:
-                apply_realtime_priority(self, self.rt_priority)
-                self.core.run_realtime(self.window_s, lambda t: self._wait(executor, t),
-                                       self._publish_window, lambda: self.done)
+                rt = setup_realtime(self.rt_priority, cpu=-1)
+                self.core.realtime_setup = rt.as_dict()
+                (self.get_logger().warning if rt.notice else self.get_logger().info)(rt.line())
+                self.core.run_realtime(self.window_s, lambda t: wait_until(
+                    t, lambda s: executor.spin_once(timeout_sec=s)), self._publish_window,
+                    lambda: self.done)
                 self._finish()
-
-    @staticmethod
-    def _wait(executor: Any, t_wall: float) -> None:
-        while (now := time.perf_counter()) < t_wall:
-            executor.spin_once(timeout_sec=t_wall - now)
 
     def _publish_window(self, out: PlantOutputs, k: int, n: int) -> None:
         """Realtime: the late-step report (once per sim second) and the window's rows."""
@@ -92,28 +93,20 @@ class PlantNode(LarNode):
             self.diag(float(out.t[-1]), cv.DiagLevel.WARN, "late steps",
                       f"{100 * late[0]:.1f} % of the last second's steps late, worst "
                       f"{late[1] * 1e3:.2f} ms", (("fraction", f"{late[0]:.4f}"),))
-        for i, truth, sensors in self.core.realtime_marks(k, n):
+        marks = list(self.core.realtime_marks(k, n))
+        self._truth(out, [i for i, truth, _ in marks if truth])
+        for i, truth, sensors in marks:
             if truth:
-                self._truth(out, i)
                 self._pubs[tp.CLOCK].publish(cv.clock_to_msg(float(out.t[i])))
             if sensors:
                 self._sensors(out, i)
         self._slack(out)
 
-    def _truth(self, out: PlantOutputs, i: int) -> None:
-        t, P = float(out.t[i]), self._pubs
-        P[tp.TRUTH_PLATFORM].publish(cv.pose_to_msg(t, out.platform_position[i]))
-        P[tp.TRUTH_AEROSTAT].publish(cv.pose_to_msg(t, out.aerostat_position[i],
-                                                    out.aerostat_euler[i]))
-        if P[tp.TRUTH_PLATFORM_TWIST].get_subscription_count():  # the recorder's only
-            P[tp.TRUTH_PLATFORM_TWIST].publish(cv.twist_to_msg(t, out.platform_velocity[i]))
-            P[tp.TRUTH_AEROSTAT_TWIST].publish(cv.twist_to_msg(t, out.aerostat_velocity[i]))
+    def _truth(self, out: PlantOutputs, rows: list[int]) -> None:
+        publish_truth(self._pubs, out, rows)
 
     def _sensors(self, out: PlantOutputs, i: int) -> None:
-        s, P = sample_sensors(out, i), self._pubs
-        P[tp.LOAD_CELLS].publish(cv.load_cells_to_msg(s.t, s.tether_tension, s.leash_tension))
-        P[tp.LEASH_FORCE].publish(cv.vector3_to_msg(s.t, s.leash_force))
-        P[tp.WIND_PLATFORM].publish(cv.vector3_to_msg(s.t, s.wind))
+        publish_sensors(self._pubs, out, i)
 
     def _slack(self, out: PlantOutputs) -> None:
         if (slack := self.core.first_slack(out)) is not None:

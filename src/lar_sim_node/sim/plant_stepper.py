@@ -92,6 +92,8 @@ class PlantStepper:
         self.history = History()
         self.lateness = Lateness()
         self.wall0 = 0.0  # wall time of the start [s] (perf_counter)
+        #: realtime: what was in effect (:meth:`lar_sim_node.sim.realtime.RealtimeSetup.as_dict`)
+        self.realtime_setup: dict[str, object] | None = None
         self._slack_reported = False
 
     # ------------------------------------------------------------ inputs
@@ -203,11 +205,16 @@ class PlantStepper:
         i = int(np.argmax(out.slack > 0))
         return float(out.t[i]), int(out.slack.max())
 
-    def timing(self, wall: float) -> dict[str, float]:
-        """Wall-clock figures of the run: rtf, wall and sim time, late steps."""
+    def timing(self, wall: float) -> dict[str, object]:
+        """Wall-clock figures of the run: rtf, wall and sim time, late steps (and, in
+        realtime, the scheduling that was in effect under ``"realtime"``)."""
         sim = self.steps * self.tm.dt
-        return {"rtf": sim / wall if wall > 0 else math.inf, "wall_time_s": wall,
-                "sim_time_s": sim, **self.lateness.stats()}
+        out: dict[str, object] = {"rtf": sim / wall if wall > 0 else math.inf,
+                                  "wall_time_s": wall, "sim_time_s": sim,
+                                  **self.lateness.stats()}
+        if self.realtime_setup is not None:
+            out["realtime"] = self.realtime_setup
+        return out
 
     def save(self, run_dir: str | Path, wall: float) -> None:
         """Write ``plant.npz`` (histories) and ``plant_timing.json`` into ``run_dir``."""
