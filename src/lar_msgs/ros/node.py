@@ -36,8 +36,7 @@ from lar_msgs.inbox import ClockMode
 from lar_msgs.ros.qos import to_rclpy
 from lar_msgs.topics import DIAGNOSTICS, GRAPH_READY, GRAPH_START, TOPIC_BY_NAME
 
-__all__ = ["DEFAULT_ROLES", "GraphNode", "LarNode", "apply_realtime_priority", "make_executor",
-           "run_node"]
+__all__ = ["DEFAULT_ROLES", "GraphNode", "LarNode", "make_executor", "run_node"]
 
 DEFAULT_ROLES = ("plant", "gps", "winch", "controller")
 
@@ -177,26 +176,6 @@ class LarNode(GraphNode):
 
     def on_start(self) -> None:
         """Called once when the run starts (override)."""
-
-
-def apply_realtime_priority(node: Node, priority: int) -> bool:
-    """Put this process under ``SCHED_FIFO`` at ``priority`` (1–99; 0 = leave as is).
-
-    Used by the realtime plant and drives (opt-in: ``lar run --rt-priority N``), as the
-    ROS 2 real-time demos do; the loops sleep between windows, so other processes keep
-    their share of the CPU. Returns False (and logs why) when not permitted.
-    """
-    if priority <= 0:
-        return False
-    import os
-
-    try:
-        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(int(priority)))
-    except (PermissionError, OSError, AttributeError) as exc:
-        node.get_logger().warning(f"SCHED_FIFO {priority} not applied: {exc}")
-        return False
-    node.get_logger().info(f"running under SCHED_FIFO priority {priority}")
-    return True
 
 
 def make_executor(context: Any = None) -> Any:

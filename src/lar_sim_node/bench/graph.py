@@ -2,11 +2,15 @@
 
 * ``rtf_lockstep`` — simulated seconds per wall second of a lockstep run of the
   reference system (3 tethers × 10 elements, leash 2 elements, 1 kHz plant, 500 Hz
-  drives, 10 Hz GPS and PID), from the plant's first to its last step. Target ≥ 2.
-* ``late_steps_fraction``, ``step_lateness_p99_ms`` — a 60 s realtime run: the share of
-  1 ms plant steps whose output was ready after their wall-clock deadline
-  (``t0_wall + t_{k+1}``), and the 99th percentile of that lateness. Targets < 1 %,
-  < 2 ms. ``*_rt_priority``: the same with ``--rt-priority`` (SCHED_FIFO).
+  drives, 10 Hz GPS and PID), from the plant's first to its last step. Target ≥ 15.
+* ``late_steps_fraction``, ``step_lateness_p99_ms``, ``step_lateness_max_ms`` — a 60 s
+  realtime run with default options: the share of 1 ms plant steps whose output was
+  ready after their wall-clock deadline (``t0_wall + t_{k+1}``), the 99th percentile and
+  the worst of that lateness; ``realtime`` says what was in effect (``SCHED_FIFO`` and
+  CPU pinning where permitted, GC, deadline wait: :mod:`lar_sim_node.sim.realtime`).
+  Targets (issue 15): < 0.1 % and p99 < 0.5 ms on a quiet machine, < 1 % with two
+  CPU-bound processes beside it. ``*_sched_other``: the same with ``--rt-priority 0``
+  (the default scheduler, what a machine that does not permit SCHED_FIFO gets).
 
 The reference scenario is ``symmetric`` (BOB); if it cannot be built in this checkout the
 benchmark falls back to ``calm`` in a turbulent wind (same tethers and geometry, leash
@@ -38,13 +42,11 @@ def _scenario() -> tuple[str, tuple[str, ...], str]:
 
 
 def run(json: bool = False, *, lockstep_s: float = 30.0, realtime_s: float = 60.0,
-        rt_priority: int = 20) -> dict:
+        sched_other: bool = True) -> dict:
     """Run the benchmarks and return the figures (``json`` only selects quiet output).
 
-    The realtime run is done with default scheduling and, if ``rt_priority`` > 0, once
-    more with the plant and drives under ``SCHED_FIFO`` (``lar run --rt-priority``):
-    on a machine shared with other CPU-bound work the default-priority figures mostly
-    measure the other work.
+    The realtime run is done with default options and, if ``sched_other``, once more
+    under the default scheduler (``lar run --rt-priority 0``).
     """
     from lar_msgs.inbox import ClockMode
     from lar_sim_node.launch import LaunchOptions, run_graph
@@ -58,27 +60,19 @@ def run(json: bool = False, *, lockstep_s: float = 30.0, realtime_s: float = 60.
             raise LarError(f"bench graph: lockstep run failed: {lock.message}")
         out["rtf_lockstep"] = lock.summary["rtf"]
         out["lockstep_duration_s"] = lockstep_s
-        rt = run_graph(LaunchOptions(name, overrides=overrides, controller="pid",
-                                     duration=realtime_s, clock=ClockMode.REALTIME,
-                                     run_dir=Path(tmp) / "realtime"))
-        if not rt.ok:
-            raise LarError(f"bench graph: realtime run failed: {rt.message}")
-        timing = rt.result.timing if rt.result is not None else {}
-        out["rtf_realtime"] = rt.summary["rtf"]
-        out["late_steps_fraction"] = rt.summary["late_steps_fraction"]
-        out["step_lateness_p99_ms"] = rt.summary["step_lateness_p99_ms"]
-        out["step_lateness_max_ms"] = timing.get("step_lateness_max_ms")
-        out["realtime_duration_s"] = realtime_s
-        if rt_priority > 0:
-            pr = run_graph(LaunchOptions(name, overrides=overrides, controller="pid",
+        for suffix, prio in (("", None), ("_sched_other", 0))[:2 if sched_other else 1]:
+            rt = run_graph(LaunchOptions(name, overrides=overrides, controller="pid",
                                          duration=realtime_s, clock=ClockMode.REALTIME,
-                                         rt_priority=rt_priority,
-                                         run_dir=Path(tmp) / "realtime-fifo"))
-            if not pr.ok:
-                raise LarError(f"bench graph: realtime (SCHED_FIFO) run failed: {pr.message}")
-            out["rt_priority"] = rt_priority
-            out["late_steps_fraction_rt_priority"] = pr.summary["late_steps_fraction"]
-            out["step_lateness_p99_ms_rt_priority"] = pr.summary["step_lateness_p99_ms"]
-    out["targets"] = {"rtf_lockstep": ">= 2", "late_steps_fraction": "< 0.01",
-                      "step_lateness_p99_ms": "< 2"}
+                                         rt_priority=prio,
+                                         run_dir=Path(tmp) / f"realtime{suffix}"))
+            if not rt.ok:
+                raise LarError(f"bench graph: realtime{suffix} run failed: {rt.message}")
+            if not suffix:
+                out["rtf_realtime"] = rt.summary["rtf"]
+                out["realtime"] = rt.summary.get("realtime")
+            for key in ("late_steps_fraction", "step_lateness_p99_ms", "step_lateness_max_ms"):
+                out[key + suffix] = rt.summary.get(key)
+        out["realtime_duration_s"] = realtime_s
+    out["targets"] = {"rtf_lockstep": ">= 15", "late_steps_fraction": "< 0.001 quiet, "
+                      "< 0.01 beside two CPU-bound processes", "step_lateness_p99_ms": "< 0.5"}
     return out

@@ -47,8 +47,10 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
                    help="do not force LOCALHOST discovery (a real network setup)")
     p.add_argument("--grace", type=nonnegative_float, default=3.0,
                    help="wall seconds the graph keeps running after a node died (3)")
-    p.add_argument("--rt-priority", type=nonnegative_int, default=0, metavar="N",
-                   help="realtime: run plant and drives under SCHED_FIFO priority N (0 = off)")
+    p.add_argument("--rt-priority", type=nonnegative_int, default=None, metavar="N",
+                   help="realtime: SCHED_FIFO priority N (1-99) of plant and drives, the plant "
+                        "pinned to one CPU; default 20 where permitted (a one-line notice "
+                        "where not); 0 = the default scheduler")
     p.add_argument("--respawn", type=nonnegative_int, default=0, metavar="N",
                    help="restart a dead node other than the plant up to N times (0: a dead "
                         "node ends the run)")

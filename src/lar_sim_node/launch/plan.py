@@ -27,6 +27,7 @@ from lar_sim_node.errors import LarConfigError
 from lar_sim_node.model.scenario import Scenario
 from lar_sim_node.seeds import STREAMS
 from lar_sim_node.sim.loop import controller_context, controller_params, loop_timing
+from lar_sim_node.sim.realtime import DEFAULT_PRIORITY
 
 __all__ = ["ROLES", "ROLE_MODULES", "LaunchOptions", "Plan", "node_command", "prepare"]
 
@@ -61,7 +62,9 @@ class LaunchOptions:
     ready_timeout_s : float  Wall time allowed for the handshake [s].
     grace_s : float  Wall time the graph keeps running after a node died [s].
     command_timeout_s : float  Lockstep: wall time the drives wait for a command [s].
-    rt_priority : int  Realtime: SCHED_FIFO priority of the plant and drives (0 = off).
+    rt_priority : int | None  Realtime: SCHED_FIFO priority (1–99) of the plant and drives
+        (None: :data:`~lar_sim_node.sim.realtime.DEFAULT_PRIORITY`, applied where
+        permitted; 0 = the default scheduler).
     respawn : int  Restart a dead node other than the plant up to this many times (like
         launch's ``respawn``); 0 = a dead node ends the run.
     gps_latency : float  GPS latency [s] (a multiple of the 10 ms truth period).
@@ -84,7 +87,7 @@ class LaunchOptions:
     ready_timeout_s: float = 180.0
     grace_s: float = 3.0
     command_timeout_s: float = 1.0
-    rt_priority: int = 0
+    rt_priority: int | None = None
     respawn: int = 0
     gps_latency: float = 0.0
     by_hand: bool = False
@@ -148,6 +151,9 @@ def prepare(opts: LaunchOptions) -> Plan:
     if not (opts.gps_latency >= 0.0 and abs(steps - round(steps)) < 1e-9):
         raise LarConfigError(f"gps latency must be a multiple of "
                              f"{tm.truth_every * tm.dt:g} s and >= 0, got {opts.gps_latency!r}")
+    prio = DEFAULT_PRIORITY if opts.rt_priority is None else int(opts.rt_priority)
+    if not 0 <= prio <= 99:
+        raise LarConfigError(f"rt priority must be 0 (off) or 1-99, got {prio}")
     from lar_sim_node.design.gain_design import resolve_controller_params
 
     cparams = resolve_controller_params(sc, name,
@@ -169,12 +175,12 @@ def prepare(opts: LaunchOptions) -> Plan:
         "run_dir": str(run_dir), "graph_roles": graph_roles,
     }
     params: dict[str, dict[str, object]] = {
-        "plant": {**common, "duration": float(T), "realtime_priority": int(opts.rt_priority)},
+        "plant": {**common, "duration": float(T), "realtime_priority": prio},
         "gps": {k: common[k] for k in ("scenario", "overrides", "seed", "graph_roles")}
         | {"latency_s": float(opts.gps_latency)},
         "winch": {k: common[k] for k in ("scenario", "overrides", "clock", "graph_roles")}
         | {"command_timeout_s": float(opts.command_timeout_s),
-           "realtime_priority": int(opts.rt_priority)},
+           "realtime_priority": prio},
         "controller": {
             "graph_roles": graph_roles, "clock": opts.clock.value, "run_dir": str(run_dir),
             "controller": name, "rate_hz": float(tm.control_rate_hz),

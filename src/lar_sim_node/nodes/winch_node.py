@@ -5,7 +5,8 @@ drive samples as batches on ``/lar/winch/state``. ``clock`` = ``lockstep``: batc
 the plant reached t_m and the command of tick m arrived (after ``command_timeout_s`` of
 wall time without it, the drives run on without commands; ``expect_controller`` false:
 freewheel until the first command). ``realtime``: a wall timer (``realtime_batch_s``,
-10 ms) steps the bank up to the current sim time; commands apply from the next tick.
+10 ms) steps the bank up to the current sim time; commands apply from the next tick;
+``SCHED_FIFO`` ``realtime_priority`` (default 20, 0 = off) where permitted.
 """
 
 from __future__ import annotations
@@ -15,9 +16,10 @@ from typing import Any
 from lar_msgs import convert as cv
 from lar_msgs import topics as tp
 from lar_msgs.inbox import ClockMode
-from lar_msgs.ros.node import LarNode, apply_realtime_priority, run_node
+from lar_msgs.ros.node import LarNode, run_node
 from lar_sim_node.config.loader import load_scenario
 from lar_sim_node.sim.drive_stepper import DriveBatch, DriveStepper
+from lar_sim_node.sim.realtime import DEFAULT_PRIORITY, setup_realtime
 
 __all__ = ["WinchNode", "main"]
 
@@ -34,8 +36,9 @@ class WinchNode(LarNode):
         self.core = DriveStepper(sc, expect_controller=bool(p("expect_controller", True).value),
                                  timeout_s=float(p("command_timeout_s", 2.0).value))
         batch_s = float(p("realtime_batch_s", 0.01).value)
-        if self.clock is ClockMode.REALTIME:
-            apply_realtime_priority(self, int(p("realtime_priority", 0).value))
+        if self.clock is ClockMode.REALTIME:  # SCHED_FIFO where permitted, not pinned
+            rt = setup_realtime(int(p("realtime_priority", DEFAULT_PRIORITY).value))
+            (self.get_logger().warning if rt.notice else self.get_logger().info)(rt.line())
         self.pub(tp.WINCH_STATE)
         self.sub(tp.COMMANDS, self._on_command)
         self.sub(tp.CLOCK, self._on_clock)
