@@ -147,3 +147,20 @@ def test_lar_msgs_does_not_import_rclpy() -> None:
     code = "import sys, lar_msgs, lar_msgs.convert; print('rclpy' in sys.modules)"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"
+
+
+def test_truth_batch_carries_the_attitude_and_refuses_bad_shapes() -> None:
+    P, A = RNG.normal(size=(3, 3)), RNG.normal(size=(3, 3))
+    E = np.array([[0.1, -0.2, 0.3], [0.0, 0.0, 0.0], [-0.4, 0.2, 1.5]])
+    msg = cv.truth_batch_to_msg(T, P, A, E)
+    assert len(msg.poses) == 6
+    for i in range(3):
+        po, ao = msg.poses[2 * i].orientation, msg.poses[2 * i + 1].orientation
+        assert (po.x, po.y, po.z, po.w) == (0.0, 0.0, 0.0, 1.0)  # platform: a point mass
+        np.testing.assert_allclose(cv.quaternion_to_euler(np.array([ao.x, ao.y, ao.z, ao.w])),
+                                   E[i], atol=1e-12)
+    with pytest.raises(ValueError, match="must all be"):
+        cv.truth_batch_to_msg(T, P, A[:2], E)
+    msg.poses = msg.poses[:5]
+    with pytest.raises(ValueError, match="pairs"):
+        cv.truth_batch_from_msg(msg, 10_000_000)

@@ -174,6 +174,12 @@ def test_realtime_run_reports_timing(tmp_path: Path) -> None:
     assert 0.7 < float(s["rtf"]) < 1.05  # type: ignore[arg-type]
     assert 0.0 <= float(s["late_steps_fraction"]) <= 1.0  # type: ignore[arg-type]
     assert float(s["step_lateness_p99_ms"]) >= 0.0  # type: ignore[arg-type]
+    assert float(s["step_lateness_max_ms"]) >= float(s["step_lateness_p99_ms"])  # type: ignore[arg-type]
+    # default options: SCHED_FIFO where permitted, else the default scheduler and why
+    rt = s["realtime"]
+    assert isinstance(rt, dict) and rt["gc"] and rt["wait"]
+    assert (rt["scheduler"], rt["priority"], rt["notice"]) == ("SCHED_FIFO", 20, None) \
+        or (rt["scheduler"] == "default" and "not permitted" in rt["notice"])
     assert out.result is not None and len(out.result.histories["commands"]) >= 20
 
 
