@@ -28,6 +28,8 @@ def _lar(*args: str, cwd: Path) -> subprocess.CompletedProcess[str]:
     (["calm", "--controller", "pdi"], r"unknown controller 'pdi'"),
     (["symmetric", "--set", "controller.kp=-1"], r"kp.* must be >= 0"),
     (["calm", "--duration", "-2"], r"--duration must be > 0 s, got -2.0"),
+    (["calm", "--clock", "realtime", "--rt-priority", "150"],
+     r"rt priority must be 0 \(off\) or 1-99, got 150"),
 ])
 def test_bad_input_exits_2_before_any_node(tmp_path: Path, args: list[str],
                                            message: str) -> None:
@@ -48,6 +50,11 @@ def test_prepare_writes_params(tmp_path: Path) -> None:
     assert plan.params["controller"]["winch_positions"] == pytest.approx(
         plan.scenario.geometry.winch_positions().ravel().tolist())
     assert plan.params["plant"]["duration"] == 1.0
+    # realtime by default: SCHED_FIFO 20 asked for (applied where permitted); 0 = off
+    assert plan.params["plant"]["realtime_priority"] == plan.params["winch"][
+        "realtime_priority"] == 20
+    off = prepare(LaunchOptions("calm", duration=1.0, rt_priority=0, run_dir=tmp_path))
+    assert off.params["plant"]["realtime_priority"] == 0
     assert "&id" not in text  # rcl's parser rejects YAML aliases
     with pytest.raises(LarConfigError, match="unknown controller 'nope'"):
         prepare(LaunchOptions("calm", controller="nope", run_dir=tmp_path))
