@@ -179,7 +179,7 @@ class LarNode(GraphNode):
 
 
 def make_executor(context: Any = None) -> Any:
-    """The executor every LAR process spins: rclpy's C++ ``EventsExecutor``.
+    """The executor of the rig's nodes and the launcher: rclpy's C++ ``EventsExecutor``.
 
     Measured on the lockstep graph (docs/graph.md, "Profile"): the Python
     ``SingleThreadedExecutor`` rebuilds its wait set on every ``spin_once``, about half of
