@@ -3,7 +3,8 @@
 Used by the realtime plant and drive nodes (``lar run --clock realtime``); no rclpy.
 
 * :func:`setup_realtime` asks the OS for ``SCHED_FIFO`` (as the ROS 2 real-time demos
-  do) and pins the process to one CPU. Both are best effort: on a machine that does not
+  do) for every thread of the process and pins the calling (step-loop) thread to one
+  CPU. Both are best effort: on a machine that does not
   permit them (no ``CAP_SYS_NICE``, no ``rtprio`` limit, a container) the process keeps
   the default scheduler and :attr:`RealtimeSetup.notice` is the one line saying so.
 * :func:`wait_until` waits for a wall-clock deadline without oversleeping: it sleeps
@@ -75,6 +76,22 @@ def _cpus() -> tuple[int, ...]:
         return tuple(range(os.cpu_count() or 1))
 
 
+def _other_threads_fifo(priority: int) -> None:
+    """The process' other threads (the middleware's, started with the node) under
+    ``SCHED_FIFO`` too: the step loop takes locks they hold (a publish takes its
+    writer's), and a holder of default priority waiting for a CPU on a loaded machine
+    would stall the loop for milliseconds (priority inversion). Best effort, Linux only."""
+    try:
+        tids = [int(t) for t in os.listdir("/proc/self/task")]
+    except OSError:
+        return
+    for tid in tids:
+        try:
+            os.sched_setscheduler(tid, os.SCHED_FIFO, os.sched_param(priority))
+        except OSError:  # the thread ended meanwhile
+            continue
+
+
 def setup_realtime(priority: int, cpu: int | None = None) -> RealtimeSetup:
     """Put this process under ``SCHED_FIFO`` at ``priority`` and on CPU ``cpu``.
 
@@ -93,6 +110,8 @@ def setup_realtime(priority: int, cpu: int | None = None) -> RealtimeSetup:
             scheduler, prio = "SCHED_FIFO", int(priority)
         except (PermissionError, OSError, AttributeError) as exc:
             notices.append(f"SCHED_FIFO {priority} not permitted ({exc}): default scheduler")
+        else:
+            _other_threads_fifo(prio)
     allowed = _cpus()
     if cpu is not None and len(allowed) > 1 and prio:  # pinned only where it cannot starve
         want = allowed[cpu % len(allowed)]

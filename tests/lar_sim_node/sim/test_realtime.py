@@ -13,11 +13,14 @@ import pytest
 
 from lar_sim_node.sim.realtime import SPIN_MARGIN_S, setup_realtime, wait_until
 
-PROBE = ("import json, os, sys\n"
+PROBE = ("import json, os, sys, threading, time\n"
          "from lar_sim_node.sim.realtime import setup_realtime\n"
          "if sys.argv[2] == 'drop' and os.geteuid() == 0: os.setuid(65534)\n"
+         "other = threading.Thread(target=time.sleep, args=(2.0,), daemon=True)\n"
+         "other.start()  # stands for the middleware's threads, started with the node\n"
          "rt = setup_realtime(int(sys.argv[1]), cpu=-1)\n"
          "print(json.dumps({**rt.as_dict(), 'os_policy': os.sched_getscheduler(0),\n"
+         "                  'other_policy': os.sched_getscheduler(other.native_id),\n"
          "                  'os_cpus': sorted(os.sched_getaffinity(0))}))\n")
 
 
@@ -31,7 +34,8 @@ def _probe(priority: int, who: str) -> dict:
 def test_fifo_and_pinning_where_permitted_else_one_notice() -> None:
     got = _probe(20, "as-is")
     if got["scheduler"] == "SCHED_FIFO":  # root or CAP_SYS_NICE: what the OS says it did
-        assert got["os_policy"] == os.SCHED_FIFO and got["priority"] == 20
+        assert got["os_policy"] == got["other_policy"] == os.SCHED_FIFO
+        assert got["priority"] == 20
         assert got["notice"] is None
         if len(os.sched_getaffinity(0)) > 1:
             assert got["os_cpus"] == got["cpus"] == [max(os.sched_getaffinity(0))]
@@ -44,7 +48,7 @@ def test_fifo_and_pinning_where_permitted_else_one_notice() -> None:
 def test_unprivileged_user_falls_back_with_a_notice() -> None:
     got = _probe(20, "drop")
     assert got["scheduler"] == "default" and got["priority"] == 0
-    assert got["os_policy"] == os.SCHED_OTHER
+    assert got["os_policy"] == got["other_policy"] == os.SCHED_OTHER
     assert got["notice"].startswith("SCHED_FIFO 20 not permitted")
     assert got["os_cpus"] == sorted(os.sched_getaffinity(0))  # not pinned without FIFO
 
