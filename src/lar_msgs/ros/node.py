@@ -38,8 +38,7 @@ from lar_msgs.inbox import ClockMode
 from lar_msgs.ros.qos import to_rclpy
 from lar_msgs.topics import DIAGNOSTICS, GRAPH_READY, GRAPH_START, HEARTBEAT_CHECK, TOPIC_BY_NAME
 
-__all__ = ["DEFAULT_ROLES", "HEARTBEAT_S", "GraphNode", "LarNode", "apply_realtime_priority",
-           "run_node"]
+__all__ = ["DEFAULT_ROLES", "HEARTBEAT_S", "GraphNode", "LarNode", "make_executor", "run_node"]
 
 DEFAULT_ROLES = ("plant", "gps", "winch", "controller")
 _STEADY = Clock(clock_type=ClockType.STEADY_TIME)
@@ -212,24 +211,26 @@ class LarNode(GraphNode):
         """Called once when the run starts (override)."""
 
 
-def apply_realtime_priority(node: Node, priority: int) -> bool:
-    """Put this process under ``SCHED_FIFO`` at ``priority`` (1–99; 0 = leave as is).
+def make_executor(context: Any = None) -> Any:
+    """The executor of the rig's nodes and the launcher: rclpy's C++ ``EventsExecutor``.
 
-    Used by the realtime plant and drives (opt-in: ``lar run --rt-priority N``), as the
-    ROS 2 real-time demos do; the loops sleep between windows, so other processes keep
-    their share of the CPU. Returns False (and logs why) when not permitted.
+    Measured on the lockstep graph (docs/graph.md, "Profile"): the Python
+    ``SingleThreadedExecutor`` rebuilds its wait set on every ``spin_once``, about half of
+    the GPS, controller and drive processes' CPU time; the events executor dispatches
+    each message from the middleware's listener without that. Falls back to the
+    ``SingleThreadedExecutor`` where rclpy has no events executor (``LAR_EXECUTOR=single``
+    forces it, to compare).
     """
-    if priority <= 0:
-        return False
     import os
 
-    try:
-        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(int(priority)))
-    except (PermissionError, OSError, AttributeError) as exc:
-        node.get_logger().warning(f"SCHED_FIFO {priority} not applied: {exc}")
-        return False
-    node.get_logger().info(f"running under SCHED_FIFO priority {priority}")
-    return True
+    if os.environ.get("LAR_EXECUTOR", "events") != "single":
+        try:
+            from rclpy.experimental import EventsExecutor
+        except ImportError:  # pragma: no cover - rclpy before Kilted
+            pass
+        else:
+            return EventsExecutor(context=context)
+    return SingleThreadedExecutor(context=context)
 
 
 def run_node(factory: Callable[[], Node], args: Sequence[str] | None = None) -> int:
@@ -247,7 +248,10 @@ def run_node(factory: Callable[[], Node], args: Sequence[str] | None = None) -> 
         with rclpy.init(args=argv):
             try:
                 node = factory()
-                executor = SingleThreadedExecutor()
+                # the rig's nodes: the events executor; the recorder and player keep the
+                # Python one (their drain loops and futures are written against it)
+                executor = make_executor() if isinstance(node, LarNode) \
+                    else SingleThreadedExecutor()
                 executor.add_node(node)
                 spin = getattr(node, "spin", None)
                 if callable(spin):
