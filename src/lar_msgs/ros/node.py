@@ -224,12 +224,22 @@ def make_executor(context: Any = None) -> Any:
     import os
 
     if os.environ.get("LAR_EXECUTOR", "events") != "single":
+        # rclpy's module calls faulthandler.enable() on sys.stderr when it is imported: a
+        # stderr without a file descriptor (a captured one, in a test or an embedding
+        # program) must not make that fail, so the process' real stderr stands in
+        saved = sys.stderr
+        try:
+            saved.fileno()
+        except (OSError, ValueError, AttributeError):
+            sys.stderr = sys.__stderr__
         try:
             from rclpy.experimental import EventsExecutor
         except ImportError:  # pragma: no cover - rclpy before Kilted
             pass
         else:
             return EventsExecutor(context=context)
+        finally:
+            sys.stderr = saved
     return SingleThreadedExecutor(context=context)
 
 

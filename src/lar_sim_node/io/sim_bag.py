@@ -156,7 +156,12 @@ class SimBagRecorder:
     def window(self, out: PlantOutputs, truth_rows: range, sensor_row: int) -> None:
         from lar_sim_node.devices.sensors import sample_sensors
 
-        for i in truth_rows:
+        rows = list(truth_rows)
+        if rows:  # the GPS node's input in the graph: one batch per window
+            self.publish(tp.TRUTH_BATCH, cv.truth_batch_to_msg(
+                float(out.t[rows[0]]), out.platform_position[rows],
+                out.aerostat_position[rows], out.aerostat_euler[rows]))
+        for i in rows:
             t = float(out.t[i])
             self.publish(tp.TRUTH_PLATFORM, cv.pose_to_msg(t, out.platform_position[i]))
             self.publish(tp.TRUTH_AEROSTAT, cv.pose_to_msg(t, out.aerostat_position[i],

@@ -32,7 +32,9 @@ def test_lockstep_run_records_every_sample(tmp_path: Path) -> None:
     assert counts["/lar/truth/platform"] == 100  # 100 Hz truth over 1 s of sim time
     assert counts["/lar/gps/platform"] == 10 and counts["/lar/load_cells"] == 10
     # log time = sim time (header stamps): the truth ends at T; the last drive batch, for
-    # the period after T, starts at T + 2 ms
+    # the period after T, starts at T + 2 ms, its single-instant joint states run to
+    # T + 0.1 s (every 5th of its 50 samples)
     last = {t.topic: t.last_ns for t in info.topics}
     assert info.start_ns == 0 and last["/lar/truth/platform"] == 1_000_000_000
-    assert info.end_ns == last["/lar/winch/state"] == 1_002_000_000
+    assert last["/lar/winch/state"] == 1_002_000_000
+    assert info.end_ns == last["/lar/winch/joint_states"] == 1_100_000_000

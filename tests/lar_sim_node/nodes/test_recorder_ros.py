@@ -340,7 +340,7 @@ def test_cli_errors_before_ros_starts(
 
     (tmp_path / "exists").mkdir()
     assert main(["record", str(tmp_path / "exists"), "--duration", "1"]) == 2  # a user error
-    assert "exists already; not overwriting" in capsys.readouterr().err
+    assert "exists already; give a new folder name" in capsys.readouterr().err
     assert main(["record", str(tmp_path / "b"), "--topics", "lar/x"]) == 2
     assert "names must start with '/' and types" in capsys.readouterr().err
     assert main(["record", str(tmp_path / "b"), "--topics", "/lar/x:String"]) == 2
@@ -350,7 +350,7 @@ def test_cli_errors_before_ros_starts(
     assert main(["play", str(tmp_path / "orig"), "--topics", "/lar/none"]) == 2
     assert "no topic /lar/none in" in capsys.readouterr().err
     assert main(["play", str(tmp_path / "orig"), "--rate", "0"]) == 2
-    assert "--rate must be > 0, got 0.0" in capsys.readouterr().err
+    assert "--rate must be finite and > 0, got 0.0" in capsys.readouterr().err
     assert main(["play", str(tmp_path / "missing")]) == 2
     assert "does not exist" in capsys.readouterr().err
 
