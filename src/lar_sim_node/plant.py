@@ -30,9 +30,9 @@ from lar_sim_node.model.assembly import Mode
 from lar_sim_node.model.forcing import load_force_series
 from lar_sim_node.model.leash_force import force_at
 from lar_sim_node.model.scenario import Scenario
-from lar_sim_node.seeds import rng_for
+from lar_sim_node.model.wind import build_scenario_wind
 from lar_sim_node.statics.equilibrium import StaticSolution, solve_static
-from lar_wind.field import WindField, build_wind_field
+from lar_wind.field import WindField
 
 __all__ = ["H_LAMBDA", "Plant", "PlantOutputs", "build_scenario_wind"]
 
@@ -87,16 +87,6 @@ class PlantOutputs:
         """Join consecutive outputs along time."""
         names = cls.__dataclass_fields__
         return cls(**{k: np.concatenate([getattr(p, k) for p in parts]) for k in names})
-
-
-def build_scenario_wind(sc: Scenario, *, duration: float | None = None,
-                        seed: int | None = None, steady: bool = False) -> WindField:
-    """The scenario's wind field (turbulent if ``turbulence_intensity > 0`` and not
-    ``steady``), seeded from the run's ``wind`` random stream (:mod:`lar_sim_node.seeds`)."""
-    spec = sc.wind.without_turbulence() if steady else sc.wind
-    dur = sc.simulation.duration if duration is None else duration
-    s = sc.simulation.seed if seed is None else seed
-    return build_wind_field(spec, duration=max(dur, 1.0) + 10.0, rng=rng_for(s, "wind"))
 
 
 class Plant:

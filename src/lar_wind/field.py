@@ -6,6 +6,9 @@ profile (eq. 3.26) with a direction and an optional slow trend (section 4.2.2, s
 plus, if ``turbulence_intensity > 0``, seeded frozen von Kármán turbulence on height
 levels (eqs. 3.27–3.29, :mod:`lar_wind.turbulence`). The compiled lookup is
 :mod:`lar_wind.kernel`; :meth:`WindField.sample` is its NumPy convenience wrapper.
+:meth:`WindField.mean_velocity` is NumPy (:mod:`lar_wind.mean`): building a field and
+reading its mean wind never import numba (``lar static`` does only that); the kernel
+module is imported on the first :meth:`~WindField.sample` or :meth:`~WindField.series`.
 
 Typical use inside the plant::
 
@@ -21,13 +24,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from functools import cached_property
 
 import numpy as np
 from numpy.typing import ArrayLike
 
+from lar_wind.arrays import MEAN_TABLE_SIZE, WindArrays
 from lar_wind.errors import WindParameterError
-from lar_wind.kernel import MEAN_TABLE_SIZE, WindArrays, sample_points, sample_series
+from lar_wind.mean import mean_velocity
 from lar_wind.spec import WindSpec
 from lar_wind.spectra import Spectrum, spectrum_from_name
 
@@ -72,6 +75,8 @@ class WindField:
         if P.ndim != 2 or P.shape[1] != 3:
             msg = f"wind: points must have shape (n, 3), got {np.shape(pts)}"
             raise WindParameterError(msg)
+        from lar_wind.kernel import sample_points  # numba: only when gusts are sampled
+
         out = np.empty_like(P)
         sample_points(self.arrays, float(t), P, out)
         return out
@@ -83,6 +88,8 @@ class WindField:
             msg = f"wind: points must have shape (n, 3), got {np.shape(pts)}"
             raise WindParameterError(msg)
         T = np.ascontiguousarray(np.atleast_1d(np.asarray(times, dtype=np.float64)))
+        from lar_wind.kernel import sample_series
+
         out = np.empty((T.shape[0], P.shape[0], 3))
         sample_series(self.arrays, T, P, out)
         return out
@@ -98,18 +105,14 @@ class WindField:
             Time [s] at which to evaluate the trend factor; None = no trend (factor 1),
             the steady wind the static solver uses.
         """
-        return self._mean_field(t is not None).sample(0.0 if t is None else t, pts)
-
-    @cached_property
-    def _mean_fields(self) -> tuple[WindField, WindField]:
+        P = np.atleast_2d(np.asarray(pts, dtype=np.float64))
+        if P.ndim != 2 or P.shape[1] != 3:
+            msg = f"wind: points must have shape (n, 3), got {np.shape(pts)}"
+            raise WindParameterError(msg)
         A = self.arrays
-        empty = np.zeros(0)
-        no_gust = (A.profile, A.grid, A.mean_table, empty, np.zeros((0, 1, 3)), np.zeros((0, 3)))
-        return (WindField(WindArrays(*no_gust, empty, empty)),
-                WindField(WindArrays(*no_gust, A.trend_t, A.trend_f)))
-
-    def _mean_field(self, with_trend: bool) -> WindField:
-        return self._mean_fields[1 if with_trend else 0]
+        if t is None:  # no trend: factor 1
+            A = A._replace(trend_t=np.zeros(0), trend_f=np.zeros(0))
+        return mean_velocity(A, 0.0 if t is None else float(t), P)
 
 
 def _mean_table(U_g: float, h_g: float, gamma: float) -> tuple[np.ndarray, float, float]:

@@ -8,7 +8,7 @@ import numpy as np
 
 from lar_sim_node.cli.common import emit
 from lar_sim_node.config.loader import add_scenario_arguments, scenario_from_args
-from lar_sim_node.plant import build_scenario_wind
+from lar_sim_node.model.wind import build_scenario_wind
 from lar_sim_node.statics.equilibrium import StaticSolution, solve_static
 
 __all__ = ["register", "static_report"]

@@ -22,8 +22,10 @@ lengths. Method (documented in ``docs/static.md``):
    from straight elements (slack elements make that Jacobian singular).
 4. Repeat 2–3 with the new directions until the platform residual is below ``tol``.
 
-The result's ``max_residual_N`` is evaluated independently by the compiled dynamics
-kernel on the assembled model (net force on every free node at rest).
+The result's ``max_residual_N`` is evaluated independently on the assembled model (net
+force on every free node at rest, :mod:`lar_sim_node.statics.residual`, the NumPy element
+laws of :mod:`lar_sim_node.model` that the compiled kernel is tested against), so that a
+static solve loads no numba.
 """
 
 from __future__ import annotations
@@ -36,7 +38,6 @@ import numpy as np
 from scipy.optimize import brentq, root
 
 from lar_sim_node.errors import SlackTetherError, StaticSolveError, UnreachableGeometryError
-from lar_sim_node.kernels.workspace import build_workspace
 from lar_sim_node.model.assembly import Mode, TetherSystem
 from lar_sim_node.model.forcing import load_force_series
 from lar_sim_node.model.leash_force import steady_leash_force
@@ -46,6 +47,7 @@ from lar_sim_node.model.tether import chain_forces, element_tension
 from lar_sim_node.statics.aerostat import AerostatEquilibrium, trim_with_leash
 from lar_sim_node.statics.catenary import elastic_catenary
 from lar_sim_node.statics.leash import solve_leash
+from lar_sim_node.statics.residual import static_residual
 
 __all__ = ["StaticSolution", "plant_mode", "solve_static", "solve_static_for_lengths"]
 
@@ -69,7 +71,7 @@ class StaticSolution:
     top_force : (3,) [N]  Prescribed/trim force at the top of the leash (or platform).
     leash_force_platform : (3,) [N]  Force of the leash (or w) on the platform.
     aerostat : AerostatEquilibrium | None  Trim of the aerostat (BODY mode).
-    max_residual_N : float  Largest net force on any free node at rest (kernel check).
+    max_residual_N : float  Largest net force on any free node at rest (model check).
     iterations : int  Outer iterations used.
     system : TetherSystem  Assembled model at equilibrium (element lengths set).
     state : (n_state,)  Equilibrium state vector (velocities zero).
@@ -330,7 +332,8 @@ def solve_static(sc: Scenario, *, wind: WindFn, top_force: np.ndarray | None = N
         tether_lengths=lengths, tether=sc.tether, leash=sc.leash,
         leash_length=sc.leash_length, platform=sc.platform, g=g, rho=rho)
     state = _assemble_state(system, nodes, leash_P, aero)
-    resid = _kernel_residual(system, state, w, wind, aero)
+    resid = static_residual(sc, system, state, np.zeros(3) if mode is Mode.BODY else w, wind,
+                            None if aero is None else aero.params)
     return StaticSolution(mode, anchors, r_p, lengths, nodes, tens, leash_P, leash_T,
                           np.asarray(w, dtype=float), f_leash, aero, resid, it, system, state)
 
@@ -494,12 +497,3 @@ def _assemble_state(system: TetherSystem, nodes: np.ndarray, leash_P: np.ndarray
             pos[system.leash_node(k)] = leash_P[k]
     body = None if aero is None else aero.body_state
     return system.pack(pos, body=body)
-
-
-def _kernel_residual(system: TetherSystem, state: np.ndarray, w: np.ndarray, wind: WindFn,
-                     aero: AerostatEquilibrium | None) -> float:
-    """Largest net force [N] on any free node at rest, from the compiled kernel."""
-    fvec = np.zeros(3) if system.mode is Mode.BODY else np.asarray(w, dtype=float)
-    ws = build_workspace(system, state, wind=wind,
-                         P_aero=None if aero is None else aero.params, force=fvec)
-    return float(np.max(np.abs(ws.node_forces(state)[: system.n_free])))
