@@ -64,7 +64,7 @@ def static_report(sol: StaticSolution, sc: object, *, nodes: bool = False) -> di
 
 def run(args: argparse.Namespace) -> int:
     from lar_sim_node.config.loader import scenario_from_args
-    from lar_sim_node.plant import build_scenario_wind
+    from lar_sim_node.model.wind import build_scenario_wind
     from lar_sim_node.statics.equilibrium import solve_static
 
     sc = scenario_from_args(args)
