@@ -87,6 +87,24 @@ def domain_id(text: str) -> int:
     return value
 
 
+def tcp_port(text: str) -> int:
+    """A TCP port to listen on: 0 (any free one) .. 65535."""
+    value = nonnegative_int(text)
+    if value > 65535:
+        raise argparse.ArgumentTypeError(f"must be in 0..65535, got {value}")
+    return value
+
+
+def add_foxglove_arguments(p: argparse.ArgumentParser) -> None:
+    """``--foxglove [--foxglove-host H] [--foxglove-port P]``: the live view (docs/foxglove.md)."""
+    p.add_argument("--foxglove", action="store_true",
+                   help="serve a live view to Foxglove (ws://127.0.0.1:8765; docs/foxglove.md)")
+    p.add_argument("--foxglove-host", default="127.0.0.1", metavar="HOST",
+                   help="address the live view listens on (127.0.0.1)")
+    p.add_argument("--foxglove-port", type=tcp_port, default=8765, metavar="PORT",
+                   help="port of the live view (8765; 0 = any free port)")
+
+
 def _known(text: str, names: tuple[str, ...]) -> str:
     if text not in names:
         raise argparse.ArgumentTypeError(

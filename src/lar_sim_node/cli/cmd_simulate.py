@@ -6,17 +6,28 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import json
+import sys
 import time
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from lar_sim_node.cli.args import controller_name, nonnegative_float, positive_seconds, run_seed
+from lar_sim_node.cli.args import (
+    add_foxglove_arguments,
+    controller_name,
+    nonnegative_float,
+    positive_seconds,
+    run_seed,
+)
 from lar_sim_node.cli.common import Progress, emit
 from lar_sim_node.config.loader import add_scenario_arguments, scenario_from_args
 from lar_sim_node.io.jsonable import to_jsonable
 from lar_sim_node.sim.summary import histories_of, summarize
 from lar_sim_node.studies.passive import run_passive
+
+if TYPE_CHECKING:
+    from lar_sim_node.io.live.feed import SimFeed
 
 __all__ = ["register", "save_histories"]
 
@@ -35,6 +46,12 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
                    help="seconds at the start left out of the statistics")
     p.add_argument("--out", type=Path, help="save the full time histories (.npz)")
     p.add_argument("--json", action="store_true", help="print JSON")
+    add_foxglove_arguments(p)
+    p.add_argument("--pace", type=nonnegative_float, default=1.0, metavar="X",
+                   help="with --foxglove: sim seconds per wall second (1 = real time; "
+                        "0 = as fast as it goes)")
+    p.add_argument("--foxglove-hold", type=nonnegative_float, default=0.0, metavar="S",
+                   help="with --foxglove: keep serving S wall seconds after the run")
     p.set_defaults(func=run)
 
 
@@ -45,6 +62,23 @@ def save_histories(path: Path, histories: dict[str, np.ndarray], meta: dict[str,
     np.savez_compressed(path, **histories, meta_json=np.array(json.dumps(to_jsonable(meta))))
 
 
+def _live_view(args: argparse.Namespace, sc: object) -> SimFeed:
+    """The live view's server and feed (``--foxglove``); a busy port is a user error."""
+    from lar_msgs.errors import UserError
+    from lar_sim_node.io.live.feed import LIVE_TOPICS, SimFeed
+    from lar_sim_node.io.live.server import LiveServer
+
+    try:
+        server = LiveServer(LIVE_TOPICS, sc.geometry.winch_positions(),  # type: ignore[attr-defined]
+                            host=args.foxglove_host, port=args.foxglove_port)
+    except Exception as exc:  # foxglove-sdk raises its own error types for bind failures
+        raise UserError(f"--foxglove: cannot listen on {args.foxglove_host}:"
+                        f"{args.foxglove_port}: {exc}") from None
+    print(f"lar simulate: Foxglove live view on ws://{args.foxglove_host}:{server.port}",
+          file=sys.stderr, flush=True)
+    return SimFeed(server, pace=args.pace)
+
+
 def run(args: argparse.Namespace) -> int:
     sc = scenario_from_args(args)
     duration = sc.simulation.duration if args.duration is None else args.duration
@@ -52,7 +86,19 @@ def run(args: argparse.Namespace) -> int:
     controller = args.controller or str(sc.controller.get("name", "none"))
     progress = Progress(duration, f"lar simulate {sc.name}")
     t0 = time.perf_counter()
-    if controller == "none":
+    live = _live_view(args, sc) if args.foxglove else None
+    if live is not None:
+        from lar_sim_node.sim.loop import run_in_process
+
+        try:
+            result = run_in_process(sc, duration=duration, seed=seed, controller=controller,
+                                    progress=progress, observer=live)
+            live.finish()
+            time.sleep(args.foxglove_hold)
+        finally:
+            live.server.close()
+        hist = histories_of(result.histories)
+    elif controller == "none":
         hist = histories_of(run_passive(sc, duration=duration, seed=seed, progress=progress))
     else:
         from lar_sim_node.sim.loop import run_in_process

@@ -48,8 +48,8 @@ from lar_sim_node.sim.summary import Event, EventLevel
 if TYPE_CHECKING:
     from lar_sim_node.plant import PlantOutputs
 
-__all__ = ["History", "LoopTiming", "RunResult", "controller_context", "controller_params",
-           "loop_timing", "run_in_process"]
+__all__ = ["History", "LoopTiming", "PeriodView", "RunResult", "controller_context",
+           "controller_params", "loop_timing", "run_in_process"]
 
 #: Controller keys of a scenario that are settings of the loop, not controller parameters.
 LOOP_KEYS = ("name", "rate_hz")
@@ -176,6 +176,34 @@ class RunResult:
         np.savez_compressed(path, **self.histories, **meta)
 
 
+@dataclass(frozen=True)
+class PeriodView:
+    """What one control period of :func:`run_in_process` produced, for an observer (a
+    live view); read only — an observer must not change what it is shown.
+
+    Attributes
+    ----------
+    t0 : float  Start of the period [s] (the controller instant t_m).
+    out : PlantOutputs  The period's 1 kHz plant rows.
+    command : numpy.ndarray | None  Payout-velocity command of t_m [m/s] (None before
+        the controller's first tick).
+    drive_payout, drive_rate : numpy.ndarray, shape (ticks, n)  The drive samples applied
+        from t0 (500 Hz), payout [m] and its rate [m/s].
+    fixes : tuple[GpsFix, ...]  GPS fixes measured in the period.
+    plant : Plant  The plant after the period (its state holds the node positions).
+    manager : ControllerManager  The running controller's manager.
+    """
+
+    t0: float
+    out: PlantOutputs
+    command: np.ndarray | None
+    drive_payout: np.ndarray
+    drive_rate: np.ndarray
+    fixes: tuple[GpsFix, ...]
+    plant: object
+    manager: ControllerManager
+
+
 class History:
     """Collects the plant rows of a run (the controller rows are the manager's log)."""
 
@@ -203,7 +231,8 @@ def run_in_process(scenario: Scenario, *, duration: float | None = None,
                    seed: int | None = None, controller: str | None = None,
                    controller_params: Mapping[str, object] | None = None,
                    progress: Callable[[float, float], None] | None = None,
-                   gps_latency: float = 0.0) -> RunResult:
+                   gps_latency: float = 0.0,
+                   observer: Callable[[PeriodView], None] | None = None) -> RunResult:
     """Run the multi-rate loop of the rig in this process.
 
     Parameters
@@ -215,6 +244,8 @@ def run_in_process(scenario: Scenario, *, duration: float | None = None,
     controller_params : mapping, optional  Parameters overriding the scenario's.
     progress : callable, optional  Called as ``progress(t, duration)`` each period.
     gps_latency : float  GPS latency [s] (0).
+    observer : callable, optional  Called as ``observer(PeriodView)`` after each period
+        (the live view, :mod:`lar_sim_node.io.live`); it only reads.
 
     Returns
     -------
@@ -265,8 +296,11 @@ def run_in_process(scenario: Scenario, *, duration: float | None = None,
         pay_rows, rate_rows = drive_rows(samples_u, samples_ud, tm.steps_per_tick, tm.dt)
         out = plant.advance(pay_rows, rate_rows)
         rec.plant(out, pay_rows, rate_rows)
-        _feed_gps(gps, out, tm, fixes)
+        new_fixes = _feed_gps(gps, out, tm, fixes)
         _slack_events(out, events)
+        if observer is not None:
+            observer(PeriodView(t_m, out, cmd, samples_u, samples_ud, tuple(new_fixes),
+                                plant, manager))
         u_last, ud_last = u_new[-1].copy(), ud_new[-1].copy()
         if progress is not None:
             progress((m + 1) / tm.control_rate_hz, T)
@@ -286,12 +320,16 @@ def _params_for(scenario: Scenario, name: str,
 
 
 def _feed_gps(gps: GpsEmulator, out: PlantOutputs, tm: LoopTiming,
-              fixes: dict[int, GpsFix]) -> None:
-    """Feed the 100 Hz truth samples of a window to the GPS emulator (as the node does)."""
+              fixes: dict[int, GpsFix]) -> list[GpsFix]:
+    """Feed the 100 Hz truth samples of a window to the GPS emulator (as the node does);
+    returns the fixes released in the window."""
     t = out.t
+    new: list[GpsFix] = []
     for i in range(tm.truth_every - 1, len(t), tm.truth_every):
         for f in gps.push(float(t[i]), out.platform_position[i], out.aerostat_position[i]):
             fixes[round(f.t * tm.control_rate_hz)] = f
+            new.append(f)
+    return new
 
 
 def _slack_events(out: PlantOutputs, events: list[Event]) -> None:

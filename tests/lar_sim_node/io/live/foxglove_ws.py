@@ -1,0 +1,115 @@
+"""A minimal Foxglove WebSocket protocol client for the live-view tests (``websockets``).
+
+Speaks what Foxglove's app speaks to a foxglove-sdk server: subprotocol
+``foxglove.sdk.v1``; JSON text frames ``serverInfo``, ``advertise``, ``subscribe``,
+``getParameters``/``setParameters`` → ``parameterValues``; binary frames opcode 1
+(message data: u32 subscription id, u64 log time [ns], payload) and opcode 2 (time).
+"""
+
+from __future__ import annotations
+
+import json
+import struct
+import time
+from collections import defaultdict
+from dataclasses import dataclass, field
+from typing import Any
+
+from websockets.sync.client import connect
+
+SUBPROTOCOL = "foxglove.sdk.v1"
+
+
+def connect_retry(url: str, timeout_s: float = 60.0) -> Any:
+    """Connect, retrying while the server is not up yet."""
+    t_end = time.monotonic() + timeout_s
+    while True:
+        try:
+            return connect(url, subprotocols=[SUBPROTOCOL], max_size=None, open_timeout=5)
+        except (OSError, TimeoutError):
+            if time.monotonic() > t_end:
+                raise
+            time.sleep(0.2)
+
+
+@dataclass
+class Received:
+    """Everything a session received."""
+
+    server_info: dict[str, Any] = field(default_factory=dict)
+    channels: dict[str, dict[str, Any]] = field(default_factory=dict)  # topic → advert
+    messages: dict[str, list[tuple[int, bytes]]] = field(default_factory=lambda: defaultdict(list))
+    times: list[int] = field(default_factory=list)
+    parameters: dict[str, list[dict[str, Any]]] = field(default_factory=dict)  # id → params
+
+
+class FoxgloveClient:
+    """Subscribe to every advertised channel and collect what arrives."""
+
+    def __init__(self, url: str, timeout_s: float = 60.0) -> None:
+        self.ws = connect_retry(url, timeout_s)
+        self.got = Received()
+        self._subs: dict[int, str] = {}
+        self._next = 1
+
+    def close(self) -> None:
+        self.ws.close()
+
+    def _handle(self, frame: str | bytes) -> None:
+        if isinstance(frame, bytes):
+            op = frame[0]
+            if op == 1:
+                sub, t = struct.unpack_from("<IQ", frame, 1)
+                self.got.messages[self._subs[sub]].append((t, frame[13:]))
+            elif op == 2:
+                self.got.times.append(struct.unpack_from("<Q", frame, 1)[0])
+            return
+        msg = json.loads(frame)
+        op = msg.get("op")
+        if op == "serverInfo":
+            self.got.server_info = msg
+        elif op == "advertise":
+            new = []
+            for ch in msg["channels"]:
+                self.got.channels[ch["topic"]] = ch
+                new.append(ch)
+            self._subscribe(new)
+        elif op == "parameterValues":
+            self.got.parameters[msg.get("id", "")] = msg["parameters"]
+
+    def _subscribe(self, channels: list[dict[str, Any]]) -> None:
+        subs = []
+        for ch in channels:
+            self._subs[self._next] = ch["topic"]
+            subs.append({"id": self._next, "channelId": ch["id"]})
+            self._next += 1
+        if subs:
+            self.ws.send(json.dumps({"op": "subscribe", "subscriptions": subs}))
+
+    def pump(self, seconds: float) -> None:
+        """Receive for ``seconds`` (returns early when the server closes)."""
+        t_end = time.monotonic() + seconds
+        while (left := t_end - time.monotonic()) > 0:
+            try:
+                self._handle(self.ws.recv(timeout=min(left, 0.5)))
+            except TimeoutError:
+                continue
+            except Exception:  # connection closed by the server at the end of the run
+                return
+
+    def request(self, op: str, req_id: str, timeout_s: float = 20.0, **body: Any
+                ) -> list[dict[str, Any]]:
+        """Send ``getParameters``/``setParameters`` and wait for its ``parameterValues``."""
+        self.ws.send(json.dumps({"op": op, "id": req_id, **body}))
+        t_end = time.monotonic() + timeout_s
+        while req_id not in self.got.parameters:
+            if time.monotonic() > t_end:
+                raise TimeoutError(f"no parameterValues for {op} {req_id}")
+            try:
+                self._handle(self.ws.recv(timeout=0.5))
+            except TimeoutError:
+                continue
+        return self.got.parameters[req_id]
+
+    def count(self, topic: str) -> int:
+        return len(self.got.messages.get(topic, []))
