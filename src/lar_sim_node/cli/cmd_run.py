@@ -9,6 +9,7 @@ from pathlib import Path
 
 from lar_msgs.inbox import ClockMode
 from lar_sim_node.cli.args import (
+    add_foxglove_arguments,
     controller_name,
     domain_id,
     nonnegative_float,
@@ -54,6 +55,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
                         "node ends the run)")
     p.add_argument("--gps-latency", type=nonnegative_float, default=0.0, metavar="S",
                    help="GPS latency [s], a multiple of 0.01 (default 0)")
+    add_foxglove_arguments(p)
     p.add_argument("--dry-run", action="store_true",
                    help="validate, write RUN_DIR/params.yaml for nodes started by hand and "
                         "print their command lines; start nothing")
@@ -71,7 +73,8 @@ def run(args: argparse.Namespace) -> int:
         seed=args.seed, run_dir=args.run_dir, record=args.record, domain_id=args.domain_id,
         network=args.network, grace_s=args.grace, rt_priority=args.rt_priority,
         respawn=args.respawn, gps_latency=args.gps_latency, by_hand=args.dry_run,
-        progress=progress)
+        progress=progress,
+        foxglove=(args.foxglove_host, args.foxglove_port) if args.foxglove else None)
     if args.dry_run:
         plan = prepare(opts)
         for role in plan.roles:

@@ -38,6 +38,9 @@ ROLE_MODULES: dict[str, str] = {
 }
 
 ROLES = tuple(ROLE_MODULES)
+
+#: The optional live-view bridge (``lar run --foxglove``), started like a role.
+BRIDGE_MODULE = "lar_sim_node.nodes.foxglove_node"
 """The rig's roles, in start order."""
 
 
@@ -68,6 +71,8 @@ class LaunchOptions:
     by_hand : bool  Prepare parameters for nodes started by hand (no launcher role: the
         nodes start by themselves once all are ready).
     progress : Callable | None  ``progress(t, T)`` on every ``/clock``.
+    foxglove : tuple[str, int] | None  ``(host, port)``: also start the Foxglove bridge
+        node (:mod:`lar_sim_node.nodes.foxglove_node`; docs/foxglove.md).
     """
 
     scenario: str
@@ -89,6 +94,7 @@ class LaunchOptions:
     gps_latency: float = 0.0
     by_hand: bool = False
     progress: Callable[[float, float], None] | None = None
+    foxglove: tuple[str, int] | None = None
 
 
 @dataclass(frozen=True)
@@ -160,7 +166,7 @@ def prepare(opts: LaunchOptions) -> Plan:
         raise LarConfigError(str(exc)) from None
     roles = ROLES
     graph_roles = [*roles] + ([] if opts.by_hand else ["launcher"]) \
-        + (["recorder"] if opts.record else [])
+        + (["recorder"] if opts.record else []) + (["foxglove"] if opts.foxglove else [])
     run_dir = opts.run_dir or Path("runs") / f"{sc.name}-{time.strftime('%Y%m%d-%H%M%S')}"
     run_dir = run_dir.resolve()
     common: dict[str, object] = {
@@ -188,6 +194,10 @@ def prepare(opts: LaunchOptions) -> Plan:
             **_controller_ros_params(ctrl, cparams),
         },
     }
+    if opts.foxglove is not None:
+        params["foxglove"] = {"graph_roles": graph_roles, "host": opts.foxglove[0],
+                              "port": int(opts.foxglove[1]),
+                              "winch_positions": _float_list(ctx.winch_positions)}
     run_dir.mkdir(parents=True, exist_ok=True)
     doc = {f"lar_{role}": {"ros__parameters": p} for role, p in params.items()}
     (run_dir / "params.yaml").write_text(yaml.dump(doc, Dumper=_NoAliasDumper, sort_keys=True))
@@ -196,5 +206,6 @@ def prepare(opts: LaunchOptions) -> Plan:
 
 def node_command(role: str, params_file: Path) -> list[str]:
     """``argv`` that starts the node of ``role`` (no console script needed on PATH)."""
-    return [sys.executable, "-m", ROLE_MODULES[role], "--ros-args", "-r",
+    module = BRIDGE_MODULE if role == "foxglove" else ROLE_MODULES[role]
+    return [sys.executable, "-m", module, "--ros-args", "-r",
             f"__node:=lar_{role}", "--params-file", str(params_file)]

@@ -28,6 +28,8 @@ def node_commands(plan: Plan) -> dict[str, list[str]]:
 
         cmds["recorder"] = recorder_command(plan.options.record,
                                             stats_file=plan.run_dir / "recorder_stats.json")
+    if plan.options.foxglove is not None:
+        cmds["foxglove"] = node_command("foxglove", params_file)
     return cmds
 
 

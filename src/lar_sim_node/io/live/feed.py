@@ -2,8 +2,8 @@
 
 :class:`SimFeed` is the ``observer`` of :func:`lar_sim_node.sim.loop.run_in_process`.
 Per control period (0.1 s of sim time) it logs what the graph's nodes would publish, at
-their rates and with their stamps (:mod:`lar_msgs.topics`): truth poses and twists and
-``/clock`` at 100 Hz, load cells, leash force, wind, the command and the 50-sample winch
+their rates and with their stamps (:mod:`lar_msgs.topics`): truth poses and twists at
+100 Hz, ``/clock`` at the window ends (as the lockstep plant), load cells, leash force, wind, the command and the 50-sample winch
 batch at 10 Hz, the GPS fixes as measured; then ``/tf``, the 3D scene (node positions of
 the lumped-mass state) and the location fixes at 10 Hz. Nothing is serialized for a
 channel no client subscribes to. ``pace`` > 0 holds the loop to that many sim seconds per
@@ -21,15 +21,10 @@ from lar_sim_node.devices.sensors import sample_sensors
 from lar_sim_node.io import scene as sc
 from lar_sim_node.io.live import ros2msg as rm
 from lar_sim_node.io.live.params import ManagerParameters
-from lar_sim_node.io.live.server import LiveServer
+from lar_sim_node.io.live.server import LIVE_TOPICS, LiveServer
 from lar_sim_node.sim.loop import PeriodView
 
 __all__ = ["LIVE_TOPICS", "SimFeed"]
-
-#: Graph topics the live view forwards (everything but the handshake and diagnostics).
-LIVE_TOPICS: dict[str, str] = {t.name: t.msg_type for t in tp.TOPICS
-                               if t.name not in (tp.DIAGNOSTICS, tp.GRAPH_READY,
-                                                 tp.GRAPH_START)}
 
 
 class SimFeed:
@@ -62,7 +57,6 @@ class SimFeed:
               out.aerostat_euler[i])
             L(tp.TRUTH_PLATFORM_TWIST, t, rm.twist_cdr, t, out.platform_velocity[i])
             L(tp.TRUTH_AEROSTAT_TWIST, t, rm.twist_cdr, t, out.aerostat_velocity[i])
-            L(tp.CLOCK, t, rm.clock_cdr, t)
         s = sample_sensors(out, len(out.t) - 1)
         n = s.tether_tension.size
         L(tp.LOAD_CELLS, s.t, rm.joint_state_cdr, s.t,
@@ -80,6 +74,7 @@ class SimFeed:
             L(tp.GPS_PLATFORM, f.t, rm.point_cdr, f.t, f.platform)
             L(tp.GPS_AEROSTAT, f.t, rm.point_cdr, f.t, f.aerostat)
         t_end = float(out.t[-1])
+        L(tp.CLOCK, t_end, rm.clock_cdr, t_end)  # as the lockstep plant: window boundaries
         a, eul = out.aerostat_position[-1], out.aerostat_euler[-1]
         plant = v.plant
         tethers, leash = sc.tether_polylines(plant.system, plant.state,  # type: ignore[attr-defined]

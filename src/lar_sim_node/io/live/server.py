@@ -27,10 +27,11 @@ from typing import Any, Protocol
 import numpy as np
 from foxglove.websocket import ServerListener
 
+from lar_msgs import topics as tp
 from lar_sim_node.io import scene as sc
 from lar_sim_node.io.live.ros2msg import ros2msg_schema
 
-__all__ = ["DEFAULT_HOST", "DEFAULT_PORT", "PARAM_PREFIX", "SCENE_TOPICS", "LiveServer",
+__all__ = ["DEFAULT_HOST", "DEFAULT_PORT", "LIVE_TOPICS", "PARAM_PREFIX", "SCENE_TOPICS", "LiveServer",
            "ParameterTarget"]
 
 DEFAULT_HOST = "127.0.0.1"
@@ -41,6 +42,11 @@ SCENE_TOPIC = "/lar/scene"
 LOCATION_PLATFORM = "/lar/location/platform"
 LOCATION_AEROSTAT = "/lar/location/aerostat"
 SCENE_TOPICS = (TF_TOPIC, SCENE_TOPIC, LOCATION_PLATFORM, LOCATION_AEROSTAT)
+
+#: Graph topics the live view forwards (everything but the handshake and diagnostics).
+LIVE_TOPICS: dict[str, str] = {t.name: t.msg_type for t in tp.TOPICS
+                               if t.name not in (tp.DIAGNOSTICS, tp.GRAPH_READY,
+                                                 tp.GRAPH_START)}
 
 _log = logging.getLogger(__name__)
 
