@@ -3,11 +3,12 @@
 :class:`SimFeed` is the ``observer`` of :func:`lar_sim_node.sim.loop.run_in_process`.
 Per control period (0.1 s of sim time) it logs what the graph's nodes would publish, at
 their rates and with their stamps (:mod:`lar_msgs.topics`): truth poses and twists at
-100 Hz, ``/clock`` at the window ends (as the lockstep plant), load cells, leash force, wind, the command and the 50-sample winch
-batch at 10 Hz, the GPS fixes as measured; then ``/tf``, the 3D scene (node positions of
-the lumped-mass state) and the location fixes at 10 Hz. Nothing is serialized for a
-channel no client subscribes to. ``pace`` > 0 holds the loop to that many sim seconds per
-wall second (1 = real time) so that the view is live rather than a replay.
+100 Hz; ``/clock`` at the window ends (as the lockstep plant); load cells, leash force,
+wind, the command and the 50-sample winch batch at 10 Hz; the GPS fixes as measured;
+then ``/tf``, the 3D scene (node positions of the lumped-mass state) and the location
+fixes at 10 Hz. Nothing is serialized for a channel no client subscribes to. ``pace``
+> 0 holds the loop to that many sim seconds per wall second (1 = real time), so that the
+view is live rather than a replay.
 """
 
 from __future__ import annotations

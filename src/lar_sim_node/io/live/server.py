@@ -31,8 +31,8 @@ from lar_msgs import topics as tp
 from lar_sim_node.io import scene as sc
 from lar_sim_node.io.live.ros2msg import ros2msg_schema
 
-__all__ = ["DEFAULT_HOST", "DEFAULT_PORT", "LIVE_TOPICS", "PARAM_PREFIX", "SCENE_TOPICS", "LiveServer",
-           "ParameterTarget"]
+__all__ = ["DEFAULT_HOST", "DEFAULT_PORT", "LIVE_TOPICS", "PARAM_PREFIX", "SCENE_TOPICS",
+           "LiveServer", "ParameterTarget"]
 
 DEFAULT_HOST = "127.0.0.1"
 DEFAULT_PORT = 8765
