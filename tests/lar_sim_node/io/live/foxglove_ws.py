@@ -25,7 +25,8 @@ def connect_retry(url: str, timeout_s: float = 60.0) -> Any:
     t_end = time.monotonic() + timeout_s
     while True:
         try:
-            return connect(url, subprotocols=[SUBPROTOCOL], max_size=None, open_timeout=5)
+            return connect(url, subprotocols=[SUBPROTOCOL], max_size=None, open_timeout=5,
+                           legacy=True)
         except (OSError, TimeoutError):
             if time.monotonic() > t_end:
                 raise
@@ -113,3 +114,37 @@ class FoxgloveClient:
 
     def count(self, topic: str) -> int:
         return len(self.got.messages.get(topic, []))
+
+
+def decode_cdr(channel: dict[str, Any], payload: bytes) -> Any:
+    """Deserialize ``payload`` with the ``ros2msg`` schema the channel advertised (parsed
+    afresh, so a schema that does not match the bytes fails)."""
+    from rosbags.typesys import Stores, get_types_from_msg, get_typestore
+
+    assert channel["encoding"] == "cdr" and channel["schemaEncoding"] == "ros2msg"
+    name, text = channel["schemaName"], channel["schema"]
+    parts = [p.strip() for p in text.split("=" * 80)]
+    types = dict(get_types_from_msg(parts[0], name))
+    for part in parts[1:]:
+        head, _, body = part.partition("\n")
+        dep = head.removeprefix("MSG: ").strip()
+        pkg, _, typ = dep.partition("/")
+        types.update(get_types_from_msg(body, f"{pkg}/msg/{typ.split('/')[-1]}"))
+    ts = get_typestore(Stores.EMPTY)
+    ts.register(types)
+    return ts.deserialize_cdr(payload, name)
+
+
+def decode_protobuf(channel: dict[str, Any], payload: bytes) -> Any:
+    """Decode ``payload`` with the protobuf FileDescriptorSet the channel advertised."""
+    import base64
+
+    from google.protobuf import descriptor_pb2, descriptor_pool, message_factory
+
+    assert channel["encoding"] == "protobuf" and channel["schemaEncoding"] == "protobuf"
+    fds = descriptor_pb2.FileDescriptorSet.FromString(base64.b64decode(channel["schema"]))
+    pool = descriptor_pool.DescriptorPool()
+    for fd in fds.file:
+        pool.Add(fd)
+    cls = message_factory.GetMessageClass(pool.FindMessageTypeByName(channel["schemaName"]))
+    return cls.FromString(payload)
