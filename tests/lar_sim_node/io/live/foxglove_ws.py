@@ -148,3 +148,41 @@ def decode_protobuf(channel: dict[str, Any], payload: bytes) -> Any:
         pool.Add(fd)
     cls = message_factory.GetMessageClass(pool.FindMessageTypeByName(channel["schemaName"]))
     return cls.FromString(payload)
+
+
+#: Messages per sim second of each live channel (lar_msgs.topics: truth 100 Hz; sensors,
+#: GPS, commands, the 50-sample winch batch, /clock at window ends and the scene: 10 Hz).
+TRUTH = ("/lar/truth/platform", "/lar/truth/aerostat", "/lar/truth/platform_twist",
+         "/lar/truth/aerostat_twist")
+
+
+def expected_rates(topics: list[str]) -> dict[str, float]:
+    return {t: 100.0 if t in TRUTH else 10.0 for t in topics}
+
+
+def rates(c: FoxgloveClient, topics: list[str], t0: int, t1: int) -> dict[str, float]:
+    """Messages per sim second of each topic with log times in [t0, t1) [ns]."""
+    return {t: sum(t0 <= s < t1 for s, _ in c.got.messages.get(t, [])) / ((t1 - t0) * 1e-9)
+            for t in topics}
+
+
+def set_kp_during_run(c: FoxgloveClient, at_ns: int, kp: float) -> tuple[Any, Any, int]:
+    """Wait until sim time ``at_ns``, set the controller's K_P, read it back; returns
+    (set reply, get reply, sim time of the set [ns])."""
+    while not c.got.messages.get("/clock") or c.got.messages["/clock"][-1][0] < at_ns:
+        c.pump(0.05)
+    back = c.request("setParameters", "kp", parameters=[
+        {"name": "/lar_controller.kp", "value": kp}])
+    t_set = c.got.messages["/clock"][-1][0]
+    got = c.request("getParameters", "get", parameterNames=["/lar_controller.kp"])
+    return back, got, t_set
+
+
+def command_jitter(c: FoxgloveClient, t0: int, t1: int) -> float:
+    """Std of the tick-to-tick change of the winch commands with log times in [t0, t1)."""
+    import numpy as np
+
+    ch = c.got.channels["/lar/winch/commands"]
+    u = np.array([np.asarray(decode_cdr(ch, d).data) for t, d in
+                  c.got.messages["/lar/winch/commands"] if t0 <= t < t1])
+    return float(np.std(np.diff(u, axis=0)))
