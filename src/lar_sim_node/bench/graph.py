@@ -3,6 +3,8 @@
 * ``rtf_lockstep`` — simulated seconds per wall second of a lockstep run of the
   reference system (3 tethers × 10 elements, leash 2 elements, 1 kHz plant, 500 Hz
   drives, 10 Hz GPS and PID), from the plant's first to its last step. Target ≥ 2.
+* ``foxglove_cost_fraction`` (``--foxglove``) — 1 − rtf with / without the live view's
+  bridge node and a subscribed client, median of paired lockstep runs. Target ≤ 0.10.
 * ``late_steps_fraction``, ``step_lateness_p99_ms`` — a 60 s realtime run: the share of
   1 ms plant steps whose output was ready after their wall-clock deadline
   (``t0_wall + t_{k+1}``), and the 99th percentile of that lateness. Targets < 1 %,
@@ -38,13 +40,14 @@ def _scenario() -> tuple[str, tuple[str, ...], str]:
 
 
 def run(json: bool = False, *, lockstep_s: float = 30.0, realtime_s: float = 60.0,
-        rt_priority: int = 20) -> dict:
+        rt_priority: int = 20, foxglove: bool = False) -> dict:
     """Run the benchmarks and return the figures (``json`` only selects quiet output).
 
     The realtime run is done with default scheduling and, if ``rt_priority`` > 0, once
     more with the plant and drives under ``SCHED_FIFO`` (``lar run --rt-priority``):
     on a machine shared with other CPU-bound work the default-priority figures mostly
-    measure the other work.
+    measure the other work. ``foxglove``: also the live view's cost
+    (:mod:`lar_sim_node.bench.live`, paired lockstep runs without and with the bridge).
     """
     from lar_msgs.inbox import ClockMode
     from lar_sim_node.launch import LaunchOptions, run_graph
@@ -58,6 +61,10 @@ def run(json: bool = False, *, lockstep_s: float = 30.0, realtime_s: float = 60.
             raise LarError(f"bench graph: lockstep run failed: {lock.message}")
         out["rtf_lockstep"] = lock.summary["rtf"]
         out["lockstep_duration_s"] = lockstep_s
+        if foxglove:
+            from lar_sim_node.bench.live import bench_foxglove
+
+            out.update(bench_foxglove(name, overrides, lockstep_s, Path(tmp) / "foxglove"))
         rt = run_graph(LaunchOptions(name, overrides=overrides, controller="pid",
                                      duration=realtime_s, clock=ClockMode.REALTIME,
                                      run_dir=Path(tmp) / "realtime"))
@@ -81,4 +88,6 @@ def run(json: bool = False, *, lockstep_s: float = 30.0, realtime_s: float = 60.
             out["step_lateness_p99_ms_rt_priority"] = pr.summary["step_lateness_p99_ms"]
     out["targets"] = {"rtf_lockstep": ">= 2", "late_steps_fraction": "< 0.01",
                       "step_lateness_p99_ms": "< 2"}
+    if foxglove:
+        out["targets"]["foxglove_cost_fraction"] = "<= 0.10"
     return out

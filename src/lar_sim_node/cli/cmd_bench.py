@@ -22,6 +22,9 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("--seconds", type=float, default=None,
                    help="simulated seconds to time (default 20; studies: 240 per case)")
     p.add_argument("--json", action="store_true", help="print JSON")
+    p.add_argument("--foxglove", action="store_true",
+                   help="graph: also the live view's cost (lockstep without / with "
+                        "the Foxglove bridge and a subscribed client, paired)")
     p.set_defaults(func=run)
 
 
@@ -34,7 +37,7 @@ def run(args: argparse.Namespace) -> int:
         result: dict[str, object] = dict(bench_core(seconds))
     elif args.what == "graph":
         from lar_sim_node.bench import graph as bench_graph
-        result = dict(bench_graph.run(json=args.json))
+        result = dict(bench_graph.run(json=args.json, foxglove=args.foxglove))
     elif args.what == "design":
         from lar_sim_node.bench import design as bench_design
         result = dict(bench_design.run())

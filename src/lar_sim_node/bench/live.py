@@ -1,0 +1,110 @@
+"""``lar bench graph --foxglove``: what the live view's bridge costs the lockstep graph.
+
+Paired lockstep runs of the reference system, alternating without and with the bridge
+node (``lar run --foxglove``) and a WebSocket client subscribed to every channel, as
+Foxglove would be (the ``websockets`` package, a dev dependency; without it the bridge
+runs with no client and ``foxglove_client`` says so). Figures: the median ``rtf`` of
+each, and ``foxglove_cost_fraction`` = 1 − median(rtf_with / rtf_without) of the pairs.
+Target ≤ 0.10.
+"""
+
+from __future__ import annotations
+
+import json
+import socket
+import statistics
+import threading
+import time
+from pathlib import Path
+from typing import Any
+
+from lar_sim_node.errors import LarError
+
+__all__ = ["bench_foxglove"]
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return int(s.getsockname()[1])
+
+
+class _Subscriber(threading.Thread):
+    """Connects (retrying), subscribes to every advertised channel, drains frames."""
+
+    def __init__(self, port: int) -> None:
+        super().__init__(daemon=True)
+        self.port, self.frames, self.stop = port, 0, threading.Event()
+
+    def run(self) -> None:
+        from websockets.sync.client import connect
+
+        while not self.stop.is_set():
+            try:
+                ws = connect(f"ws://127.0.0.1:{self.port}", subprotocols=["foxglove.sdk.v1"],
+                             max_size=None, open_timeout=2, legacy=True)
+                break
+            except (OSError, TimeoutError):
+                time.sleep(0.1)
+        else:
+            return
+        sub = 0
+        while not self.stop.is_set():
+            try:
+                frame = ws.recv(timeout=0.2)
+            except TimeoutError:
+                continue
+            except Exception:  # the bridge stopped at the end of the run
+                return
+            self.frames += 1
+            if isinstance(frame, str) and (msg := json.loads(frame)).get("op") == "advertise":
+                subs = [{"id": (sub := sub + 1), "channelId": ch["id"]}
+                        for ch in msg["channels"]]
+                ws.send(json.dumps({"op": "subscribe", "subscriptions": subs}))
+        ws.close()
+
+
+def _lockstep(name: str, overrides: tuple[str, ...], seconds: float, run_dir: Path,
+              port: int | None, domain_id: int | None) -> float:
+    from lar_sim_node.launch import LaunchOptions, run_graph
+
+    out = run_graph(LaunchOptions(name, overrides=overrides, controller="pid",
+                                  duration=seconds, run_dir=run_dir, domain_id=domain_id,
+                                  foxglove=None if port is None else ("127.0.0.1", port)))
+    if not out.ok:
+        raise LarError(f"bench graph --foxglove: lockstep run failed: {out.message}")
+    return float(out.summary["rtf"])  # type: ignore[arg-type]
+
+
+def bench_foxglove(name: str, overrides: tuple[str, ...], seconds: float, tmp: Path,
+                   pairs: int = 2, domain_id: int | None = None) -> dict[str, Any]:
+    """Alternate ``pairs`` lockstep runs without / with the bridge (and a client);
+    ``domain_id``: ROS_DOMAIN_ID of the runs (default: a fresh one each)."""
+    try:
+        import websockets  # noqa: F401
+        client = True
+    except ImportError:
+        client = False
+    without, with_, frames = [], [], []
+    for k in range(pairs):
+        without.append(_lockstep(name, overrides, seconds, tmp / f"plain-{k}", None,
+                                 domain_id))
+        port = _free_port()
+        sub = _Subscriber(port) if client else None
+        if sub is not None:
+            sub.start()
+        try:
+            with_.append(_lockstep(name, overrides, seconds, tmp / f"foxglove-{k}", port,
+                                   domain_id))
+        finally:
+            if sub is not None:
+                sub.stop.set()
+                sub.join(5.0)
+                frames.append(sub.frames)
+    ratios = [w / p for w, p in zip(with_, without, strict=True)]
+    return {"rtf_lockstep_no_foxglove": statistics.median(without),
+            "rtf_lockstep_foxglove": statistics.median(with_),
+            "foxglove_cost_fraction": 1.0 - statistics.median(ratios),
+            "foxglove_pairs": pairs, "foxglove_client": "subscribed to every channel"
+            if client else "none (websockets not installed)",
+            "foxglove_client_frames": frames}
