@@ -10,6 +10,8 @@ are not on any topic) and the location fixes.
 
 from __future__ import annotations
 
+import struct
+
 import numpy as np
 
 from lar_msgs import topics as tp
@@ -22,11 +24,23 @@ __all__ = ["BridgeCore", "pose_from_cdr"]
 
 
 def pose_from_cdr(data: bytes) -> tuple[int, np.ndarray, np.ndarray]:
-    """``(stamp [ns], position (3,) [m], quaternion (4,) x y z w)`` of a PoseStamped."""
-    m = default_typestore().deserialize_cdr(data, "geometry_msgs/msg/PoseStamped")
-    p, q = m.pose.position, m.pose.orientation
-    return (m.header.stamp.sec * 1_000_000_000 + m.header.stamp.nanosec,
-            np.array([p.x, p.y, p.z]), np.array([q.x, q.y, q.z, q.w]))
+    """``(stamp [ns], position (3,) [m], quaternion (4,) x y z w)`` of a PoseStamped.
+
+    Read straight from the bytes (200 a second on the bridge's path): after the 4-byte
+    encapsulation, int32 sec, uint32 nanosec, the frame id (uint32 length + bytes), then
+    seven float64 aligned to 8 from the start of the payload; big-endian payloads go
+    through the rosbags typestore.
+    """
+    if not data[1] & 1:
+        m = default_typestore().deserialize_cdr(data, "geometry_msgs/msg/PoseStamped")
+        p, q = m.pose.position, m.pose.orientation
+        return (m.header.stamp.sec * 1_000_000_000 + m.header.stamp.nanosec,
+                np.array([p.x, p.y, p.z]), np.array([q.x, q.y, q.z, q.w]))
+    sec, nsec, n = struct.unpack_from("<iII", data, 4)
+    off = 8 + 4 + n
+    off += -off % 8
+    v = struct.unpack_from("<7d", data, 4 + off)
+    return sec * 1_000_000_000 + nsec, np.array(v[:3]), np.array(v[3:])
 
 
 def _euler(q: np.ndarray) -> np.ndarray:
