@@ -105,6 +105,7 @@ def bench_foxglove(name: str, overrides: tuple[str, ...], seconds: float, tmp: P
     return {"rtf_lockstep_no_foxglove": statistics.median(without),
             "rtf_lockstep_foxglove": statistics.median(with_),
             "foxglove_cost_fraction": 1.0 - statistics.median(ratios),
-            "foxglove_pairs": pairs, "foxglove_client": "subscribed to every channel"
-            if client else "none (websockets not installed)",
+            "foxglove_pairs": pairs, "foxglove_ratios": ratios,
+            "foxglove_client": "subscribed to every channel" if client
+            else "none (websockets not installed)",
             "foxglove_client_frames": frames}

@@ -77,7 +77,7 @@ def run(args: argparse.Namespace) -> int:
         foxglove=(args.foxglove_host, args.foxglove_port) if args.foxglove else None)
     if args.dry_run:
         plan = prepare(opts)
-        for role in plan.roles:
+        for role in (*plan.roles, *(["foxglove"] if args.foxglove else [])):
             print(" ".join(node_command(role, plan.run_dir / "params.yaml")))
         return 0
     out = run_graph(opts)

@@ -174,14 +174,15 @@ class LiveServer:
         """Log ``/tf``, ``/lar/scene`` and the location fixes of one instant."""
         from lar_sim_node.io.live import foxglove_msgs as fm
 
-        self.tf.log(fm.frame_transforms(sc.rig_transforms(platform, aerostat, aerostat_euler),
-                                        t_ns), log_time=t_ns)
+        if self.tf.has_sinks():  # nothing is built for a channel nobody subscribes to
+            self.tf.log(fm.frame_transforms(
+                sc.rig_transforms(platform, aerostat, aerostat_euler), t_ns), log_time=t_ns)
         if self.scene_channel.has_sinks():
             rig = sc.rig_scene(self.winches, tethers, platform, leash=leash,
                                aerostat=aerostat, aerostat_euler=aerostat_euler)
             self.scene_channel.log(fm.scene_update(rig, t_ns), log_time=t_ns)
         for topic, p in ((LOCATION_PLATFORM, platform), (LOCATION_AEROSTAT, aerostat)):
-            if p is not None and np.all(np.isfinite(p)):
+            if p is not None and np.all(np.isfinite(p)) and self.loc[topic].has_sinks():
                 self.loc[topic].log(fm.location_fix(p, t_ns, topic.rsplit("/", 1)[-1]),
                                     log_time=t_ns)
 
