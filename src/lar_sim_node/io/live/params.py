@@ -46,7 +46,10 @@ class ManagerParameters:
         return v if not names else {n: v[n] for n in names if n in v}
 
     def _apply(self, values: Mapping[str, object]) -> dict[str, object]:
-        self.manager.apply_parameters(list(values.items()))
+        now = self._values()
+        typed = [(k, float(v) if isinstance(now.get(k), float) and isinstance(v, int)
+                  and not isinstance(v, bool) else v) for k, v in values.items()]
+        self.manager.apply_parameters(typed)  # a JSON 1 for a float gain is 1.0
         return self.get(list(values))
 
     def set(self, values: Mapping[str, object]) -> dict[str, object]:

@@ -115,6 +115,11 @@ def test_parameter_round_trip_changes_the_controller(server, manager) -> None:
             {"name": "/lar_controller.kp", "value": 1.25}])
         assert back == [{"name": "/lar_controller.kp", "type": "float64", "value": 1.25}]
         assert manager.controller.params["kp"] == 1.25
+        whole = c.request("setParameters", "int", parameters=[
+            {"name": "/lar_controller.kp", "value": 2}])  # typed as an integer in JSON
+        assert whole[0]["value"] == 2.0 and manager.controller.params["kp"] == 2.0
+        back = c.request("setParameters", "again", parameters=[
+            {"name": "/lar_controller.kp", "value": 1.25}])
         bad = c.request("setParameters", "bad", parameters=[
             {"name": "/lar_controller.kp", "value": -1.0}])  # refused by the schema
         assert bad[0]["value"] == 1.25 and manager.controller.params["kp"] == 1.25
