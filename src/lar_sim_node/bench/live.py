@@ -4,13 +4,16 @@ Paired lockstep runs of the reference system, alternating without and with the b
 node (``lar run --foxglove``) and a WebSocket client subscribed to every channel, as
 Foxglove would be (the ``websockets`` package, a dev dependency; without it the bridge
 runs with no client and ``foxglove_client`` says so). Figures: the median ``rtf`` of
-each, and ``foxglove_cost_fraction`` = 1 − median(rtf_with / rtf_without) of the pairs.
-Target ≤ 0.10.
+each, and ``foxglove_cost_fraction`` = 1 − median(rtf_with / rtf_without) of the pairs
+(target ≤ 0.10); ``graph_cpu_s_per_sim_s_*``: CPU seconds of all node processes per sim
+second (the bridge's included), which a machine shared with other work distorts less
+than the wall-clock rtf.
 """
 
 from __future__ import annotations
 
 import json
+import resource
 import socket
 import statistics
 import threading
@@ -65,15 +68,19 @@ class _Subscriber(threading.Thread):
 
 
 def _lockstep(name: str, overrides: tuple[str, ...], seconds: float, run_dir: Path,
-              port: int | None, domain_id: int | None) -> float:
+              port: int | None, domain_id: int | None) -> tuple[float, float]:
+    """``(rtf, CPU seconds of all node processes per sim second)`` of one lockstep run."""
     from lar_sim_node.launch import LaunchOptions, run_graph
 
+    ru0 = resource.getrusage(resource.RUSAGE_CHILDREN)
     out = run_graph(LaunchOptions(name, overrides=overrides, controller="pid",
                                   duration=seconds, run_dir=run_dir, domain_id=domain_id,
                                   foxglove=None if port is None else ("127.0.0.1", port)))
     if not out.ok:
         raise LarError(f"bench graph --foxglove: lockstep run failed: {out.message}")
-    return float(out.summary["rtf"])  # type: ignore[arg-type]
+    ru1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (ru1.ru_utime + ru1.ru_stime) - (ru0.ru_utime + ru0.ru_stime)
+    return float(out.summary["rtf"]), cpu / seconds  # type: ignore[arg-type]
 
 
 def bench_foxglove(name: str, overrides: tuple[str, ...], seconds: float, tmp: Path,
@@ -85,17 +92,20 @@ def bench_foxglove(name: str, overrides: tuple[str, ...], seconds: float, tmp: P
         client = True
     except ImportError:
         client = False
-    without, with_, frames = [], [], []
+    without, with_, frames, cpu0, cpu1 = [], [], [], [], []
     for k in range(pairs):
-        without.append(_lockstep(name, overrides, seconds, tmp / f"plain-{k}", None,
-                                 domain_id))
+        rtf, cpu = _lockstep(name, overrides, seconds, tmp / f"plain-{k}", None, domain_id)
+        without.append(rtf)
+        cpu0.append(cpu)
         port = _free_port()
         sub = _Subscriber(port) if client else None
         if sub is not None:
             sub.start()
         try:
-            with_.append(_lockstep(name, overrides, seconds, tmp / f"foxglove-{k}", port,
-                                   domain_id))
+            rtf, cpu = _lockstep(name, overrides, seconds, tmp / f"foxglove-{k}", port,
+                                 domain_id)
+            with_.append(rtf)
+            cpu1.append(cpu)
         finally:
             if sub is not None:
                 sub.stop.set()
@@ -108,4 +118,6 @@ def bench_foxglove(name: str, overrides: tuple[str, ...], seconds: float, tmp: P
             "foxglove_pairs": pairs, "foxglove_ratios": ratios,
             "foxglove_client": "subscribed to every channel" if client
             else "none (websockets not installed)",
-            "foxglove_client_frames": frames}
+            "foxglove_client_frames": frames,
+            "graph_cpu_s_per_sim_s_no_foxglove": statistics.median(cpu0),
+            "graph_cpu_s_per_sim_s_foxglove": statistics.median(cpu1)}

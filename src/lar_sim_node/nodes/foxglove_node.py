@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import sys
 import threading
+import time
 from collections.abc import Mapping, Sequence
 from typing import Any
 
@@ -106,7 +107,8 @@ class FoxgloveNode(GraphNode):
 
     def close(self) -> None:
         """Stop the WebSocket server."""
-        self.get_logger().info(f"forwarded {sum(self.core.counts.values())} messages")
+        self.get_logger().info(f"forwarded {sum(self.core.counts.values())} messages, "
+                               f"{time.process_time():.2f} s CPU")
         self.server.close()
 
 
