@@ -84,7 +84,7 @@ def _lockstep(name: str, overrides: tuple[str, ...], seconds: float, run_dir: Pa
 
 
 def bench_foxglove(name: str, overrides: tuple[str, ...], seconds: float, tmp: Path,
-                   pairs: int = 2, domain_id: int | None = None) -> dict[str, Any]:
+                   pairs: int = 3, domain_id: int | None = None) -> dict[str, Any]:
     """Alternate ``pairs`` lockstep runs without / with the bridge (and a client);
     ``domain_id``: ROS_DOMAIN_ID of the runs (default: a fresh one each)."""
     try:
