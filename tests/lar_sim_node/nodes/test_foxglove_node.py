@@ -64,7 +64,7 @@ def test_bridge_forwards_the_graph_and_sets_the_controller(tmp_path: Path) -> No
     t, data = c.got.messages["/lar/truth/platform"][-1]
     pose = decode_cdr(c.got.channels["/lar/truth/platform"], data)
     stamp = pose.header.stamp.sec * 10**9 + pose.header.stamp.nanosec
-    assert abs(stamp - t) <= 0.1e9 and 170.0 < pose.pose.position.z < 180.0  # sim time
+    assert stamp == t and 170.0 < pose.pose.position.z < 180.0  # logged at the sample's time
     j_before = command_jitter(c, int(1e9), t_set)
     j_after = command_jitter(c, t_set + int(0.5e9), int(1e12))
     assert j_after > 3.0 * j_before, (j_before, j_after)

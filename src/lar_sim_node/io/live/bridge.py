@@ -2,10 +2,12 @@
 
 The bridge node (:mod:`lar_sim_node.nodes.foxglove_node`) takes every forwarded topic's
 serialized bytes and hands them to :meth:`BridgeCore.on_message`, which forwards them
-unchanged (CDR, the topic's ``ros2msg`` schema) with the latest ``/clock`` as log time,
-and draws the scene from the truth poses every ``scene_period`` of sim time (10 Hz):
-``/tf``, ``/lar/scene`` (tethers as straight chords winch → platform: the node positions
-are not on any topic) and the location fixes.
+unchanged (CDR, the topic's ``ros2msg`` schema). Log time: the message's
+``header.stamp`` (the sample's sim time; in lockstep ``/clock`` only ticks per 0.1 s
+window, and plots would show steps), the latest ``/clock`` for header-less types. Every
+``scene_period`` of sim time (10 Hz) it draws the scene from the truth poses: ``/tf``,
+``/lar/scene`` (tethers as straight chords winch → platform: the node positions are on
+no topic) and the location fixes.
 """
 
 from __future__ import annotations
@@ -17,7 +19,8 @@ import numpy as np
 from lar_msgs import topics as tp
 from lar_sim_node.io import scene as sc
 from lar_sim_node.io.bag.storage import default_typestore
-from lar_sim_node.io.live.server import LiveServer
+from lar_sim_node.io.live.server import LIVE_TOPICS, LiveServer
+from lar_sim_node.io.recorder import has_header, header_stamp_ns
 from lar_sim_node.io.recording import clock_cdr_ns
 
 __all__ = ["BridgeCore", "pose_from_cdr"]
@@ -63,6 +66,7 @@ class BridgeCore:
         self.next_scene_ns = 0
         self.platform: np.ndarray | None = None
         self.counts: dict[str, int] = {}
+        self.stamped = {t for t, m in LIVE_TOPICS.items() if has_header(m)}
 
     def on_message(self, topic: str, data: bytes) -> None:
         """One serialized message of ``topic`` as the graph carried it."""
@@ -70,7 +74,8 @@ class BridgeCore:
         if topic == tp.CLOCK:
             self.t_ns = clock_cdr_ns(data)
             self.server.broadcast_time(self.t_ns)
-        self.server.log_cdr(topic, data, self.t_ns)
+        self.server.log_cdr(topic, data,
+                            header_stamp_ns(data) if topic in self.stamped else self.t_ns)
         if topic == tp.TRUTH_PLATFORM:
             self.platform = pose_from_cdr(data)[1]
         elif topic == tp.TRUTH_AEROSTAT and self.platform is not None:
