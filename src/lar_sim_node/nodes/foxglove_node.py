@@ -21,6 +21,7 @@ from typing import Any
 import numpy as np
 from rclpy.parameter import Parameter, parameter_value_to_python
 from rclpy.parameter_client import AsyncParameterClient
+from rclpy.task import Future
 
 from lar_msgs import convert as cv
 from lar_msgs.ros.node import GraphNode, run_node
@@ -28,9 +29,11 @@ from lar_msgs.ros.qos import to_rclpy
 from lar_msgs.topics import TOPIC_BY_NAME
 from lar_sim_node.io.live.bridge import BridgeCore
 from lar_sim_node.io.live.server import LIVE_TOPICS, LiveServer
-from lar_sim_node.ros.raw import draining_subscription
 
 __all__ = ["FoxgloveNode", "RosParameters", "main"]
+
+DRAIN_ROUNDS = 2000
+"""Rounds over all subscriptions per callback (each takes at most one message per topic)."""
 
 
 def _plain(v: object) -> object:
@@ -88,13 +91,30 @@ class FoxgloveNode(GraphNode):
                                  port=port)
         self.get_logger().info(f"Foxglove live view on ws://{host}:{self.server.port}")
         self.core = BridgeCore(self.server, W)
-        self.subs = {name: draining_subscription(
-            self, cv.msg_class(msgtype), name, to_rclpy(TOPIC_BY_NAME[name].qos),
-            lambda d, t=name: self.core.on_message(t, d))
+        self.subs = {name: self.create_subscription(
+            cv.msg_class(msgtype), name, lambda d, t=name: self._on_data(t, d),
+            to_rclpy(TOPIC_BY_NAME[name].qos), raw=True)
             for name, msgtype in LIVE_TOPICS.items()}
+        self._done: Future = Future()
         roles = set(p("graph_roles", [""]).value or []) - {""}
         self._wanted = [n for n in LIVE_TOPICS if TOPIC_BY_NAME[n].publisher in roles]
         self._ready_timer = self.create_timer(0.02, self._check_ready)
+
+    def _on_data(self, topic: str, data: bytes) -> None:
+        """One message, then whatever else is queued on *every* subscription: a lockstep
+        window arrives as a burst on all topics, and one executor wake-up per message
+        (a wait set rebuilt each time) would cost the bridge ~10× more CPU."""
+        self.core.on_message(topic, data)
+        for _ in range(DRAIN_ROUNDS):
+            taken = 0
+            for name, sub in self.subs.items():
+                with sub.handle:
+                    msg = sub.handle.take_message(sub.msg_type, True)
+                if msg is not None:
+                    self.core.on_message(name, msg[0])
+                    taken += 1
+            if not taken:
+                return
 
     def _check_ready(self) -> None:
         if all(self.subs[n].get_publisher_count() > 0 for n in self._wanted):
@@ -102,8 +122,8 @@ class FoxgloveNode(GraphNode):
             self.announce_ready("subscribed to every forwarded topic")
 
     def spin(self, executor: Any) -> None:
-        """Spin until shut down (one wait set for the whole run)."""
-        executor.spin()
+        """Spin until shut down (as the recorder: one wait set until the end)."""
+        executor.spin_until_future_complete(self._done)
 
     def close(self) -> None:
         """Stop the WebSocket server."""
