@@ -84,12 +84,13 @@ def _lockstep(name: str, overrides: tuple[str, ...], seconds: float, run_dir: Pa
 
 
 def bench_foxglove(name: str, overrides: tuple[str, ...], seconds: float, tmp: Path,
-                   pairs: int = 3, domain_id: int | None = None) -> dict[str, Any]:
+                   pairs: int = 3, domain_id: int | None = None,
+                   client: bool = True) -> dict[str, Any]:
     """Alternate ``pairs`` lockstep runs without / with the bridge (and a client);
-    ``domain_id``: ROS_DOMAIN_ID of the runs (default: a fresh one each)."""
+    ``domain_id``: ROS_DOMAIN_ID of the runs (default: a fresh one each); ``client``:
+    False runs the bridge with nobody connected (what the bridge alone costs)."""
     try:
         import websockets  # noqa: F401
-        client = True
     except ImportError:
         client = False
     without, with_, frames, cpu0, cpu1 = [], [], [], [], []
