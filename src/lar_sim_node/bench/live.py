@@ -118,7 +118,7 @@ def bench_foxglove(name: str, overrides: tuple[str, ...], seconds: float, tmp: P
             "foxglove_cost_fraction": 1.0 - statistics.median(ratios),
             "foxglove_pairs": pairs, "foxglove_ratios": ratios,
             "foxglove_client": "subscribed to every channel" if client
-            else "none (websockets not installed)",
+            else "none",
             "foxglove_client_frames": frames,
             "graph_cpu_s_per_sim_s_no_foxglove": statistics.median(cpu0),
             "graph_cpu_s_per_sim_s_foxglove": statistics.median(cpu1)}

@@ -2,9 +2,9 @@
 
 Thin rclpy shell over :class:`lar_sim_node.io.live.bridge.BridgeCore` and
 :class:`lar_sim_node.io.live.server.LiveServer` (foxglove-sdk WebSocket server, default
-ws://127.0.0.1:8765): raw (CDR) subscriptions to every forwarded topic with the topic
-table's QoS, forwarded with their ROS 2 schemas at sim time (``/clock``); ``/tf``, the 3D
-scene and the location fixes drawn from the truth poses. A parameter get/set from
+ws://127.0.0.1:8765): raw (CDR) subscriptions to every forwarded topic (the table's
+QoS), forwarded with their ROS 2 schemas at sim time; ``/tf``, the 3D scene and the
+location fixes drawn from the truth poses. A parameter get/set from
 Foxglove becomes a get/set on the controller node's ROS parameters (validated there).
 Ready (``/lar/graph/ready``) once every subscription has matched its publisher. Started
 by ``lar run --foxglove`` (parameters in the run's ``params.yaml``, block ``lar_foxglove``).
@@ -97,7 +97,7 @@ class FoxgloveNode(GraphNode):
             for name, msgtype in LIVE_TOPICS.items()}
         self._done: Future = Future()
         roles = set(p("graph_roles", [""]).value or []) - {""}
-        self._wanted = [n for n in LIVE_TOPICS if TOPIC_BY_NAME[n].publisher in roles]
+        self._wanted = [n for n in self.subs if TOPIC_BY_NAME[n].publisher in roles]
         self._ready_timer = self.create_timer(0.02, self._check_ready)
 
     def _on_data(self, topic: str, data: bytes) -> None:
