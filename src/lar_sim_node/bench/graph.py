@@ -11,6 +11,8 @@
   Targets (issue 15): < 0.1 % and p99 < 0.5 ms on a quiet machine, < 1 % with two
   CPU-bound processes beside it. ``*_sched_other``: the same with ``--rt-priority 0``
   (the default scheduler, what a machine that does not permit SCHED_FIFO gets).
+* ``foxglove_cost_fraction`` (``--foxglove``) — 1 − rtf with / without the live view's
+  bridge node and a subscribed client, median of paired lockstep runs. Target ≤ 0.10.
 
 The reference scenario is ``symmetric`` (BOB); if it cannot be built in this checkout the
 benchmark falls back to ``calm`` in a turbulent wind (same tethers and geometry, leash
@@ -42,11 +44,13 @@ def _scenario() -> tuple[str, tuple[str, ...], str]:
 
 
 def run(json: bool = False, *, lockstep_s: float = 30.0, realtime_s: float = 60.0,
-        sched_other: bool = True) -> dict:
+        sched_other: bool = True, foxglove: bool = False) -> dict:
     """Run the benchmarks and return the figures (``json`` only selects quiet output).
 
     The realtime run is done with default options and, if ``sched_other``, once more
-    under the default scheduler (``lar run --rt-priority 0``).
+    under the default scheduler (``lar run --rt-priority 0``). ``foxglove``: also the
+    live view's cost (:mod:`lar_sim_node.bench.live`, paired lockstep runs without and
+    with the bridge).
     """
     from lar_msgs.inbox import ClockMode
     from lar_sim_node.launch import LaunchOptions, run_graph
@@ -60,6 +64,10 @@ def run(json: bool = False, *, lockstep_s: float = 30.0, realtime_s: float = 60.
             raise LarError(f"bench graph: lockstep run failed: {lock.message}")
         out["rtf_lockstep"] = lock.summary["rtf"]
         out["lockstep_duration_s"] = lockstep_s
+        if foxglove:
+            from lar_sim_node.bench.live import bench_foxglove
+
+            out.update(bench_foxglove(name, overrides, lockstep_s, Path(tmp) / "foxglove"))
         for suffix, prio in (("", None), ("_sched_other", 0))[:2 if sched_other else 1]:
             rt = run_graph(LaunchOptions(name, overrides=overrides, controller="pid",
                                          duration=realtime_s, clock=ClockMode.REALTIME,
@@ -75,4 +83,6 @@ def run(json: bool = False, *, lockstep_s: float = 30.0, realtime_s: float = 60.
         out["realtime_duration_s"] = realtime_s
     out["targets"] = {"rtf_lockstep": ">= 15", "late_steps_fraction": "< 0.001 quiet, "
                       "< 0.01 beside two CPU-bound processes", "step_lateness_p99_ms": "< 0.5"}
+    if foxglove:
+        out["targets"]["foxglove_cost_fraction"] = "<= 0.10"
     return out

@@ -9,6 +9,7 @@ from pathlib import Path
 
 from lar_msgs.inbox import ClockMode
 from lar_sim_node.cli.args import (
+    add_foxglove_arguments,
     add_scenario_arguments,
     check_domain,
     check_run_window,
@@ -64,6 +65,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
                    help="GPS latency [s], a multiple of 0.01 (default 0)")
     p.add_argument("--no-plot", action="store_true",
                    help="do not write RUN_DIR/summary.png")
+    add_foxglove_arguments(p)
     p.add_argument("--dry-run", action="store_true",
                    help="validate, write RUN_DIR/params.yaml for nodes started by hand and "
                         "print their command lines; start nothing")
@@ -90,10 +92,11 @@ def run(args: argparse.Namespace) -> int:
         seed=args.seed, run_dir=args.run_dir, record=args.record, domain_id=args.domain_id,
         network=args.network, grace_s=args.grace, rt_priority=args.rt_priority,
         respawn=args.respawn, gps_latency=args.gps_latency, by_hand=args.dry_run,
-        progress=progress, controller_timeout_s=args.controller_timeout)
+        progress=progress, controller_timeout_s=args.controller_timeout,
+        foxglove=(args.foxglove_host, args.foxglove_port) if args.foxglove else None)
     if args.dry_run:
         plan = prepare(opts)
-        for role in plan.roles:
+        for role in (*plan.roles, *(["foxglove"] if args.foxglove else [])):
             print(" ".join(node_command(role, plan.run_dir / "params.yaml")))
         return 0
     out = run_graph(opts)

@@ -6,11 +6,13 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import json
+import sys
 import time
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from lar_sim_node.cli.args import (
+    add_foxglove_arguments,
     add_scenario_arguments,
     check_run_window,
     controller_name,
@@ -22,6 +24,8 @@ from lar_sim_node.cli.common import Progress, emit, new_folder, output_file, out
 
 if TYPE_CHECKING:
     import numpy as np
+
+    from lar_sim_node.io.live.feed import SimFeed
 
 __all__ = ["register", "save_histories"]
 
@@ -47,6 +51,12 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
                         "provenance.json); default runs/<name>-<time>")
     p.add_argument("--no-plot", action="store_true", help="do not write summary.png")
     p.add_argument("--json", action="store_true", help="print JSON")
+    add_foxglove_arguments(p)
+    p.add_argument("--pace", type=nonnegative_float, default=1.0, metavar="X",
+                   help="with --foxglove: sim seconds per wall second (1 = real time; "
+                        "0 = as fast as it goes)")
+    p.add_argument("--foxglove-hold", type=nonnegative_float, default=0.0, metavar="S",
+                   help="with --foxglove: keep serving S wall seconds after the run")
     p.set_defaults(func=run)
 
 
@@ -65,6 +75,23 @@ def save_histories(path: Path, histories: dict[str, np.ndarray], meta: dict[str,
                             meta_json=np.array(json.dumps(to_jsonable(with_version(meta)))))
     except OSError as exc:  # e.g. the disk filled up during the run
         raise LarError(f"--out {path}: cannot write ({exc.strerror or exc})") from None
+
+
+def _live_view(args: argparse.Namespace, sc: object) -> SimFeed:
+    """The live view's server and feed (``--foxglove``); a busy port is a user error."""
+    from lar_msgs.errors import UserError
+    from lar_sim_node.io.live.feed import LIVE_TOPICS, SimFeed
+    from lar_sim_node.io.live.server import LiveServer
+
+    try:
+        server = LiveServer(LIVE_TOPICS, sc.geometry.winch_positions(),  # type: ignore[attr-defined]
+                            host=args.foxglove_host, port=args.foxglove_port)
+    except Exception as exc:  # foxglove-sdk raises its own error types for bind failures
+        raise UserError(f"--foxglove: cannot listen on {args.foxglove_host}:"
+                        f"{args.foxglove_port}: {exc}") from None
+    print(f"lar simulate: Foxglove live view on ws://{args.foxglove_host}:{server.port}",
+          file=sys.stderr, flush=True)
+    return SimFeed(server, pace=args.pace)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -88,7 +115,21 @@ def run(args: argparse.Namespace) -> int:
         if args.record else None
     progress = Progress(duration, f"lar simulate {sc.name}")
     t0 = time.perf_counter()
-    if controller == "none" and recorder is None:
+    live = _live_view(args, sc) if args.foxglove else None
+    if live is not None:
+        from lar_sim_node.sim.loop import run_in_process
+
+        try:
+            result = run_in_process(sc, duration=duration, seed=seed, controller=controller,
+                                    progress=progress, on_period=live, observer=recorder)
+            live.finish()
+            time.sleep(args.foxglove_hold)
+        finally:
+            live.server.close()
+            if recorder is not None:
+                recorder.close()
+        hist = histories_of(result.histories)
+    elif controller == "none" and recorder is None:
         hist = histories_of(run_passive(sc, duration=duration, seed=seed, progress=progress))
     else:  # the graph's composition (a recorded run with "none": zero commands, as lar run)
         from lar_sim_node.sim.loop import run_in_process

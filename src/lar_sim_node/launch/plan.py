@@ -40,6 +40,9 @@ ROLE_MODULES: dict[str, str] = {
 }
 
 ROLES = tuple(ROLE_MODULES)
+
+#: The optional live-view bridge (``lar run --foxglove``), started like a role.
+BRIDGE_MODULE = "lar_sim_node.nodes.foxglove_node"
 """The rig's roles, in start order."""
 
 EXTERNAL = "external"
@@ -79,6 +82,8 @@ class LaunchOptions:
     by_hand : bool  Prepare parameters for nodes started by hand (no launcher role: the
         nodes start by themselves once all are ready).
     progress : Callable | None  ``progress(t, T)`` on every ``/clock``.
+    foxglove : tuple[str, int] | None  ``(host, port)``: also start the Foxglove bridge
+        node (:mod:`lar_sim_node.nodes.foxglove_node`; docs/foxglove.md).
     """
 
     scenario: str
@@ -101,6 +106,7 @@ class LaunchOptions:
     gps_latency: float = 0.0
     by_hand: bool = False
     progress: Callable[[float, float], None] | None = None
+    foxglove: tuple[str, int] | None = None
 
 
 @dataclass(frozen=True)
@@ -181,7 +187,7 @@ def prepare(opts: LaunchOptions) -> Plan:
     external = ("controller",) if name == EXTERNAL else ()
     roles = tuple(r for r in ROLES if r not in external)
     graph_roles = [*ROLES] + ([] if opts.by_hand else ["launcher"]) \
-        + (["recorder"] if opts.record else [])
+        + (["recorder"] if opts.record else []) + (["foxglove"] if opts.foxglove else [])
     run_dir = opts.run_dir or Path("runs") / f"{sc.name}-{time.strftime('%Y%m%d-%H%M%S')}"
     run_dir = run_dir.resolve()
     common: dict[str, object] = {
@@ -210,6 +216,10 @@ def prepare(opts: LaunchOptions) -> Plan:
             **_controller_ros_params(ctrl, cparams),
         },
     }
+    if opts.foxglove is not None:
+        params["foxglove"] = {"graph_roles": graph_roles, "host": opts.foxglove[0],
+                              "port": int(opts.foxglove[1]),
+                              "winch_positions": _float_list(ctx.winch_positions)}
     for p in params.values():  # ROS time = /clock in every node (timers stay on wall time)
         p["use_sim_time"] = True
     run_dir.mkdir(parents=True, exist_ok=True)
@@ -220,5 +230,6 @@ def prepare(opts: LaunchOptions) -> Plan:
 
 def node_command(role: str, params_file: Path) -> list[str]:
     """``argv`` that starts the node of ``role`` (no console script needed on PATH)."""
-    return [sys.executable, "-m", ROLE_MODULES[role], "--ros-args", "-r",
+    module = BRIDGE_MODULE if role == "foxglove" else ROLE_MODULES[role]
+    return [sys.executable, "-m", module, "--ros-args", "-r",
             f"__node:=lar_{role}", "--params-file", str(params_file)]

@@ -32,6 +32,8 @@ def node_commands(plan: Plan) -> dict[str, list[str]]:
                                             stats_file=plan.run_dir / "recorder_stats.json",
                                             stamp="header", graph_roles=plan.roles,
                                             metadata_file=write_provenance(plan))
+    if plan.options.foxglove is not None:
+        cmds["foxglove"] = node_command("foxglove", params_file)
     return cmds
 
 

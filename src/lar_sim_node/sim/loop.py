@@ -48,7 +48,8 @@ from lar_sim_node.sim.summary import Event, EventLevel
 if TYPE_CHECKING:
     from lar_sim_node.plant import PlantOutputs
 
-__all__ = ["History", "LoopObserver", "LoopTiming", "RunResult", "controller_context",
+__all__ = ["History", "LoopObserver", "LoopTiming", "PeriodView", "RunResult",
+           "controller_context",
            "controller_params", "loop_timing", "run_in_process"]
 
 #: Controller keys of a scenario that are settings of the loop, not controller parameters.
@@ -205,6 +206,32 @@ class LoopObserver(Protocol):
 
     def event(self, event: Event) -> None:
         """A warning of the run (slack tether, tripped watchdog)."""
+@dataclass(frozen=True)
+class PeriodView:
+    """What one control period of :func:`run_in_process` produced, for an observer (a
+    live view); read only — an observer must not change what it is shown.
+
+    Attributes
+    ----------
+    t0 : float  Start of the period [s] (the controller instant t_m).
+    out : PlantOutputs  The period's 1 kHz plant rows.
+    command : numpy.ndarray | None  Payout-velocity command of t_m [m/s] (None before
+        the controller's first tick).
+    drive_payout, drive_rate : numpy.ndarray, shape (ticks, n)  The drive samples applied
+        from t0 (500 Hz), payout [m] and its rate [m/s].
+    fixes : tuple[GpsFix, ...]  GPS fixes measured in the period.
+    plant : Plant  The plant after the period (its state holds the node positions).
+    manager : ControllerManager  The running controller's manager.
+    """
+
+    t0: float
+    out: PlantOutputs
+    command: np.ndarray | None
+    drive_payout: np.ndarray
+    drive_rate: np.ndarray
+    fixes: tuple[GpsFix, ...]
+    plant: object
+    manager: ControllerManager
 
 
 class History:
@@ -235,7 +262,8 @@ def run_in_process(scenario: Scenario, *, duration: float | None = None,
                    controller_params: Mapping[str, object] | None = None,
                    progress: Callable[[float, float], None] | None = None,
                    gps_latency: float = 0.0,
-                   observer: LoopObserver | None = None) -> RunResult:
+                   observer: LoopObserver | None = None,
+                   on_period: Callable[[PeriodView], None] | None = None) -> RunResult:
     """Run the multi-rate loop of the rig in this process.
 
     Parameters
@@ -249,6 +277,8 @@ def run_in_process(scenario: Scenario, *, duration: float | None = None,
     gps_latency : float  GPS latency [s] (0).
     observer : LoopObserver, optional  Sees every message the graph would send (a bag
         writer); it does not change the run.
+    on_period : callable, optional  Called as ``on_period(PeriodView)`` after each period
+        (the live view, :mod:`lar_sim_node.io.live`); it only reads.
 
     Returns
     -------
@@ -322,6 +352,9 @@ def run_in_process(scenario: Scenario, *, duration: float | None = None,
         if observer is not None:
             for e in events[n_events:]:
                 observer.event(e)
+        if on_period is not None:
+            on_period(PeriodView(t_m, out, cmd, samples_u, samples_ud, tuple(released),
+                                 plant, manager))
         u_last, ud_last = u_new[-1].copy(), ud_new[-1].copy()
         if progress is not None:
             progress((m + 1) / tm.control_rate_hz, T)
