@@ -98,7 +98,7 @@ class FoxgloveNode(GraphNode):
         self._done: Future = Future()
         roles = set(p("graph_roles", [""]).value or []) - {""}
         self._wanted = [n for n in self.subs if TOPIC_BY_NAME[n].publisher in roles]
-        self._ready_timer = self.create_timer(0.02, self._check_ready)
+        self._ready_timer = self.wall_timer(0.02, self._check_ready)
 
     def _on_data(self, topic: str, data: bytes) -> None:
         """One message, then whatever else is queued on *every* subscription: a lockstep

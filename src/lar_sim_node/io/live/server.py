@@ -44,9 +44,13 @@ LOCATION_AEROSTAT = "/lar/location/aerostat"
 SCENE_TOPICS = (TF_TOPIC, SCENE_TOPIC, LOCATION_PLATFORM, LOCATION_AEROSTAT)
 
 #: Graph topics the live view forwards (everything but the handshake and diagnostics).
+#: Not forwarded: the handshake, the diagnostics, the graph's internal GPS transport
+#: ``/lar/truth/batch`` (the same samples as the per-sample truth channels) and the
+#: single-instant ``/lar/winch/joint_states`` (the same samples as ``/lar/winch/state``).
 LIVE_TOPICS: dict[str, str] = {t.name: t.msg_type for t in tp.TOPICS
                                if t.name not in (tp.DIAGNOSTICS, tp.GRAPH_READY,
-                                                 tp.GRAPH_START)}
+                                                 tp.GRAPH_START, tp.TRUTH_BATCH,
+                                                 tp.JOINT_STATES)}
 
 _log = logging.getLogger(__name__)
 
