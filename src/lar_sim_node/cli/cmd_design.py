@@ -24,7 +24,7 @@ from lar_sim_node.cli.args import (
     nonnegative_float,
     positive_float,
 )
-from lar_sim_node.cli.common import emit, output_file
+from lar_sim_node.cli.common import Progress, emit, output_file
 from lar_sim_node.errors import LarConfigError
 
 if TYPE_CHECKING:
@@ -123,8 +123,14 @@ def run(args: argparse.Namespace) -> int:
         out.parent.mkdir(parents=True, exist_ok=True)
     else:  # checked before the design (it takes up to a minute)
         out = output_file(args.out or Path(f"{sc.name}_{args.controller}_{rate:g}hz.{fmt}"))
+    progress = Progress(1.0, f"lar design {sc.name} {args.controller}", unit="",
+                        show_rate=False)  # the share of the design done, 0 -> 1
     t0 = time.perf_counter()
-    gains, lm = design_for_scenario(sc, args.controller, rate_hz=rate, options=opt)
+    try:
+        gains, lm = design_for_scenario(sc, args.controller, rate_hz=rate, options=opt,
+                                        progress=progress)
+    finally:
+        progress.close()
     t_design = time.perf_counter() - t0
     path = gains.save_mat(out) if fmt == "mat" else gains.save(out)
     result: dict[str, object] = {

@@ -170,8 +170,9 @@ class Progress:
     """
 
     def __init__(self, total: float, label: str = "", unit: str = "s", *,
-                 min_interval: float = 0.2) -> None:
+                 min_interval: float = 0.2, show_rate: bool = True) -> None:
         self.total = max(float(total), 1e-12)
+        self.show_rate = show_rate  # the real-time factor (simulated seconds only)
         self.label = label
         self.unit = unit
         self.min_interval = min_interval  # [s] between redraws
@@ -197,8 +198,9 @@ class Progress:
         elif self._bar.total != self.total:
             self._bar.total = self.total
         done = min(float(done), self.total)
-        rtf = done / max(time.perf_counter() - self._t0, 1e-9)
-        self._bar.set_postfix_str(f"{rtf:.1f}x real time", refresh=False)
+        if self.show_rate:
+            rtf = done / max(time.perf_counter() - self._t0, 1e-9)
+            self._bar.set_postfix_str(f"{rtf:.1f}x real time", refresh=False)
         self._bar.update(done - self._bar.n)
 
     def close(self) -> None:

@@ -32,7 +32,7 @@ import logging
 import math
 import os
 import time
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
@@ -189,7 +189,8 @@ _DETUNE_FACTORS = tuple(2.0 ** (k / 2.0) for k in range(13))  # 1 ... 64
 
 
 def auto_detune(
-    sc: Scenario, kind: str, rate: float, lm: LinearModel, opt: DesignOptions
+    sc: Scenario, kind: str, rate: float, lm: LinearModel, opt: DesignOptions,
+    progress: Callable[[float], None] | None = None,
 ) -> tuple[GainSet, dict[str, object]]:
     """Design ``kind`` with the smallest GPS-noise factor whose loop stays within budget.
 
@@ -205,6 +206,9 @@ def auto_detune(
     that assumption) in threads; the LQR, the feedforward and the estimator model are
     computed once for all factors (:class:`~lar_controller.design.pipeline.GainDesigner`),
     so each probe costs one Kalman filter and one Lyapunov equation.
+
+    ``progress`` (optional) is called with the share of the bracket of factors closed
+    so far, 0 → 1, after each round of probes.
 
     Returns
     -------
@@ -261,6 +265,8 @@ def auto_detune(
                     hi = k
                     break
                 lo = k
+            if progress is not None:
+                progress(1.0 - (hi - lo - 1) / len(_DETUNE_FACTORS))
         if workers > 1:
             for f in started:
                 f.result()
@@ -345,6 +351,7 @@ def design_for_scenario(
     rate_hz: float | None = None,
     options: DesignOptions | None = None,
     lm: LinearModel | None = None,
+    progress: Callable[[float], None] | None = None,
 ) -> tuple[GainSet, LinearModel]:
     """Linearize ``sc`` (tether-only, eq. 6.1) and design ``kind`` at ``rate_hz``.
 
@@ -357,6 +364,9 @@ def design_for_scenario(
     options : DesignOptions, optional, keyword-only
     lm : LinearModel, optional, keyword-only
         Reuse a linearisation of ``sc`` (must be the tether-only model).
+    progress : callable, optional, keyword-only
+        Called with the share of the work done, 0 → 1 (the linearisation counts for
+        0.4, the design and its detuning search for the rest), for a progress bar.
 
     Returns
     -------
@@ -375,6 +385,8 @@ def design_for_scenario(
     opt = options or DesignOptions()
     if lm is None:
         lm = linearize(sc)
+    if progress is not None:
+        progress(0.4)
     if lm.mode != "platform":
         raise LarConfigError(f"design needs the tether-only model, got mode {lm.mode!r}")
     opt = opt.resolved(sc, rate)
@@ -383,7 +395,11 @@ def design_for_scenario(
         gains = _design(sc, kind, rate, lm, dataclasses.replace(
             opt, sigma_gps=opt.sigma_gps or max(sc.simulation.gps_sigma, _SIGMA_FLOOR)))
     else:
-        gains, detune = auto_detune(sc, kind, rate, lm, opt)
+        gains, detune = auto_detune(
+            sc, kind, rate, lm, opt,
+            None if progress is None else (lambda f: progress(0.4 + 0.6 * f)))
+    if progress is not None:
+        progress(1.0)
     notes = json.loads(gains.notes or "{}")
     notes.update({"design": {**opt.as_dict(kind), "sigma_gps": gains.sigma_gps},
                   "pipeline_version": PIPELINE_VERSION, "source": sc.source_path,

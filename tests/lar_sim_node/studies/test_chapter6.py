@@ -11,6 +11,7 @@ the field PID with K_P = 0.3 1/s stays bounded while 0.75 1/s grows the vertical
 
 from __future__ import annotations
 
+import itertools
 from pathlib import Path
 
 import numpy as np
@@ -41,7 +42,11 @@ PID = {"kp": 0.4, "ki": 0.05, "kd": 0.05}  # section 6.3.4
 def study() -> dict[str, object]:
     sc = load_scenario(REF)
     lm = linearize(sc)
-    gains = {kind: design_for_scenario(sc, kind, lm=lm)[0] for kind in ("lqg", "ff_lqg", "ff_pid")}
+    gains = {kind: design_for_scenario(sc, kind, lm=lm)[0] for kind in ("lqg", "ff_pid")}
+    shares: list[float] = []  # the progress of a design with its detuning search
+    gains["ff_lqg"] = design_for_scenario(sc, "ff_lqg", lm=lm, progress=shares.append)[0]
+    assert shares[0] == 0.4 and shares[-1] == 1.0 and len(shares) >= 3, shares
+    assert all(b >= a for a, b in itertools.pairwise(shares)), shares
     gains["lqg100"] = design_for_scenario(sc, "lqg", rate_hz=100.0, lm=lm)[0]
     rec = read_force_record(RECORD)
     runs = {}
