@@ -377,6 +377,27 @@ def design_for_scenario(
     LarConfigError
         Unknown kind or bad rate; a failed design (``DesignError``) as ``LarError``.
     """
+    from threadpoolctl import threadpool_limits
+
+    # one BLAS thread: on these 170–360-state dense problems (DAREs, Lyapunov equations,
+    # Schur forms) OpenBLAS's threads cost more than they give — `lar bench design`
+    # 3.4–3.8 s with its default threads against 2.3–2.4 s with one, on 2 cores; the
+    # detuning search's own threads (two probes at a time) are the parallelism here
+    with threadpool_limits(1, user_api="blas"):
+        return _design_for_scenario(sc, kind, rate_hz=rate_hz, options=options, lm=lm,
+                                    progress=progress)
+
+
+def _design_for_scenario(
+    sc: Scenario,
+    kind: str,
+    *,
+    rate_hz: float | None,
+    options: DesignOptions | None,
+    lm: LinearModel | None,
+    progress: Callable[[float], None] | None,
+) -> tuple[GainSet, LinearModel]:
+    """:func:`design_for_scenario` under its BLAS thread limit."""
     if kind not in DESIGN_KINDS:
         raise LarConfigError(f"design kind must be one of {', '.join(DESIGN_KINDS)}, "
                              f"got {kind!r}")
