@@ -5,4 +5,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 export ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST
-.venv/bin/lar run symmetric --clock lockstep --duration 60 --record runs/default.bag "$@"
+# a new run folder and bag each time (the job can be run again; nothing recorded is replaced)
+stamp=$(date +%Y%m%d-%H%M%S)
+.venv/bin/lar run symmetric --clock lockstep --duration 60 --run-dir "runs/default-$stamp" \
+  --record "runs/default-$stamp/bag" "$@"

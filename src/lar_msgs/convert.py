@@ -207,7 +207,7 @@ def truth_batch_to_msg(t0: float, platform: np.ndarray, aerostat: np.ndarray,
     msg = PoseArray()
     msg.header.stamp = time_to_msg(t0)
     msg.header.frame_id = frame_id
-    poses = []
+    poses: list[Pose] = []
     for p, a, e in zip(P.tolist(), A.tolist(), E, strict=True):
         pp, pa = Pose(), Pose()
         pp.position.x, pp.position.y, pp.position.z = p
