@@ -66,10 +66,11 @@ class PlantNode(LarNode):
             self._advance()
 
     def _advance(self) -> None:  # lockstep: every window whose drive samples are in
-        for out in self.core.windows() if not self.done else ():
+        for out in self.core.windows() if not self.done else ():  # /clock first: the
+            # controller's reply to the window's outputs must follow it (its log time)
+            self._pubs[tp.CLOCK].publish(cv.clock_to_msg(float(out.t[-1])))
             self._truth(out, list(self.core.truth_rows(out)))
             self._sensors(out, len(out.t) - 1)
-            self._pubs[tp.CLOCK].publish(cv.clock_to_msg(float(out.t[-1])))
             self._slack(out)
         if self.core.finished:
             self._finish()
