@@ -92,14 +92,18 @@ def _install(tmp: Path) -> tuple[Path, Path, dict[str, str]]:
             shutil.copytree(p, src / name, ignore=ignore)
         else:
             shutil.copy2(p, src / name)
+    # no PYTHONPATH (a Ray session of an earlier test puts the checkout's src/ there, and
+    # pip would take its lar_sim.egg-info for an installed lar-sim and skip the install)
+    clean = {k: v for k, v in os.environ.items()
+             if k not in ("PYTHONPATH", "PYTHONHOME", "VIRTUAL_ENV")}
     dist = tmp / "dist"
     _run([sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation",
-          "--no-index", "-q", "-w", str(dist), str(src)], tmp, dict(os.environ))
+          "--no-index", "-q", "-w", str(dist), str(src)], tmp, clean)
     wheel = next(dist.glob("lar_sim-*.whl"))
     venv = tmp / "venv"
-    _run([sys.executable, "-m", "venv", "--without-pip", str(venv)], tmp, dict(os.environ))
+    _run([sys.executable, "-m", "venv", "--without-pip", str(venv)], tmp, clean)
     _run([sys.executable, "-m", "pip", "--python", str(venv / "bin" / "python"), "install",
-          "--no-deps", "--no-index", "-q", str(wheel)], tmp, dict(os.environ))
+          "--no-deps", "--no-index", "-q", str(wheel)], tmp, clean)
     site = next((venv / "lib").glob("python3.*/site-packages"))
     host_site = sysconfig.get_paths()["purelib"]
     (site / "zz_host_dependencies.pth").write_text(host_site + "\n", encoding="utf-8")

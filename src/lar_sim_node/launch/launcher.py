@@ -189,7 +189,7 @@ def _launch(plan: Plan) -> GraphRun:
         _wait_ready(plan, graph, children)
         graph.start(plan.run_dir.name)
         _watch(plan, graph, children, dead, respawns)
-        graph.spin(0.2)  # last diagnostics
+        graph.spin(0.5)  # last diagnostics; the GPS fix of T reaches the recorder
     except KeyboardInterrupt:
         message = "interrupted"
     finally:
