@@ -219,7 +219,8 @@ def prepare(opts: LaunchOptions) -> Plan:
     if opts.foxglove is not None:
         params["foxglove"] = {"graph_roles": graph_roles, "host": opts.foxglove[0],
                               "port": int(opts.foxglove[1]),
-                              "winch_positions": _float_list(ctx.winch_positions)}
+                              "winch_positions": _float_list(ctx.winch_positions),
+                              "truth_period_s": float(tm.truth_every * tm.dt)}
     for p in params.values():  # ROS time = /clock in every node (timers stay on wall time)
         p["use_sim_time"] = True
     run_dir.mkdir(parents=True, exist_ok=True)

@@ -3,8 +3,9 @@
 Thin rclpy shell over :class:`lar_sim_node.io.live.bridge.BridgeCore` and
 :class:`lar_sim_node.io.live.server.LiveServer` (foxglove-sdk WebSocket server, default
 ws://127.0.0.1:8765): raw (CDR) subscriptions to every forwarded topic (the table's
-QoS), forwarded with their ROS 2 schemas at sim time; ``/tf``, the 3D scene and the
-location fixes drawn from the truth poses. A parameter get/set from
+QoS), forwarded with their ROS 2 schemas at sim time; the truth pose channels rebuilt
+from the one ``/lar/truth/batch`` per window; ``/tf``, the 3D scene and the location
+fixes drawn from the truth poses. A parameter get/set from
 Foxglove becomes a get/set on the controller node's ROS parameters (validated there).
 Ready (``/lar/graph/ready``) once every subscription has matched its publisher. Started
 by ``lar run --foxglove`` (parameters in the run's ``params.yaml``, block ``lar_foxglove``).
@@ -27,7 +28,7 @@ from lar_msgs import convert as cv
 from lar_msgs.ros.node import GraphNode, run_node
 from lar_msgs.ros.qos import to_rclpy
 from lar_msgs.topics import TOPIC_BY_NAME
-from lar_sim_node.io.live.bridge import BridgeCore
+from lar_sim_node.io.live.bridge import BRIDGE_TOPICS, BridgeCore
 from lar_sim_node.io.live.server import LIVE_TOPICS, LiveServer
 
 __all__ = ["FoxgloveNode", "RosParameters", "main"]
@@ -90,11 +91,12 @@ class FoxgloveNode(GraphNode):
         self.server = LiveServer(LIVE_TOPICS, W, target=RosParameters(self), host=host,
                                  port=port)
         self.get_logger().info(f"Foxglove live view on ws://{host}:{self.server.port}")
-        self.core = BridgeCore(self.server, W)
+        self.core = BridgeCore(self.server, W,
+                               truth_period=float(p("truth_period_s", 0.01).value))
         self.subs = {name: self.create_subscription(
             cv.msg_class(msgtype), name, lambda d, t=name: self._on_data(t, d),
             to_rclpy(TOPIC_BY_NAME[name].qos), raw=True)
-            for name, msgtype in LIVE_TOPICS.items()}
+            for name, msgtype in BRIDGE_TOPICS.items()}
         self._done: Future = Future()
         roles = set(p("graph_roles", [""]).value or []) - {""}
         self._wanted = [n for n in self.subs if TOPIC_BY_NAME[n].publisher in roles]

@@ -1,8 +1,14 @@
 """The graph's live view without rclpy: what the bridge node does with each message.
 
-The bridge node (:mod:`lar_sim_node.nodes.foxglove_node`) takes every forwarded topic's
-serialized bytes and hands them to :meth:`BridgeCore.on_message`, which forwards them
-unchanged (CDR, the topic's ``ros2msg`` schema). Log time: the message's
+The bridge node (:mod:`lar_sim_node.nodes.foxglove_node`) subscribes to
+:data:`BRIDGE_TOPICS` and hands every message's serialized bytes to
+:meth:`BridgeCore.on_message`, which forwards them unchanged (CDR, the topic's
+``ros2msg`` schema) — except the truth: the bridge takes the one ``/lar/truth/batch``
+per lockstep window (20 poses) and emits the per-sample ``/lar/truth/platform`` and
+``/lar/truth/aerostat`` channels itself (:func:`poses_from_batch_cdr`: the very bytes the
+plant would publish, stamped ``t0 + i · period``). Subscribing to the per-sample topics
+would cost the bridge ~100 µs of DDS receive path per message and make the plant publish
+them (200 a sim second each). Log time: the message's
 ``header.stamp`` (the sample's sim time; in lockstep ``/clock`` only ticks per 0.1 s
 window, and plots would show steps), the latest ``/clock`` for header-less types. Every
 ``scene_period`` of sim time (10 Hz) it draws the scene from the truth poses: ``/tf``,
@@ -23,7 +29,15 @@ from lar_sim_node.io.live.server import LIVE_TOPICS, LiveServer
 from lar_sim_node.io.recorder import has_header, header_stamp_ns
 from lar_sim_node.io.recording import clock_cdr_ns
 
-__all__ = ["BridgeCore", "pose_from_cdr"]
+__all__ = ["BRIDGE_TOPICS", "BridgeCore", "pose_from_cdr", "poses_from_batch_cdr"]
+
+#: Per-sample truth channels the bridge rebuilds from ``/lar/truth/batch``.
+FROM_BATCH = (tp.TRUTH_PLATFORM, tp.TRUTH_AEROSTAT)
+
+#: Graph topics the bridge subscribes to: the live channels, the truth as its batch.
+BRIDGE_TOPICS: dict[str, str] = {
+    **{t: m for t, m in LIVE_TOPICS.items() if t not in FROM_BATCH},
+    tp.TRUTH_BATCH: tp.TOPIC_BY_NAME[tp.TRUTH_BATCH].msg_type}
 
 
 def pose_from_cdr(data: bytes) -> tuple[int, np.ndarray, np.ndarray]:
@@ -46,6 +60,45 @@ def pose_from_cdr(data: bytes) -> tuple[int, np.ndarray, np.ndarray]:
     return sec * 1_000_000_000 + nsec, np.array(v[:3]), np.array(v[3:])
 
 
+def poses_from_batch_cdr(data: bytes, period_ns: int
+                         ) -> list[tuple[int, bytes, bytes, np.ndarray]]:
+    """A truth batch (``geometry_msgs/PoseArray``, :func:`lar_msgs.convert.truth_batch_to_msg`)
+    → per sample ``(stamp [ns], platform PoseStamped CDR, aerostat PoseStamped CDR,
+    seven floats of the aerostat pose)``.
+
+    The PoseStamped bytes are those :func:`lar_msgs.convert.pose_to_msg` serializes for
+    the sample (same frame id, stamp ``t0 + i · period_ns``, the batch's positions and
+    quaternions copied bit for bit): header (int32 sec, uint32 nanosec, frame id), then
+    seven float64 aligned to 8 from the payload start. Little-endian CDR only (what the
+    graph's Fast DDS publishes); big-endian batches go through the rosbags typestore.
+    """
+    if not data[1] & 1:
+        ts = default_typestore()
+        m = ts.deserialize_cdr(data, "geometry_msgs/msg/PoseArray")
+        data = bytes(ts.serialize_cdr(m, "geometry_msgs/msg/PoseArray", little_endian=True))
+    sec, nsec, n = struct.unpack_from("<iII", data, 4)
+    frame = data[16:16 + n]
+    off = 12 + n
+    off += -off % 4
+    (k,) = struct.unpack_from("<I", data, 4 + off)
+    off += 4
+    off += -off % 8
+    if k % 2:
+        raise ValueError(f"truth batch: {k} poses are not platform/aerostat pairs")
+    head = 12 + n
+    pad = b"\0" * (-head % 8)
+    t0 = sec * 1_000_000_000 + nsec
+    out = []
+    for i in range(k // 2):
+        t = t0 + i * int(period_ns)
+        stamp = data[:4] + struct.pack("<iII", t // 1_000_000_000, t % 1_000_000_000, n)
+        prefix = stamp + frame + pad
+        a = 4 + off + (2 * i) * 56
+        out.append((t, prefix + data[a:a + 56], prefix + data[a + 56:a + 112],
+                    np.frombuffer(data, "<f8", 7, a + 56)))
+    return out
+
+
 def _euler(q: np.ndarray) -> np.ndarray:
     """Quaternion (x, y, z, w) → roll, pitch, yaw [rad] (z-y-x), NaN stays NaN."""
     x, y, z, w = (float(a) for a in q)
@@ -58,10 +111,11 @@ class BridgeCore:
     """Forward graph messages to ``server`` and draw the scene at ``scene_period`` [s]."""
 
     def __init__(self, server: LiveServer, winches: np.ndarray, *,
-                 scene_period: float = 0.1) -> None:
+                 scene_period: float = 0.1, truth_period: float = 0.01) -> None:
         self.server = server
         self.winches = np.asarray(winches, dtype=float)
         self.period_ns = round(scene_period * 1e9)
+        self.truth_period_ns = round(truth_period * 1e9)
         self.t_ns = 0
         self.next_scene_ns = 0
         self.platform: np.ndarray | None = None
@@ -74,15 +128,24 @@ class BridgeCore:
         if topic == tp.CLOCK:
             self.t_ns = clock_cdr_ns(data)
             self.server.broadcast_time(self.t_ns)
+        if topic == tp.TRUTH_BATCH:
+            self.on_batch(data)
+            return
         self.server.log_cdr(topic, data,
                             header_stamp_ns(data) if topic in self.stamped else self.t_ns)
-        if topic == tp.TRUTH_PLATFORM:
-            self.platform = pose_from_cdr(data)[1]
-        elif topic == tp.TRUTH_AEROSTAT and self.platform is not None:
-            t, a, q = pose_from_cdr(data)
+
+    def on_batch(self, data: bytes) -> None:
+        """A window's truth: each sample's two pose channels (log time = its stamp), and
+        the scene at the samples that cross a ``scene_period`` boundary (as the per-sample
+        topics did: platform first, then the aerostat)."""
+        log = self.server.log_cdr
+        for t, platform, aerostat, a in poses_from_batch_cdr(data, self.truth_period_ns):
+            log(tp.TRUTH_PLATFORM, platform, t)
+            log(tp.TRUTH_AEROSTAT, aerostat, t)
             if t >= self.next_scene_ns:
                 self.next_scene_ns = t + self.period_ns - t % self.period_ns
-                self.scene(t, self.platform, a, _euler(q))
+                self.platform = np.frombuffer(platform, "<f8", 3, len(platform) - 56).copy()
+                self.scene(t, self.platform, a[:3].copy(), _euler(a[3:]))
 
     def scene(self, t_ns: int, platform: np.ndarray, aerostat: np.ndarray,
               euler: np.ndarray) -> None:

@@ -2,13 +2,13 @@
 
 :class:`SimFeed` is the ``on_period`` callback of :func:`lar_sim_node.sim.loop.run_in_process`.
 Per control period (0.1 s of sim time) it logs what the graph's nodes would publish, at
-their rates and with their stamps (:mod:`lar_msgs.topics`): truth poses and twists at
-100 Hz; ``/clock`` at the window ends (as the lockstep plant); load cells, leash force,
-wind, the command and the 50-sample winch batch at 10 Hz; the GPS fixes as measured;
-then ``/tf``, the 3D scene (node positions of the lumped-mass state) and the location
-fixes at 10 Hz. Nothing is serialized for a channel no client subscribes to. ``pace``
-> 0 holds the loop to that many sim seconds per wall second (1 = real time), so that the
-view is live rather than a replay.
+their rates and with their stamps (:mod:`lar_msgs.topics`): truth poses at 100 Hz (no
+twists, as the graph's bridge); ``/clock`` at the window ends (as the lockstep plant);
+load cells, leash force, wind, the command and the 50-sample winch batch at 10 Hz; the
+GPS fixes as measured; then ``/tf``, the 3D scene (node positions of the lumped-mass
+state) and the location fixes at 10 Hz. Nothing is serialized for a channel no client
+subscribes to. ``pace`` > 0 holds the loop to that many sim seconds per wall second
+(1 = real time), so that the view is live rather than a replay.
 """
 
 from __future__ import annotations
@@ -56,8 +56,6 @@ class SimFeed:
             L(tp.TRUTH_PLATFORM, t, rm.pose_cdr, t, out.platform_position[i])
             L(tp.TRUTH_AEROSTAT, t, rm.pose_cdr, t, out.aerostat_position[i],
               out.aerostat_euler[i])
-            L(tp.TRUTH_PLATFORM_TWIST, t, rm.twist_cdr, t, out.platform_velocity[i])
-            L(tp.TRUTH_AEROSTAT_TWIST, t, rm.twist_cdr, t, out.aerostat_velocity[i])
         s = sample_sensors(out, len(out.t) - 1)
         n = s.tether_tension.size
         L(tp.LOAD_CELLS, s.t, rm.joint_state_cdr, s.t,

@@ -43,14 +43,18 @@ LOCATION_PLATFORM = "/lar/location/platform"
 LOCATION_AEROSTAT = "/lar/location/aerostat"
 SCENE_TOPICS = (TF_TOPIC, SCENE_TOPIC, LOCATION_PLATFORM, LOCATION_AEROSTAT)
 
-#: Graph topics the live view forwards (everything but the handshake and diagnostics).
-#: Not forwarded: the handshake, the diagnostics, the graph's internal GPS transport
-#: ``/lar/truth/batch`` (the same samples as the per-sample truth channels) and the
-#: single-instant ``/lar/winch/joint_states`` (the same samples as ``/lar/winch/state``).
+#: Graph topics the live view offers as channels. Not offered: the handshake, the
+#: diagnostics, the graph's internal GPS transport ``/lar/truth/batch`` (the same samples
+#: as the per-sample truth pose channels, which the graph's bridge rebuilds from it), the
+#: single-instant ``/lar/winch/joint_states`` (the same samples as ``/lar/winch/state``)
+#: and the truth twists (no layout panel uses them; in the graph they would cost the
+#: bridge 200 DDS messages and the plant 200 publications per sim second: the batch
+#: carries no velocities).
 LIVE_TOPICS: dict[str, str] = {t.name: t.msg_type for t in tp.TOPICS
                                if t.name not in (tp.DIAGNOSTICS, tp.GRAPH_READY,
                                                  tp.GRAPH_START, tp.TRUTH_BATCH,
-                                                 tp.JOINT_STATES)}
+                                                 tp.JOINT_STATES, tp.TRUTH_PLATFORM_TWIST,
+                                                 tp.TRUTH_AEROSTAT_TWIST)}
 
 _log = logging.getLogger(__name__)
 

@@ -152,8 +152,7 @@ def decode_protobuf(channel: dict[str, Any], payload: bytes) -> Any:
 
 #: Messages per sim second of each live channel (lar_msgs.topics: truth 100 Hz; sensors,
 #: GPS, commands, the 50-sample winch batch, /clock at window ends and the scene: 10 Hz).
-TRUTH = ("/lar/truth/platform", "/lar/truth/aerostat", "/lar/truth/platform_twist",
-         "/lar/truth/aerostat_twist")
+TRUTH = ("/lar/truth/platform", "/lar/truth/aerostat")
 
 
 def expected_rates(topics: list[str]) -> dict[str, float]:
