@@ -185,4 +185,5 @@ def _bag_recorder(args: argparse.Namespace, sc: object, controller: str, seed: i
     (plan.run_dir / "provenance.json").write_text(json.dumps({PROVENANCE: prov.to_metadata()},
                                                              indent=1))
     return SimBagRecorder(args.record, metadata={PROVENANCE: prov.to_metadata()},
-                          drive_rate_hz=plan.scenario.winch.rate_hz)
+                          drive_rate_hz=plan.scenario.winch.rate_hz,
+                          winches=plan.params["controller"]["winch_positions"])  # type: ignore[arg-type]

@@ -220,6 +220,7 @@ def recorder_command(
     wait_publishers: Sequence[str] = (),
     graph_roles: Sequence[str] | None = None,
     metadata_file: str | Path | None = None,
+    winch_positions: Sequence[float] | None = None,
     python: str | None = None,
 ) -> list[str]:
     """Command line that starts the recorder node as its own process (for ``lar run``).
@@ -252,6 +253,8 @@ def recorder_command(
     metadata_file : str or Path, optional
         JSON file ``{name: {key: value}}`` (the run's provenance,
         :mod:`lar_sim_node.io.provenance`) stored in the bag.
+    winch_positions : sequence of float, optional
+        Winch positions x y z ... [m] drawn in the derived ``/lar/scene/markers``.
     python : str, optional
         Interpreter (default ``sys.executable``): runs ``-m lar_sim_node.nodes.recorder_node``
         so no console script needs to be on ``PATH``.
@@ -278,6 +281,8 @@ def recorder_command(
         cmd += ["--wait-publishers", *wait_publishers]
     if metadata_file is not None:
         cmd += ["--metadata", str(metadata_file)]
+    if winch_positions is not None and len(winch_positions):
+        cmd += ["--winch-positions", *(repr(float(v)) for v in winch_positions)]
     cmd += ["--node-name", node_name]
     if graph_roles:
         cmd += ["--ros-args", "-p", f"graph_roles:=[{','.join(graph_roles)}]"]

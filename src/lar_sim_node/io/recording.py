@@ -4,7 +4,9 @@
 only subscribes and hands the serialized bytes over): log times from the
 :class:`~lar_sim_node.io.recorder.Stamper` (or the message header), messages held until
 the first ``/clock`` decides their stamp, periodic flushes of the
-:class:`~lar_sim_node.io.bag.BagWriter`.
+:class:`~lar_sim_node.io.bag.BagWriter`, and the rig's ``/tf`` and 3D markers derived
+from the recorded truth (:class:`~lar_sim_node.io.scene_msgs.SceneDeriver`), so a bag
+replayed in Foxglove shows the rig.
 """
 
 from __future__ import annotations
@@ -15,7 +17,7 @@ import json
 from collections.abc import Collection, Sequence
 from pathlib import Path
 
-from lar_msgs.topics import CLOCK, TOPIC_BY_NAME
+from lar_msgs.topics import CLOCK, TOPIC_BY_NAME, TRUTH_BATCH
 from lar_sim_node.io.bag import BagWriter, StorageFormat
 from lar_sim_node.io.recorder import (
     Stamper,
@@ -43,6 +45,10 @@ class Recording:
     writer : BagWriter  Open writer.
     selection : TopicFilter  Topics recorded (``/clock`` among them enables sim stamps).
     stamp : StampPolicy  Log-time policy (see :mod:`lar_sim_node.io.recorder`).
+    winches : (n, 3) [m], optional  Winch positions for the derived markers.
+    scene : bool  Derive ``/tf`` and ``/lar/scene/markers`` from the recorded truth (from
+        ``/lar/truth/batch`` if selected, else the per-sample poses), logged at the
+        samples' stamps whatever ``stamp`` says.
 
     Raises
     ------
@@ -51,9 +57,15 @@ class Recording:
     """
 
     def __init__(self, writer: BagWriter, selection: TopicFilter,
-                 stamp: StampPolicy = StampPolicy.AUTO) -> None:
+                 stamp: StampPolicy = StampPolicy.AUTO, *,
+                 winches: Sequence[float] | None = None, scene: bool = True) -> None:
+        from lar_sim_node.io.scene_msgs import SceneDeriver
+
         self.writer = writer
         self.selection = selection
+        self.scene = SceneDeriver(winches, from_batch=selection.matches(TRUTH_BATCH)) \
+            if scene else None
+        self._derived: set[tuple[str, str]] = set()
         self.stamper = Stamper(stamp, clock_recorded=selection.matches(CLOCK))
         self._use_header = stamp is StampPolicy.HEADER
         self._header_types: set[str] = set()
@@ -73,7 +85,8 @@ class Recording:
         writer = BagWriter(args.out, storage=StorageFormat(args.storage),
                            flush_period_s=getattr(args, "flush_period", 1.0),
                            metadata=metadata).open()
-        return cls(writer, selection, StampPolicy(args.stamp))
+        return cls(writer, selection, StampPolicy(args.stamp),
+                   winches=getattr(args, "winch_positions", None))
 
     def write_stats(self, path: Path, bag: Path) -> None:
         """Write the message counts as JSON (``--stats``)."""
@@ -95,6 +108,12 @@ class Recording:
                    source_ns: int | None = None) -> None:
         """Stamp and write (or hold) one serialized message received at ``receive_ns``
         [ns, wall], sent at ``source_ns`` [ns, the publisher's wall clock; optional]."""
+        if self.scene is not None:
+            for d_topic, d_type, t_ns, d in self.scene.on_message(topic, data):
+                if (d_topic, d_type) not in self._derived:
+                    self.writer.add_topic(d_topic, d_type, [])
+                    self._derived.add((d_topic, d_type))
+                self.writer.write(d_topic, d_type, t_ns, d)
         if self._use_header:
             self._on_message_header(topic, msgtype, data, receive_ns, source_ns)
             return
@@ -207,5 +226,7 @@ def parse_recorder_args(argv: Sequence[str]) -> argparse.Namespace:
     p.add_argument("--metadata", type=Path, default=None, metavar="JSON",
                    help="store these named string maps ({name: {key: value}}) in the bag "
                         "(MCAP metadata records and metadata.yaml custom_data)")
+    p.add_argument("--winch-positions", nargs="+", type=float, default=None, metavar="M",
+                   help="winch positions x y z ... [m] for the derived /lar/scene/markers")
     p.add_argument("--node-name", default="lar_recorder")
     return p.parse_args(argv)

@@ -92,17 +92,22 @@ class SimBagRecorder:
     storage : StorageFormat
     extra : sequence of ExtraTopics  Builders of further topics per truth row.
     drive_rate_hz : float  Rate of the drive samples in a batch (the scenario's winch rate).
+    winches : (n, 3) [m], optional  Winch positions drawn in the derived
+        ``/lar/scene/markers`` (the recorder core also derives ``/tf``, as the graph's).
     """
 
     def __init__(self, path: str | Path, *, metadata: Mapping[str, Mapping[str, str]] | None = None,
                  storage: StorageFormat = StorageFormat.MCAP,
-                 extra: Sequence[ExtraTopics] = (), drive_rate_hz: float = 500.0) -> None:
+                 extra: Sequence[ExtraTopics] = (), drive_rate_hz: float = 500.0,
+                 winches: np.ndarray | None = None) -> None:
         self.path = Path(path)
         self.drive_rate_hz = float(drive_rate_hz)
         self.typestore = default_typestore()
         writer = BagWriter(self.path, storage=storage, metadata=metadata,
                            flush_period_s=3600.0).open()
-        self.rec = Recording(writer, TopicFilter(), StampPolicy.HEADER)
+        self.rec = Recording(writer, TopicFilter(), StampPolicy.HEADER,
+                             winches=None if winches is None
+                             else np.asarray(winches, dtype=float).ravel().tolist())
         self.extra = tuple(extra)
         self._types = {t.name: t.msg_type for t in tp.TOPICS}
         self._added: set[tuple[str, str]] = set()

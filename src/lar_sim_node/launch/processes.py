@@ -31,7 +31,9 @@ def node_commands(plan: Plan) -> dict[str, list[str]]:
         cmds["recorder"] = recorder_command(plan.options.record,
                                             stats_file=plan.run_dir / "recorder_stats.json",
                                             stamp="header", graph_roles=plan.roles,
-                                            metadata_file=write_provenance(plan))
+                                            metadata_file=write_provenance(plan),
+                                            winch_positions=plan.params["controller"][
+                                                "winch_positions"])  # type: ignore[arg-type]
     if plan.options.foxglove is not None:
         cmds["foxglove"] = node_command("foxglove", params_file)
     return cmds

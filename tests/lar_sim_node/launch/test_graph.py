@@ -229,7 +229,7 @@ def test_record_gets_every_message_from_the_start(tmp_path: Path,
     from collections import defaultdict
 
     from lar_sim_node.cli import main
-    from lar_sim_node.io.bag import read_messages
+    from lar_sim_node.io.bag import default_typestore, read_messages
     from lar_sim_node.io.provenance import bag_provenance
     from lar_sim_node.io.recorder import has_header, header_stamp_ns
     from lar_sim_node.io.sim_bag import SimBagRecorder
@@ -261,7 +261,8 @@ def test_record_gets_every_message_from_the_start(tmp_path: Path,
     truth = [t for t, _ in graph["/lar/truth/platform"]]
     assert len(set(truth)) == len(truth) == 200  # no two 100 Hz samples share a log time
     sc = load_scenario("calm", [])
-    with SimBagRecorder(tmp_path / "sim", drive_rate_hz=sc.winch.rate_hz) as rec:
+    with SimBagRecorder(tmp_path / "sim", drive_rate_hz=sc.winch.rate_hz,
+                        winches=sc.geometry.winch_positions()) as rec:
         run_in_process(sc, duration=2.0, seed=prov.seed, controller="pid", observer=rec)
     sim: dict[str, list[tuple[int, bytes]]] = defaultdict(list)
     for m in read_messages(tmp_path / "sim"):
@@ -269,6 +270,22 @@ def test_record_gets_every_message_from_the_start(tmp_path: Path,
     assert set(graph) - set(sim) <= {"/lar/graph/ready", "/lar/graph/start", "/diagnostics"}
     for topic, rows in sim.items():  # same bytes at the same log times
         assert graph[topic] == rows, topic
+    # the 3D scene on replay: /tf at every truth sample, the markers at 10 Hz
+    ts = default_typestore()
+    assert [t for t, _ in graph["/tf"]] == truth
+    tf = ts.deserialize_cdr(graph["/tf"][-1][1], "tf2_msgs/msg/TFMessage")
+    assert [(x.header.frame_id, x.child_frame_id) for x in tf.transforms] == [
+        ("map", "lar_world"), ("lar_world", "lar_platform"), ("lar_world", "lar_aerostat")]
+    last = ts.deserialize_cdr(graph["/lar/truth/platform"][-1][1],
+                              "geometry_msgs/msg/PoseStamped").pose.position
+    tr = tf.transforms[1].transform.translation
+    assert (tr.x, tr.y, tr.z) == (last.x, last.y, last.z)
+    markers = graph["/lar/scene/markers"]
+    assert len(markers) == 20 and markers[0][0] == 10_000_000
+    arr = ts.deserialize_cdr(markers[-1][1], "visualization_msgs/msg/MarkerArray")
+    names = sorted(x.ns for x in arr.markers)
+    assert names == sorted(["aerostat", "leash", "platform", "tether_1", "tether_2",
+                            "tether_3", "winch_1", "winch_2", "winch_3"])
 
 
 def test_respawned_controller_takes_over(tmp_path: Path) -> None:

@@ -28,6 +28,7 @@ from lar_sim_node.io.bag.storage import default_typestore
 from lar_sim_node.io.live.server import LIVE_TOPICS, LiveServer
 from lar_sim_node.io.recorder import has_header, header_stamp_ns
 from lar_sim_node.io.recording import clock_cdr_ns
+from lar_sim_node.io.scene_msgs import read_truth_batch
 
 __all__ = ["BRIDGE_TOPICS", "BridgeCore", "pose_from_cdr", "poses_from_batch_cdr"]
 
@@ -70,32 +71,18 @@ def poses_from_batch_cdr(data: bytes, period_ns: int
     the sample (same frame id, stamp ``t0 + i · period_ns``, the batch's positions and
     quaternions copied bit for bit): header (int32 sec, uint32 nanosec, frame id), then
     seven float64 aligned to 8 from the payload start. Little-endian CDR only (what the
-    graph's Fast DDS publishes); big-endian batches go through the rosbags typestore.
+    graph's Fast DDS publishes; a big-endian batch is read through the rosbags typestore).
     """
-    if not data[1] & 1:
-        ts = default_typestore()
-        m = ts.deserialize_cdr(data, "geometry_msgs/msg/PoseArray")
-        data = bytes(ts.serialize_cdr(m, "geometry_msgs/msg/PoseArray", little_endian=True))
-    sec, nsec, n = struct.unpack_from("<iII", data, 4)
-    frame = data[16:16 + n]
-    off = 12 + n
-    off += -off % 4
-    (k,) = struct.unpack_from("<I", data, 4 + off)
-    off += 4
-    off += -off % 8
-    if k % 2:
-        raise ValueError(f"truth batch: {k} poses are not platform/aerostat pairs")
-    head = 12 + n
-    pad = b"\0" * (-head % 8)
-    t0 = sec * 1_000_000_000 + nsec
+    t0, frame, poses = read_truth_batch(data)
+    n = len(frame)
+    pad = b"\0" * (-(12 + n) % 8)
     out = []
-    for i in range(k // 2):
+    for i in range(len(poses) // 2):
         t = t0 + i * int(period_ns)
-        stamp = data[:4] + struct.pack("<iII", t // 1_000_000_000, t % 1_000_000_000, n)
-        prefix = stamp + frame + pad
-        a = 4 + off + (2 * i) * 56
-        out.append((t, prefix + data[a:a + 56], prefix + data[a + 56:a + 112],
-                    np.frombuffer(data, "<f8", 7, a + 56)))
+        prefix = (b"\x00\x01\x00\x00"
+                  + struct.pack("<iII", t // 1_000_000_000, t % 1_000_000_000, n) + frame + pad)
+        out.append((t, prefix + poses[2 * i].tobytes(), prefix + poses[2 * i + 1].tobytes(),
+                    poses[2 * i + 1]))
     return out
 
 

@@ -12,6 +12,7 @@ from foxglove_ws import decode_cdr
 
 from lar_sim_node.io.live import ros2msg as rm
 from lar_sim_node.io.live.server import LIVE_TOPICS, SCENE_TOPICS
+from lar_sim_node.io.scene_msgs import MARKERS_TOPIC
 
 LAYOUT = Path(__file__).resolve().parents[4] / "docs" / "foxglove" / "lar.json"
 
@@ -47,7 +48,8 @@ def test_layout_plots_real_fields_and_has_the_3d_map_and_parameter_panels() -> N
               "schema": rm.ros2msg_schema(LIVE_TOPICS[topic]).decode()}
         value = _resolve(decode_cdr(ch, SAMPLES[topic]), path[len(topic) + 1:])
         assert isinstance(value, float | np.floating), path
-    assert set(panels["3D!rig"]["topics"]) <= set(SCENE_TOPICS)
+    # live: the SceneUpdate channel; a replayed bag: the recorder's MarkerArray
+    assert set(panels["3D!rig"]["topics"]) <= {*SCENE_TOPICS, MARKERS_TOPIC}
     assert panels["3D!rig"]["followTf"] == "map"
     assert panels["map!drao"]["followTopic"] in SCENE_TOPICS
 
