@@ -26,6 +26,7 @@ from lar_sim_node.io.recorder import (
     has_header,
     header_stamp_ns,
 )
+from lar_sim_node.io.scene_msgs import SceneDeriver
 
 __all__ = ["Recording", "clock_cdr_ns", "parse_recorder_args", "ready_topics"]
 
@@ -59,8 +60,6 @@ class Recording:
     def __init__(self, writer: BagWriter, selection: TopicFilter,
                  stamp: StampPolicy = StampPolicy.AUTO, *,
                  winches: Sequence[float] | None = None, scene: bool = True) -> None:
-        from lar_sim_node.io.scene_msgs import SceneDeriver
-
         self.writer = writer
         self.selection = selection
         self.scene = SceneDeriver(winches, from_batch=selection.matches(TRUTH_BATCH)) \

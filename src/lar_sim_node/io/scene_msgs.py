@@ -183,7 +183,11 @@ class SceneDeriver:
             return []
         data = data if data[1] & 1 else _little(data)
         t, pose = _pose7(data)
-        (self._platform if topic == tp.TRUTH_PLATFORM else self._aerostat)[t] = pose
+        waiting = self._platform if topic == tp.TRUTH_PLATFORM else self._aerostat
+        waiting[t] = pose
+        if len(waiting) > 1000:  # the other topic is not recorded: keep the newest only
+            for old in sorted(waiting)[:-100]:
+                del waiting[old]
         if t in self._platform and t in self._aerostat:
             return list(self.sample(t, self._platform.pop(t)[:3], self._aerostat.pop(t)))
         return []

@@ -273,19 +273,26 @@ def test_record_gets_every_message_from_the_start(tmp_path: Path,
     # the 3D scene on replay: /tf at every truth sample, the markers at 10 Hz
     ts = default_typestore()
     assert [t for t, _ in graph["/tf"]] == truth
+    def position(topic: str) -> tuple[float, float, float]:
+        p = ts.deserialize_cdr(graph[topic][-1][1], "geometry_msgs/msg/PoseStamped").pose
+        return (p.position.x, p.position.y, p.position.z)
+
+    platform, aerostat = position("/lar/truth/platform"), position("/lar/truth/aerostat")
+    body = bool(np.all(np.isfinite(aerostat)))  # the calm case's aerostat may be prescribed
     tf = ts.deserialize_cdr(graph["/tf"][-1][1], "tf2_msgs/msg/TFMessage")
-    assert [(x.header.frame_id, x.child_frame_id) for x in tf.transforms] == [
-        ("map", "lar_world"), ("lar_world", "lar_platform"), ("lar_world", "lar_aerostat")]
-    last = ts.deserialize_cdr(graph["/lar/truth/platform"][-1][1],
-                              "geometry_msgs/msg/PoseStamped").pose.position
-    tr = tf.transforms[1].transform.translation
-    assert (tr.x, tr.y, tr.z) == (last.x, last.y, last.z)
+    frames = [(x.header.frame_id, x.child_frame_id) for x in tf.transforms]
+    assert frames == [("map", "lar_world"), ("lar_world", "lar_platform")] + (
+        [("lar_world", "lar_aerostat")] if body else [])
+    at = [(x.transform.translation.x, x.transform.translation.y, x.transform.translation.z)
+          for x in tf.transforms]
+    assert at[1] == platform and (not body or at[2] == aerostat)
     markers = graph["/lar/scene/markers"]
-    assert len(markers) == 20 and markers[0][0] == 10_000_000
+    assert [t for t, _ in markers] == [10_000_000, *range(100_000_000, 2_000_000_001,
+                                                          100_000_000)]  # 10 Hz
     arr = ts.deserialize_cdr(markers[-1][1], "visualization_msgs/msg/MarkerArray")
     names = sorted(x.ns for x in arr.markers)
-    assert names == sorted(["aerostat", "leash", "platform", "tether_1", "tether_2",
-                            "tether_3", "winch_1", "winch_2", "winch_3"])
+    assert names == sorted(["platform", "tether_1", "tether_2", "tether_3", "winch_1",
+                            "winch_2", "winch_3"] + (["aerostat", "leash"] if body else []))
 
 
 def test_respawned_controller_takes_over(tmp_path: Path) -> None:
