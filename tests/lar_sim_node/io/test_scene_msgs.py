@@ -120,4 +120,4 @@ def test_recording_writes_tf_and_markers_into_the_bag(tmp_path: Path) -> None:
     for m in read_messages(tmp_path / "bag"):
         got.setdefault(m.topic, []).append((m.t_ns, m.msgtype))
     assert got[TF_TOPIC] == [(t, TF_TYPE) for t in stamps]
-    assert got[MARKERS_TOPIC] == [(10_000_000, MARKER_TYPE)]
+    assert got[MARKERS_TOPIC] == [(10_000_000, MARKER_TYPE), (100_000_000, MARKER_TYPE)]
