@@ -16,6 +16,7 @@ from foxglove_ws import FoxgloveClient, decode_cdr, decode_protobuf
 
 from lar_controller.manager import ControllerManager
 from lar_sim_node.io import scene as sc
+from lar_sim_node.io.bag.storage import default_typestore, serialize
 from lar_sim_node.io.live import ros2msg as rm
 from lar_sim_node.io.live.bridge import BridgeCore
 from lar_sim_node.io.live.params import ManagerParameters
@@ -38,16 +39,34 @@ def server(manager):
     srv.close()
 
 
+def _batch(t: float) -> bytes:
+    """A one-sample truth batch (PoseArray: platform, aerostat) stamped ``t`` [s]."""
+    ts = default_typestore()
+    T = ts.types
+    ns = rm.time_ns(t)
+
+    def pose(p, q):
+        return T["geometry_msgs/msg/Pose"](
+            position=T["geometry_msgs/msg/Point"](x=p[0], y=p[1], z=p[2]),
+            orientation=T["geometry_msgs/msg/Quaternion"](x=q[0], y=q[1], z=q[2], w=q[3]))
+
+    q = sc.euler_to_quaternion(np.array([0.0, 0.0, 0.5]))
+    msg = T["geometry_msgs/msg/PoseArray"](
+        header=T["std_msgs/msg/Header"](stamp=T["builtin_interfaces/msg/Time"](
+            sec=ns // 10**9, nanosec=ns % 10**9), frame_id="lar_world"),
+        poses=[pose((0.1, 0.0, 175.0), (0.0, 0.0, 0.0, 1.0)), pose((0.0, 0.0, 335.0), q)])
+    return serialize(msg, "geometry_msgs/msg/PoseArray")
+
+
 def _feed(srv: LiveServer, stop: threading.Event) -> None:
-    """The bridge's path: serialized graph messages in, scene from the truth poses."""
+    """The bridge's path: serialized graph messages in (the truth as its batch), scene
+    from the truth poses."""
     core = BridgeCore(srv, W)
     k = 0
     while not stop.is_set():
         t = k * 0.01
         core.on_message("/clock", rm.clock_cdr(t))
-        core.on_message("/lar/truth/platform", rm.pose_cdr(t, np.array([0.1, 0.0, 175.0])))
-        core.on_message("/lar/truth/aerostat", rm.pose_cdr(
-            t, np.array([0.0, 0.0, 335.0]), np.array([0.0, 0.0, 0.5])))
+        core.on_message("/lar/truth/batch", _batch(t))
         core.on_message("/lar/winch/state", rm.joint_state_cdr(
             t, ["winch_1", "winch_2", "winch_3"] * 2, position=np.arange(6.0),
             velocity=np.zeros(6)))
