@@ -8,7 +8,7 @@
   ready after their wall-clock deadline (``t0_wall + t_{k+1}``), the 99th percentile and
   the worst of that lateness; ``realtime`` says what was in effect (``SCHED_FIFO`` and
   CPU pinning where permitted, GC, deadline wait: :mod:`lar_sim_node.sim.realtime`).
-  Targets (issue 15): < 0.1 % and p99 < 0.5 ms on a quiet machine, < 1 % with two
+  Targets: < 0.1 % and p99 < 0.5 ms on a quiet machine, < 1 % with two
   CPU-bound processes beside it. ``*_sched_other``: the same with ``--rt-priority 0``
   (the default scheduler, what a machine that does not permit SCHED_FIFO gets).
 * ``foxglove_cost_fraction`` (``--foxglove``) — 1 − rtf with / without the live view's

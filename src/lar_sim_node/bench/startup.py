@@ -3,7 +3,7 @@
 Each command line runs ``runs`` times as a fresh ``python -m lar_sim_node.cli`` process
 (what a user's shell does); the figures are the minimum and the median wall time [s]
 per command line, beside a bare ``python -c pass`` (the interpreter's own start-up) for
-scale. The target of issue 15.4 is <= 0.3 s for ``--help``, ``<cmd> --help`` and
+scale. The target is <= 0.3 s for ``--help``, ``<cmd> --help`` and
 argument errors: those must not import NumPy, SciPy, numba, python-control, rclpy,
 matplotlib, Ray or rosbags (``tests/lar_sim_node/cli/test_help_imports.py`` checks the
 imports, this bench the time).

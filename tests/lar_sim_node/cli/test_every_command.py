@@ -179,7 +179,8 @@ def test_design_choices_match_the_design_kinds() -> None:
     assert cli_args.DESIGN_CHOICES == DESIGN_KINDS
 
 
-#: Values that only the scenario can judge, and values named by issue 14.2 / 14.7
+#: Values that only the scenario can judge, and the cases users reported (a rate the
+#: loop rejects, a skip longer than the run, an unwritable output, ...)
 SPECIFIC = [
     (["simulate", "calm", "--duration", "1e-9"],
      r"--duration must be at least one control period \(0.1 s at 10 Hz\), got 1e-09$"),

@@ -1,6 +1,6 @@
 """``lar --help``, ``lar <cmd> --help`` and argument errors import no heavy module.
 
-The 0.3 s start-up target (issue 15.4) is met by importing NumPy, SciPy, numba,
+The 0.3 s start-up target (``lar bench cli``) is met by importing NumPy, SciPy, numba,
 python-control, rclpy, matplotlib, Ray and rosbags only inside the function that runs a
 command. Timing it here would flake on a loaded machine, so the test checks the cause
 instead: one fresh interpreter builds the parser, asks every subcommand (enumerated from
