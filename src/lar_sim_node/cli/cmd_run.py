@@ -66,6 +66,9 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("--no-plot", action="store_true",
                    help="do not write RUN_DIR/summary.png")
     add_foxglove_arguments(p)
+    p.add_argument("--foxglove-max-rate", type=nonnegative_float, default=100.0, metavar="HZ",
+                   help="live view: at most HZ messages per channel and wall second (default "
+                        "100; a faster-than-real-time run is thinned; 0 = every message)")
     p.add_argument("--dry-run", action="store_true",
                    help="validate, write RUN_DIR/params.yaml for nodes started by hand and "
                         "print their command lines; start nothing")
@@ -93,7 +96,8 @@ def run(args: argparse.Namespace) -> int:
         network=args.network, grace_s=args.grace, rt_priority=args.rt_priority,
         respawn=args.respawn, gps_latency=args.gps_latency, by_hand=args.dry_run,
         progress=progress, controller_timeout_s=args.controller_timeout,
-        foxglove=(args.foxglove_host, args.foxglove_port) if args.foxglove else None)
+        foxglove=(args.foxglove_host, args.foxglove_port) if args.foxglove else None,
+        foxglove_max_rate_hz=args.foxglove_max_rate)
     if args.dry_run:
         plan = prepare(opts)
         for role in (*plan.roles, *(["foxglove"] if args.foxglove else [])):

@@ -84,6 +84,8 @@ class LaunchOptions:
     progress : Callable | None  ``progress(t, T)`` on every ``/clock``.
     foxglove : tuple[str, int] | None  ``(host, port)``: also start the Foxglove bridge
         node (:mod:`lar_sim_node.nodes.foxglove_node`; docs/foxglove.md).
+    foxglove_max_rate_hz : float  The bridge forwards at most this many messages per
+        channel and wall second (100; 0: every message).
     """
 
     scenario: str
@@ -107,6 +109,7 @@ class LaunchOptions:
     by_hand: bool = False
     progress: Callable[[float, float], None] | None = None
     foxglove: tuple[str, int] | None = None
+    foxglove_max_rate_hz: float = 100.0
 
 
 @dataclass(frozen=True)
@@ -220,7 +223,8 @@ def prepare(opts: LaunchOptions) -> Plan:
         params["foxglove"] = {"graph_roles": graph_roles, "host": opts.foxglove[0],
                               "port": int(opts.foxglove[1]),
                               "winch_positions": _float_list(ctx.winch_positions),
-                              "truth_period_s": float(tm.truth_every * tm.dt)}
+                              "truth_period_s": float(tm.truth_every * tm.dt),
+                              "max_rate_hz": float(opts.foxglove_max_rate_hz)}
     for p in params.values():  # ROS time = /clock in every node (timers stay on wall time)
         p["use_sim_time"] = True
     run_dir.mkdir(parents=True, exist_ok=True)

@@ -2,12 +2,14 @@
 
 Thin rclpy shell over :class:`lar_sim_node.io.live.bridge.BridgeCore` and
 :class:`lar_sim_node.io.live.server.LiveServer` (foxglove-sdk WebSocket server, default
-ws://127.0.0.1:8765): raw (CDR) subscriptions to every forwarded topic (the table's
-QoS), forwarded with their ROS 2 schemas at sim time; the truth pose channels rebuilt
-from the one ``/lar/truth/batch`` per window; ``/tf``, the 3D scene and the location
-fixes drawn from the truth poses. A parameter get/set from
-Foxglove becomes a get/set on the controller node's ROS parameters (validated there).
-Ready (``/lar/graph/ready``) once every subscription has matched its publisher. Started
+ws://127.0.0.1:8765): raw (CDR) subscriptions to every forwarded topic (the table's QoS)
+on a second, never-spun node, taken ``poll_hz`` times a wall second (30) and forwarded,
+thinned to ``max_rate_hz`` (100) per channel and wall second, with their ROS 2 schemas
+at sim time; the truth pose channels rebuilt from the one ``/lar/truth/batch`` per
+window; ``/tf``, the 3D scene and the location fixes drawn from the truth poses. A
+parameter get/set from Foxglove becomes a get/set on the controller node's ROS
+parameters (validated there). Ready (``/lar/graph/ready``) once every subscription has
+matched its publisher. Started
 by ``lar run --foxglove`` (parameters in the run's ``params.yaml``, block ``lar_foxglove``).
 """
 
@@ -20,6 +22,7 @@ from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
+from rclpy.node import Node
 from rclpy.parameter import Parameter, parameter_value_to_python
 from rclpy.parameter_client import AsyncParameterClient
 from rclpy.task import Future
@@ -32,10 +35,6 @@ from lar_sim_node.io.live.bridge import BRIDGE_TOPICS, BridgeCore
 from lar_sim_node.io.live.server import LIVE_TOPICS, LiveServer
 
 __all__ = ["FoxgloveNode", "RosParameters", "main"]
-
-DRAIN_ROUNDS = 2000
-"""Rounds over all subscriptions per callback (each takes at most one message per topic)."""
-
 
 def _plain(v: object) -> object:
     """ROS array values (array.array, numpy) as lists for the WebSocket's JSON."""
@@ -91,32 +90,31 @@ class FoxgloveNode(GraphNode):
         self.server = LiveServer(LIVE_TOPICS, W, target=RosParameters(self), host=host,
                                  port=port)
         self.get_logger().info(f"Foxglove live view on ws://{host}:{self.server.port}")
+        poll_hz = float(p("poll_hz", 30.0).value)
         self.core = BridgeCore(self.server, W,
-                               truth_period=float(p("truth_period_s", 0.01).value))
-        self.subs = {name: self.create_subscription(
-            cv.msg_class(msgtype), name, lambda d, t=name: self._on_data(t, d),
+                               truth_period=float(p("truth_period_s", 0.01).value),
+                               max_rate_hz=float(p("max_rate_hz", 100.0).value))
+        # on a node no executor waits on: messages queue in DDS until the next poll
+        self.inbox = Node("lar_foxglove_inbox", context=self.context)
+        self.subs = {name: self.inbox.create_subscription(
+            cv.msg_class(msgtype), name, lambda _d: None,
             to_rclpy(TOPIC_BY_NAME[name].qos), raw=True)
             for name, msgtype in BRIDGE_TOPICS.items()}
         self._done: Future = Future()
         roles = set(p("graph_roles", [""]).value or []) - {""}
         self._wanted = [n for n in self.subs if TOPIC_BY_NAME[n].publisher in roles]
         self._ready_timer = self.wall_timer(0.02, self._check_ready)
+        self.wall_timer(1.0 / poll_hz, self._poll)
 
-    def _on_data(self, topic: str, data: bytes) -> None:
-        """One message, then whatever else is queued on *every* subscription: a lockstep
-        window arrives as a burst on all topics, and one executor wake-up per message
-        (a wait set rebuilt each time) would cost the bridge ~10× more CPU."""
-        self.core.on_message(topic, data)
-        for _ in range(DRAIN_ROUNDS):
-            taken = 0
-            for name, sub in self.subs.items():
-                with sub.handle:
-                    msg = sub.handle.take_message(sub.msg_type, True)
-                if msg is not None:
-                    self.core.on_message(name, msg[0])
-                    taken += 1
-            if not taken:
-                return
+    def _poll(self) -> None:
+        """Take everything queued on every subscription, hand it to the core at once."""
+        polled: dict[str, list[bytes]] = {}
+        for name, sub in self.subs.items():
+            with sub.handle:
+                while (msg := sub.handle.take_message(sub.msg_type, True)) is not None:
+                    polled.setdefault(name, []).append(msg[0])
+        if polled:
+            self.core.on_poll(polled, time.monotonic())
 
     def _check_ready(self) -> None:
         if all(self.subs[n].get_publisher_count() > 0 for n in self._wanted):
@@ -132,6 +130,7 @@ class FoxgloveNode(GraphNode):
         self.get_logger().info(f"forwarded {sum(self.core.counts.values())} messages, "
                                f"{time.process_time():.2f} s CPU")
         self.server.close()
+        self.inbox.destroy_node()
 
 
 def main(argv: Sequence[str] | None = None) -> int:

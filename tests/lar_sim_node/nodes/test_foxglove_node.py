@@ -1,6 +1,7 @@
 """``lar run --foxglove``: the bridge node forwards the real graph (node processes over
-Fast DDS on loopback) to a Foxglove-protocol client, at sim time and at every topic's
-rate, and a K_P set from the client reaches the controller node and its commands."""
+Fast DDS on loopback) to a Foxglove-protocol client, at sim time and — unthinned
+(``--foxglove-max-rate 0``) — at every topic's rate, and a K_P set from the client
+reaches the controller node and its commands."""
 
 from __future__ import annotations
 
@@ -43,7 +44,7 @@ def test_bridge_forwards_the_graph_and_sets_the_controller(tmp_path: Path) -> No
     proc = subprocess.Popen(
         [sys.executable, "-m", "lar_sim_node.cli", "run", "calm", "--controller", "pid",
          "--duration", "8", "--domain-id", str(domain), "--run-dir", str(tmp_path / "run"),
-         "--foxglove", "--foxglove-port", str(port), "--json"],
+         "--foxglove", "--foxglove-port", str(port), "--foxglove-max-rate", "0", "--json"],
         env=graph_env(domain), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
         c = FoxgloveClient(f"ws://127.0.0.1:{port}", timeout_s=120)
@@ -68,3 +69,42 @@ def test_bridge_forwards_the_graph_and_sets_the_controller(tmp_path: Path) -> No
     j_before = command_jitter(c, int(1e9), t_set)
     j_after = command_jitter(c, t_set + int(0.5e9), int(1e12))
     assert j_after > 3.0 * j_before, (j_before, j_after)
+
+
+def test_bridge_thins_a_fast_lockstep_run_to_its_wall_rate(tmp_path: Path) -> None:
+    """Default ``--foxglove-max-rate`` (100 per channel and wall second, a bucket of 20):
+    no channel gets more than that over the wall time it was served, the newest truth
+    sample of the run still arrives, and a run faster than real time is thinned."""
+    import time
+
+    domain = int(os.environ.get("ROS_DOMAIN_ID") or fresh_domain_id())
+    port = _free_port()
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "lar_sim_node.cli", "run", "calm", "--controller", "pid",
+         "--duration", "10", "--domain-id", str(domain), "--run-dir", str(tmp_path / "run"),
+         "--foxglove", "--foxglove-port", str(port), "--json", "--no-plot"],
+        env=graph_env(domain), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        c = FoxgloveClient(f"ws://127.0.0.1:{port}", timeout_s=120)
+        arrivals: list[float] = []
+        handle = c._handle
+
+        def timed(frame: str | bytes) -> None:
+            if isinstance(frame, bytes) and frame[0] == 1:
+                arrivals.append(time.monotonic())
+            handle(frame)
+
+        c._handle = timed  # type: ignore[method-assign]
+        c.pump(180.0)
+        out, err = proc.communicate(timeout=120)
+    finally:
+        proc.kill()
+    assert proc.returncode == 0, err
+    summary = json.loads(out)
+    served = arrivals[-1] - arrivals[0]
+    for topic in TOPICS:
+        assert c.count(topic) <= 100.0 * served + 20 + 10, (topic, c.count(topic), served)
+    truth = c.got.messages["/lar/truth/platform"]
+    assert truth[-1][0] >= int(9.9e9)  # the newest sample is always forwarded
+    if summary["rtf"] > 2.0:  # the graph ran faster than twice real time: thinned
+        assert len(truth) < 0.75 * 100 * 10, (len(truth), summary["rtf"])

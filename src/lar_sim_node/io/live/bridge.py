@@ -14,6 +14,18 @@ window, and plots would show steps), the latest ``/clock`` for header-less types
 ``scene_period`` of sim time (10 Hz) it draws the scene from the truth poses: ``/tf``,
 ``/lar/scene`` (tethers as straight chords winch → platform: the node positions are on
 no topic) and the location fixes.
+
+Thinning (:meth:`BridgeCore.on_poll`). The node does not wake for every message: it
+takes what is queued on all its subscriptions ``poll_hz`` times a wall second (30) and
+forwards at most ``max_rate_hz`` (100; 0: no thinning) messages per channel and wall
+second (a token bucket holding 0.2 s of them) — evenly spaced over the poll's messages,
+the newest always among them — and the scene at most once per poll. A real-time run (100
+Hz truth at most) is forwarded whole; a lockstep run at 20× real time is thinned to
+about a twentieth, which is what a screen can show (the bag keeps every sample). Waking
+once per lockstep window instead cost the lockstep graph a fifth of its speed on two
+cores.
+Header-less messages (the commands) are logged at the
+``/clock`` they followed: the k-th newest of a poll at the k-th newest clock.
 """
 
 from __future__ import annotations
@@ -30,7 +42,7 @@ from lar_sim_node.io.recorder import has_header, header_stamp_ns
 from lar_sim_node.io.recording import clock_cdr_ns
 from lar_sim_node.io.scene_msgs import read_truth_batch
 
-__all__ = ["BRIDGE_TOPICS", "BridgeCore", "pose_from_cdr", "poses_from_batch_cdr"]
+__all__ = ["BRIDGE_TOPICS", "BridgeCore", "pose_from_cdr", "poses_from_batch_cdr", "thin"]
 
 #: Per-sample truth channels the bridge rebuilds from ``/lar/truth/batch``.
 FROM_BATCH = (tp.TRUTH_PLATFORM, tp.TRUTH_AEROSTAT)
@@ -86,6 +98,18 @@ def poses_from_batch_cdr(data: bytes, period_ns: int
     return out
 
 
+def thin(n: int, k: int) -> list[int]:
+    """Indices of ``k`` of ``n`` items, evenly spaced, the last always kept (all if
+    ``n <= k``): which of a poll's messages of one channel are forwarded.
+
+    >>> thin(3, 4), thin(10, 4), thin(5, 1)
+    ([0, 1, 2], [1, 4, 7, 9], [4])
+    """
+    if n <= k:
+        return list(range(n))
+    return [n - 1 - round(j * n / k) for j in range(k - 1, -1, -1)] if k > 0 else []
+
+
 def _euler(q: np.ndarray) -> np.ndarray:
     """Quaternion (x, y, z, w) → roll, pitch, yaw [rad] (z-y-x), NaN stays NaN."""
     x, y, z, w = (float(a) for a in q)
@@ -98,8 +122,13 @@ class BridgeCore:
     """Forward graph messages to ``server`` and draw the scene at ``scene_period`` [s]."""
 
     def __init__(self, server: LiveServer, winches: np.ndarray, *,
-                 scene_period: float = 0.1, truth_period: float = 0.01) -> None:
+                 scene_period: float = 0.1, truth_period: float = 0.01,
+                 max_rate_hz: float = 100.0) -> None:
         self.server = server
+        self.max_rate = float(max_rate_hz)  # messages per channel and wall second (on_poll)
+        self.burst = max(1.0, 0.2 * self.max_rate)  # a bucket holds 0.2 s of them
+        self.tokens: dict[str, float] = {}
+        self.last_poll: float | None = None
         self.winches = np.asarray(winches, dtype=float)
         self.period_ns = round(scene_period * 1e9)
         self.truth_period_ns = round(truth_period * 1e9)
@@ -120,6 +149,58 @@ class BridgeCore:
             return
         self.server.log_cdr(topic, data,
                             header_stamp_ns(data) if topic in self.stamped else self.t_ns)
+
+    def on_poll(self, polled: dict[str, list[bytes]], now: float) -> None:
+        """What one poll took at wall time ``now`` [s], per topic in arrival order: each
+        channel forwards what its token bucket allows (``max_rate_hz`` per wall second, at
+        most 0.2 s of it at once), evenly spaced (:func:`thin`); the scene once, from the
+        newest truth sample."""
+        dt = 0.2 if self.last_poll is None else now - self.last_poll
+        self.last_poll = now
+        for topic in self.tokens:
+            self.tokens[topic] = min(self.burst, self.tokens[topic] + self.max_rate * dt)
+        log = self.server.log_cdr
+        for topic, msgs in polled.items():
+            self.counts[topic] = self.counts.get(topic, 0) + len(msgs)
+        clocks = [clock_cdr_ns(d) for d in polled.get(tp.CLOCK, [])]
+        for topic, msgs in polled.items():
+            if topic == tp.TRUTH_BATCH:
+                self._poll_batches(msgs)
+                continue
+            for i in thin(len(msgs), self._allow(topic, len(msgs))):
+                if topic in self.stamped:
+                    t = header_stamp_ns(msgs[i])
+                elif topic == tp.CLOCK:
+                    t = clocks[i]
+                else:  # header-less: the clock it followed
+                    j = len(clocks) - len(msgs) + i
+                    t = clocks[j] if 0 <= j < len(clocks) else self.t_ns
+                log(topic, msgs[i], t)
+        if clocks:
+            self.t_ns = clocks[-1]
+            self.server.broadcast_time(self.t_ns)
+
+    def _allow(self, channel: str, n: int) -> int:
+        """How many of ``n`` messages ``channel``'s bucket lets through (spent)."""
+        if self.max_rate <= 0.0:  # no thinning
+            return n
+        have = self.tokens.setdefault(channel, self.burst)
+        k = min(n, int(have + 1e-9))
+        self.tokens[channel] = have - k
+        return k
+
+    def _poll_batches(self, batches: list[bytes]) -> None:
+        samples = [s for b in batches for s in poses_from_batch_cdr(b, self.truth_period_ns)]
+        log = self.server.log_cdr
+        for i in thin(len(samples), self._allow(tp.TRUTH_PLATFORM, len(samples))):
+            t, platform, aerostat, _a = samples[i]
+            log(tp.TRUTH_PLATFORM, platform, t)
+            log(tp.TRUTH_AEROSTAT, aerostat, t)
+        if samples and samples[-1][0] >= self.next_scene_ns:
+            t, platform, _b, a = samples[-1]
+            self.next_scene_ns = t + self.period_ns - t % self.period_ns
+            self.platform = np.frombuffer(platform, "<f8", 3, len(platform) - 56).copy()
+            self.scene(t, self.platform, a[:3].copy(), _euler(a[3:]))
 
     def on_batch(self, data: bytes) -> None:
         """A window's truth: each sample's two pose channels (log time = its stamp), and

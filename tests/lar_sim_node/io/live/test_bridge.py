@@ -129,3 +129,78 @@ def test_busy_port_is_a_user_error() -> None:
     assert r.returncode == 2
     lines = r.stderr.strip().splitlines()
     assert len(lines) == 1 and f"cannot listen on 127.0.0.1:{port}" in lines[0]
+
+
+class _TimedSink(_Sink):
+    def __init__(self) -> None:
+        super().__init__()
+        self.times: list[int] = []
+
+    def broadcast_time(self, t_ns: int) -> None:
+        self.times.append(t_ns)
+
+
+def _clock(ns: int) -> bytes:
+    msg = _T("rosgraph_msgs/msg/Clock")(clock=_T("builtin_interfaces/msg/Time")(
+        sec=ns // 10**9, nanosec=ns % 10**9))
+    return serialize(msg, "rosgraph_msgs/msg/Clock")
+
+
+def _commands(v: float) -> bytes:
+    msg = _T("std_msgs/msg/Float64MultiArray")(
+        layout=_T("std_msgs/msg/MultiArrayLayout")(dim=[], data_offset=0),
+        data=np.array([v, v, v]))
+    return serialize(msg, "std_msgs/msg/Float64MultiArray")
+
+
+def test_poll_thins_each_channel_keeps_the_newest_and_draws_one_scene() -> None:
+    """Seven lockstep windows per poll (a 20x run polled at 30 Hz): once the first poll
+    has spent the buckets (0.2 s of 100 Hz), a poll 40 ms later forwards 4 evenly spaced
+    truth samples with the newest; the scene once, at the newest sample; the commands
+    (a bucket not yet spent) at the clock they followed; sim time broadcast once."""
+    sink = _TimedSink()
+    core = BridgeCore(sink, np.zeros((3, 3)), truth_period=0.01,  # type: ignore[arg-type]
+                      max_rate_hz=100.0)
+
+    def poll(first: int) -> dict[str, list[bytes]]:
+        windows = range(first, first + 7)
+        return {tp.TRUTH_BATCH: [_batch(w * 100_000_000 + 10_000_000, "lar_world", 10)[0]
+                                 for w in windows],
+                tp.CLOCK: [_clock(w * 100_000_000) for w in windows],
+                tp.COMMANDS: [_commands(float(w)) for w in windows]}
+
+    core.on_poll(poll(0), 0.0)
+    first = len(sink.logged)
+    assert len([1 for t, _d, _n in sink.logged if t == tp.TRUTH_PLATFORM]) == 20
+    polled = poll(7)
+    core.on_poll(polled, 0.04)
+    logged = sink.logged[first:]
+    poses = [ns for t, _d, ns in logged if t == tp.TRUTH_PLATFORM]
+    assert len(poses) == 4 and poses[-1] == 1_400_000_000  # of 70 samples, the newest kept
+    steps = np.diff(poses)
+    assert steps.min() >= 160_000_000 and steps.max() <= 180_000_000  # evenly: 17.5 apart
+    assert [s[0] for s in sink.scenes] == [700_000_000, 1_400_000_000]
+    cmds = [(d, ns) for t, d, ns in logged if t == tp.COMMANDS]
+    # their bucket had 13 + 4 left: all seven, each at the clock it followed
+    assert [ns for _d, ns in cmds] == [w * 100_000_000 for w in range(7, 14)]
+    assert [d for d, _ns in cmds] == polled[tp.COMMANDS]
+    assert sink.times == [600_000_000, 1_300_000_000]
+    assert core.counts[tp.TRUTH_BATCH] == 14 and core.counts[tp.COMMANDS] == 14
+
+
+def test_poll_forwards_a_real_time_trickle_whole() -> None:
+    """At real time a 30 Hz poll takes a 10-sample truth batch every third poll and at
+    most one 10 Hz message per channel: nothing is dropped (100 Hz of truth), and the
+    scene keeps its 10 Hz of sim time."""
+    sink = _TimedSink()
+    core = BridgeCore(sink, np.zeros((3, 3)), truth_period=0.01,  # type: ignore[arg-type]
+                      max_rate_hz=100.0)
+    for k in range(30):  # one second of 30 Hz polls
+        w, now = k // 3, k / 30.0
+        core.on_poll({} if k % 3 else
+                     {tp.TRUTH_BATCH: [_batch(w * 100_000_000 + 10_000_000, "lar_world",
+                                              10)[0]],
+                      tp.CLOCK: [_clock(w * 100_000_000)]}, now)
+    assert len([1 for t, _d, _n in sink.logged if t == tp.TRUTH_PLATFORM]) == 100
+    assert len([1 for t, _d, _n in sink.logged if t == tp.CLOCK]) == 10
+    assert len(sink.scenes) == 10
