@@ -31,6 +31,7 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension, String
 
+from lar_msgs.msg_types import check_msg_type
 from lar_msgs.topics import WORLD_FRAME
 
 __all__ = [
@@ -71,9 +72,15 @@ __all__ = [
 
 
 def msg_class(msg_type: str) -> Any:
-    """Return the message class of ``"pkg/msg/Type"`` (importlib, no rosidl_runtime_py)."""
-    pkg, kind, name = msg_type.split("/")
-    module = importlib.import_module(f"{pkg}.{kind}")
+    """Return the message class of ``"pkg/msg/Type"`` (importlib, no rosidl_runtime_py).
+
+    Only types of the allowed ROS message packages are imported
+    (:func:`lar_msgs.msg_types.check_msg_type`); any other name, e.g. one read from a
+    bag or seen over DDS, raises :class:`~lar_msgs.msg_types.UntrustedTypeError` (a
+    ``ValueError``) before anything is imported.
+    """
+    pkg, name = check_msg_type(msg_type)
+    module = importlib.import_module(f"{pkg}.msg")
     return getattr(module, name)
 
 

@@ -1,4 +1,5 @@
-"""``lar bag info BAG [--json]`` and ``lar bag repair BAG``: inspect and repair bags."""
+"""``lar bag info BAG [--json] [--check]`` and ``lar bag repair BAG``: inspect, verify and
+repair bags."""
 
 from __future__ import annotations
 
@@ -53,15 +54,70 @@ def _provenance_lines(metadata: dict[str, dict[str, str]]) -> list[str]:
 def _info(args: argparse.Namespace) -> int:
     from lar_sim_node.io.bag import bag_info
 
+    if args.check:
+        return _check(args)
     info = bag_info(args.bag)
     print(json.dumps(info.to_dict(), indent=2) if args.json else format_info(info))
     return 0
+
+
+def _check(args: argparse.Namespace) -> int:
+    """``lar bag info --check``: verify every chunk's CRC and the data and summary CRCs
+    (MCAP), then read every message; exit 1 naming the damaged chunks."""
+    from lar_sim_node.io.bag import BagCorruptError, bag_info, check_mcap
+    from lar_sim_node.io.bag.reader import open_reader
+    from lar_sim_node.io.bag.storage import storage_file
+
+    path = Path(args.bag)
+    if path.is_file():
+        open_reader(path).close()  # a file that is no bag: one-line error, exit 2
+    sfile = storage_file(path) if path.exists() else path
+    check = check_mcap(sfile) if sfile.suffix == ".mcap" else None
+    if check is not None and not check.ok:
+        if args.json:
+            print(json.dumps({"path": str(path), "ok": False, **_check_dict(check)}, indent=2))
+        else:
+            print("\n".join([f"bag:         {path}", *check.lines()]))
+        what = (f"{len(check.damaged)} damaged chunk(s), first {check.damaged[0].describe()}"
+                if check.damaged else "; ".join(
+                    [*check.problems, f"data CRC {check.data_crc}",
+                     f"summary CRC {check.summary_crc}"]))
+        raise BagCorruptError(f"bag {path} fails its check: {what}")
+    info = bag_info(path)  # reads every message: what the readers will return
+    if args.json:
+        doc = info.to_dict()
+        doc["check"] = {"ok": True, **(_check_dict(check) if check is not None else {})}
+        print(json.dumps(doc, indent=2))
+    else:
+        lines = check.lines() if check is not None else ["check:       sqlite3, read back"]
+        print(format_info(info) + "\ncheck:\n" + "\n".join("  " + x for x in lines))
+    return 0
+
+
+def _check_dict(check: object) -> dict[str, object]:
+    from lar_sim_node.io.bag import McapCheck
+
+    assert isinstance(check, McapCheck)
+    return {"chunks": check.chunks, "chunks_with_crc": check.chunks_with_crc,
+            "data_crc": check.data_crc, "summary_crc": check.summary_crc,
+            "damaged": [{"index": d.index, "offset": d.offset, "start_ns": d.start_ns,
+                         "end_ns": d.end_ns, "topics": list(d.topics), "reason": d.reason}
+                        for d in check.damaged],
+            "problems": list(check.problems)}
 
 
 def _repair(args: argparse.Namespace) -> int:
     from lar_sim_node.io.bag import repair_bag
 
     r = repair_bag(args.bag)
+    if r.damaged:
+        from lar_sim_node.io.bag import BagCorruptError
+
+        for line in r.damaged:
+            print(f"{r.path}: damaged {line}")
+        raise BagCorruptError(
+            f"bag {r.path}: {len(r.damaged)} damaged chunk(s) cannot be restored (CRC or "
+            "decoding fails; readers refuse them); the rest of the file is intact")
     if not (r.rebuilt_summary or r.rebuilt_metadata):
         print(f"{r.path}: healthy, {r.messages} messages; nothing to repair")
     else:
@@ -83,6 +139,9 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     p = sub.add_parser("info", help="topics, types, counts, rates, duration and provenance")
     p.add_argument("bag", type=Path, help="bag folder or .mcap file")
     p.add_argument("--json", action="store_true", help="machine-readable output")
+    p.add_argument("--check", action="store_true",
+                   help="verify every chunk's CRC and the data/summary CRCs; exit 1 naming "
+                        "damaged chunks (index, byte offset, time range, topics)")
     p.set_defaults(func=_info)
     p = sub.add_parser(
         "repair",

@@ -16,6 +16,7 @@ from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
+from lar_msgs.msg_types import UntrustedTypeError, check_msg_type
 from lar_msgs.topics import CLOCK
 from lar_sim_node.errors import LarConfigError
 from lar_sim_node.io.bag import (
@@ -74,7 +75,9 @@ class ScheduledMessage:
 def schedule(path: str | Path, options: PlaybackOptions) -> Iterator[ScheduledMessage]:
     """Yield the bag's messages with their wall-time offsets (module docstring).
 
-    Raises :class:`LarConfigError` for a topic that is not in the bag.
+    Raises :class:`LarConfigError` for a topic that is not in the bag, or whose message
+    type is not from an allowed ROS message package (:mod:`lar_msgs.msg_types`; a crafted
+    bag cannot make the player import a module).
     """
     available = bag_topics(path)
     if options.topics is not None:
@@ -85,6 +88,11 @@ def schedule(path: str | Path, options: PlaybackOptions) -> Iterator[ScheduledMe
     wanted = list(options.topics) if options.topics is not None else list(available)
     if options.clock and CLOCK in wanted:
         wanted.remove(CLOCK)
+    for topic in wanted:  # nothing a bag names is imported unless it is a known ROS type
+        try:
+            check_msg_type(available[topic])
+        except UntrustedTypeError as exc:
+            raise LarConfigError(f"play: bag {path}, topic {topic}: {exc}") from None
     t0: int | None = None
     start_ns = round(options.start_offset * 1e9)
     for msg in read_messages(path, topics=wanted):

@@ -81,9 +81,9 @@ class RecorderNode(GraphNode):
 
     def _subscribe(self, topic: str, msgtype: str) -> None:
         try:
-            cls = cv.msg_class(msgtype)
-        except (ImportError, AttributeError, ValueError):
-            self.get_logger().warning(f"cannot record {topic}: type {msgtype} not installed")
+            cls = cv.msg_class(msgtype)  # refuses types outside the allowed ROS packages
+        except (ImportError, AttributeError, ValueError) as exc:
+            self.get_logger().warning(f"cannot record {topic}: {exc}")
             self._subs[(topic, msgtype)] = None
             return
         offered = [i.qos_profile for i in self.get_publishers_info_by_topic(topic)

@@ -13,9 +13,11 @@ from lar_sim_node.io.bag.errors import (
     BagDiskFullError,
     BagError,
     BagExistsError,
+    BagFormatError,
     BagPathError,
 )
 from lar_sim_node.io.bag.info import BagInfo, TopicInfo, bag_info
+from lar_sim_node.io.bag.mcap_crc import ChunkDamage, McapCheck, check_mcap
 from lar_sim_node.io.bag.reader import (
     BagMessage,
     bag_metadata,
@@ -32,10 +34,13 @@ __all__ = [
     "BagDiskFullError",
     "BagError",
     "BagExistsError",
+    "BagFormatError",
     "BagInfo",
     "BagMessage",
     "BagPathError",
     "BagWriter",
+    "ChunkDamage",
+    "McapCheck",
     "RepairReport",
     "StorageFormat",
     "TopicInfo",
@@ -43,6 +48,7 @@ __all__ = [
     "bag_metadata",
     "bag_offered_qos",
     "bag_topics",
+    "check_mcap",
     "default_typestore",
     "read_messages",
     "repair_bag",

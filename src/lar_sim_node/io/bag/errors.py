@@ -4,7 +4,8 @@ Like rosbags' ``rosbag2/errors.py``: callers catch :class:`BagError` (a
 :class:`~lar_sim_node.errors.LarError`, so the CLI prints it as one line) or the precise
 subclass. Messages name the bag folder and what to do next (``lar bag repair``).
 
-A path the user gave that is wrong (:class:`BagPathError`, :class:`BagExistsError`) is also a
+A path the user gave that is wrong (:class:`BagPathError`, :class:`BagExistsError`,
+:class:`BagFormatError` for a file that is no bag at all) is also a
 :class:`lar_msgs.errors.UserError`: ``lar`` exits 2. A bag that is damaged
 (:class:`BagCorruptError`) or a disk that filled up (:class:`BagDiskFullError`) is not the
 user's input being wrong: exit 1.
@@ -20,6 +21,7 @@ __all__ = [
     "BagDiskFullError",
     "BagError",
     "BagExistsError",
+    "BagFormatError",
     "BagPathError",
 ]
 
@@ -40,6 +42,13 @@ class BagPathError(BagError, UserError):
     """The bag path cannot be created or opened (permissions, missing, not a folder).
 
     A user error (exit 2): the path given on the command line is wrong.
+    """
+
+
+class BagFormatError(BagError, UserError):
+    """The path names a file that is not a bag at all (empty, too short, not MCAP).
+
+    A user error (exit 2): the command line names the wrong file; nothing to repair.
     """
 
 

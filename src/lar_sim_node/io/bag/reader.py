@@ -14,7 +14,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from lar_sim_node.io.bag.errors import BagCorruptError, BagError, BagPathError
+from lar_sim_node.io.bag.errors import BagCorruptError, BagError, BagFormatError, BagPathError
 
 if TYPE_CHECKING:
     from rosbags.interfaces import Qos
@@ -42,19 +42,37 @@ def open_reader(path: str | Path) -> Any:
     if not path.exists():
         raise BagPathError(f"bag {path} does not exist")
     if path.is_file() and path.suffix != ".mcap":
-        raise BagCorruptError(f"bag {path} is neither a rosbag2 folder nor an .mcap file")
+        raise BagFormatError(f"bag {path} is neither a rosbag2 folder nor an .mcap file")
     if path.is_dir() and not (path / "metadata.yaml").is_file():
         raise BagCorruptError(
             f"bag {path} has no metadata.yaml (recorder killed?); run `lar bag repair {path}`"
         )
+    if path.is_file():
+        _require_mcap_file(path)
     reader = Reader(path)
     try:
         reader.open()
-    except (ReaderError, KeyError, ValueError, struct.error) as exc:
+    except (ReaderError, KeyError, ValueError, struct.error, EOFError) as exc:
         raise BagCorruptError(
             f"bag {path} is unreadable: {exc}; try `lar bag repair {path}`"
         ) from None
     return reader
+
+
+_MIN_MCAP = 8 + 9 + 4 + 4 + 9 + 4 + 9 + 20 + 8
+"""Smallest well-formed MCAP file: magic, empty Header, DataEnd, Footer, magic [B]."""
+
+
+def _require_mcap_file(path: Path) -> None:
+    """Refuse (:class:`BagFormatError`, exit 2) a bare file that cannot be an MCAP file."""
+    size = path.stat().st_size
+    with path.open("rb") as fh:
+        head = fh.read(8)
+    if head != b"\x89MCAP0\r\n":
+        raise BagFormatError(f"bag {path} is not an MCAP file (no MCAP magic; {size} bytes)")
+    if size < _MIN_MCAP:
+        raise BagFormatError(
+            f"bag {path} is too short to be an MCAP file ({size} bytes, at least {_MIN_MCAP})")
 
 
 def bag_topics(path: str | Path) -> dict[str, str]:
@@ -132,7 +150,29 @@ def read_messages(path: str | Path, topics: Sequence[str] | None = None) -> Iter
             for conn, t_ns, data in reader.messages(connections=conns):
                 yield BagMessage(conn.topic, conn.msgtype, int(t_ns), bytes(data))
         except (ReaderError, struct.error, EOFError, ValueError) as exc:
-            raise BagCorruptError(f"bag {path} is damaged: {exc}") from None
+            raise BagCorruptError(_damage_message(Path(path), str(exc))) from None
+        except Exception as exc:  # a decompressor's own error (zstd): a damaged chunk too
+            if isinstance(exc, BagError):
+                raise
+            raise BagCorruptError(_damage_message(Path(path), type(exc).__name__)) from None
     finally:
         reader.close()
+
+
+def _damage_message(path: Path, what: str) -> str:
+    """The reader's error for a damaged bag, naming the damaged chunks where it can."""
+    from lar_sim_node.io.bag.mcap_crc import check_mcap
+    from lar_sim_node.io.bag.storage import storage_file
+
+    try:
+        sfile = storage_file(path)
+        damaged = check_mcap(sfile).damaged if sfile.suffix == ".mcap" else []
+    except (BagError, OSError):
+        damaged = []
+    if not damaged:
+        return f"bag {path} is damaged: {what}; try `lar bag repair {path}`"
+    first = damaged[0].describe()
+    more = f" (and {len(damaged) - 1} more)" if len(damaged) > 1 else ""
+    return (f"bag {path} is damaged, its messages there are refused: {first}{more}; "
+            f"`lar bag info --check {path}` lists them")
 

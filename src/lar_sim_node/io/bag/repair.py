@@ -23,6 +23,7 @@ import yaml
 
 from lar_sim_node.io.bag.errors import BagCorruptError, BagError, BagPathError
 from lar_sim_node.io.bag.info import bag_info
+from lar_sim_node.io.bag.mcap_crc import check_mcap, seal_crcs
 from lar_sim_node.io.bag.storage import (
     check_not_being_written,
     default_typestore,
@@ -52,6 +53,10 @@ class RepairReport:
         True if the MCAP summary and footer were rewritten.
     rebuilt_metadata : bool
         True if ``metadata.yaml`` was (re)written.
+    damaged : tuple of str
+        Chunks whose CRC or decoding fails, one line each (index, byte offset, time range,
+        topics, reason; :meth:`~lar_sim_node.io.bag.mcap_crc.ChunkDamage.describe`). Their
+        messages cannot be restored; readers refuse them. Empty for a sound bag.
     """
 
     path: Path
@@ -59,6 +64,7 @@ class RepairReport:
     dropped_bytes: int
     rebuilt_summary: bool
     rebuilt_metadata: bool
+    damaged: tuple[str, ...] = ()
 
 
 
@@ -90,14 +96,32 @@ def repair_bag(path: str | Path) -> RepairReport:
     release_reserve(path)
     dropped = 0
     rebuilt = False
+    damaged: tuple[str, ...] = ()
     if sfile.suffix == ".mcap":
         dropped, rebuilt = _repair_mcap(sfile)
+        damaged = tuple(d.describe() for d in check_mcap(sfile).damaged)
     meta = path / "metadata.yaml"
-    wrote_meta = rebuilt or not meta.is_file()
+    wrote_meta = (rebuilt or not meta.is_file()) and not damaged
     if wrote_meta:
         _write_metadata(path, sfile)
+    if damaged:  # the readers refuse the damaged chunks: count from the chunk indexes
+        return RepairReport(path, _indexed_messages(sfile), dropped, rebuilt, wrote_meta,
+                            damaged)
     info = bag_info(path)
     return RepairReport(path, info.message_count, dropped, rebuilt, wrote_meta)
+
+
+def _indexed_messages(sfile: Path) -> int:
+    """Messages the summary statistics of an MCAP file count (0 if unreadable)."""
+    from mcap.reader import make_reader
+
+    try:
+        with sfile.open("rb") as fh:
+            summary = make_reader(fh).get_summary()
+    except Exception:  # the mcap reader's errors have no common base
+        return 0
+    stats = summary.statistics if summary is not None else None
+    return int(stats.message_count) if stats is not None else 0
 
 
 def _read_record(buf: memoryview, pos: int) -> tuple[int, memoryview, int] | None:
@@ -125,6 +149,15 @@ class _ChunkScan:
     uncompressed_size: int
     index: dict[int, list[tuple[int, int]]]  # channel -> [(log_time, offset in chunk)]
     index_records: list[tuple[int, int, int]] = field(default_factory=list)  # (cid, start, end)
+    damaged: bool = False  # whole record, but its data fails to decode or its CRC
+
+
+def _damaged_chunk(content: memoryview, pos: int, end: int) -> _ChunkScan:
+    """A chunk whose record frame is whole but whose data is damaged, from its header."""
+    start_ns, end_ns, usize, _, clen = struct.unpack_from("<QQQII", content, 0)
+    compression = bytes(content[32 : 32 + clen]).decode("utf-8", "replace")
+    (csize,) = struct.unpack_from("<Q", content, 32 + clen)
+    return _ChunkScan(pos, end, start_ns, end_ns, compression, csize, usize, {}, damaged=True)
 
 
 def _scan_chunk(content: memoryview, pos: int, end: int, scan: _McapScan) -> _ChunkScan:
@@ -195,7 +228,10 @@ def _scan_mcap(buf: memoryview) -> _McapScan:
             elif opcode == 0x05:
                 raise ValueError("unchunked messages are not written by our recorder")
             elif opcode == 0x06:
-                scan.chunks.append(_scan_chunk(content, pos, end, scan))
+                try:
+                    scan.chunks.append(_scan_chunk(content, pos, end, scan))
+                except Exception:  # whole frame, bad content (CRC): keep it, later chunks too
+                    scan.chunks.append(_damaged_chunk(content, pos, end))
             elif opcode == 0x0C:  # a Metadata record (the provenance, written first)
                 (n,) = struct.unpack_from("<I", content, 0)
                 name = bytes(content[4 : 4 + n]).decode()
@@ -205,6 +241,10 @@ def _scan_mcap(buf: memoryview) -> _McapScan:
                     raise ValueError("message index before any chunk")
                 (cid,) = struct.unpack_from("<H", content, 0)
                 scan.chunks[-1].index_records.append((cid, pos, end))
+                if scan.chunks[-1].damaged:  # its own records are unreadable: the index counts
+                    scan.chunks[-1].index[cid] = [
+                        struct.unpack_from("<QQ", content, 6 + 16 * k)
+                        for k in range((len(content) - 6) // 16)]
             elif opcode in (0x0F, 0x02):  # data end / footer: an old summary follows
                 break
         except Exception:  # any parse failure marks the start of the damaged tail
@@ -315,6 +355,7 @@ def _repair_mcap(sfile: Path) -> tuple[int, bool]:
         fh.write(tail)
         fh.flush()
         os.fsync(fh.fileno())
+    seal_crcs(sfile)
     return dropped, True
 
 

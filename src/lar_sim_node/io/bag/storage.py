@@ -71,13 +71,19 @@ def ensure_type(typestore: Typestore, msgtype: str) -> None:
     """Register ``msgtype`` (and its dependencies) from the installed ``share/*/msg`` files.
 
     Only needed for types the bundled typestore does not know; raises :class:`BagError`
-    when no definition can be found.
+    when no definition can be found or the type is not from an allowed ROS message
+    package (:mod:`lar_msgs.msg_types`).
     """
     if msgtype in typestore.fielddefs:
         return
     from rosbags.typesys import get_types_from_msg
 
-    pkg, _, name = msgtype.partition("/msg/")
+    from lar_msgs.msg_types import UntrustedTypeError, check_msg_type
+
+    try:
+        pkg, name = check_msg_type(msgtype)  # no file looked up for an untrusted name
+    except UntrustedTypeError as exc:
+        raise BagError(str(exc)) from None
     candidates = [Path(p) / "share" / pkg / "msg" / f"{name}.msg" for p in (sys.prefix, "/opt/ros")]
     for path in candidates:
         if path.is_file():

@@ -13,6 +13,12 @@ chunk and flushes the file every ``flush_period_s`` (1 s by default; sqlite3: co
 transaction), so a recorder killed with SIGKILL loses at most the last period; the bag is
 then made whole by :func:`~lar_sim_node.io.bag.repair.repair_bag`. After an I/O error
 (a full disk) the writer aborts and repairs the bag in place itself.
+
+Integrity
+---------
+Every MCAP chunk carries the CRC-32 of its uncompressed records, and the closed file the
+CRCs of its data and summary sections (:mod:`~lar_sim_node.io.bag.mcap_crc`), so a
+damaged chunk is refused by readers and named by ``lar bag info --check``.
 """
 
 from __future__ import annotations
@@ -29,6 +35,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from lar_sim_node.io.bag.errors import BagDiskFullError, BagError, BagExistsError, BagPathError
+from lar_sim_node.io.bag.mcap_crc import install_chunk_crc, seal_crcs
 from lar_sim_node.io.bag.mcap_meta import MetadataRef, index_metadata, write_metadata_record
 from lar_sim_node.io.bag.repair import repair_bag
 from lar_sim_node.io.bag.storage import (
@@ -151,6 +158,7 @@ class BagWriter:
         try:
             writer.open()
             if self.storage is StorageFormat.MCAP:
+                install_chunk_crc(writer.storage)
                 bio: Any = writer.storage.bio  # type: ignore[union-attr]
                 self._metadata_refs = [write_metadata_record(bio, name, values)
                                        for name, values in self.metadata.items()]
@@ -296,6 +304,8 @@ class BagWriter:
             writer.close()
             if self._metadata_refs and sfile is not None:
                 index_metadata(sfile, self._metadata_refs)
+            if self.storage is StorageFormat.MCAP and sfile is not None:
+                seal_crcs(sfile)
         except (OSError, sqlite3.OperationalError) as exc:
             self._writer = writer
             err = exc if isinstance(exc, OSError) else OSError(errno.ENOSPC, str(exc))
