@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import argparse
 import math
+from pathlib import Path
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
@@ -29,7 +30,9 @@ if TYPE_CHECKING:
 __all__ = [
     "DESIGN_CHOICES",
     "LOCALHOST_DOMAINS",
+    "RECORD_IN_RUN_DIR",
     "REPLAY_CHOICES",
+    "add_output_arguments",
     "add_scenario_arguments",
     "check_control_rate",
     "check_domain",
@@ -275,3 +278,24 @@ def replay_controller(text: str) -> str:
     from lar_controller.registry import available_controllers
 
     return _known(text, (*REPLAY_CHOICES, *available_controllers()))
+
+
+#: ``--record`` given without a folder: the bag goes to ``RUN_DIR/bag``
+#: (:data:`lar_sim_node.io.run_folder.DEFAULT_BAG_NAME`, a fresh run folder by default)
+RECORD_IN_RUN_DIR = Path("\0run-dir-bag")
+
+
+def add_output_arguments(p: argparse.ArgumentParser, *, what: str) -> None:
+    """``--record [OUT]`` and ``--overwrite`` of ``lar run`` / ``lar simulate``.
+
+    ``--record`` alone records into ``RUN_DIR/bag``; ``what`` is the help text's words
+    for what is recorded. ``--overwrite`` lets an existing bag (or ``--out`` file) be
+    replaced; without it an existing output is refused before anything starts (exit 2).
+    """
+    p.add_argument("--record", type=Path, nargs="?", const=RECORD_IN_RUN_DIR, default=None,
+                   metavar="OUT",
+                   help=f"also {what} into the bag folder OUT (alone: RUN_DIR/bag; an "
+                        "existing OUT is refused unless --overwrite)")
+    p.add_argument("--overwrite", action="store_true",
+                   help="replace an existing --record bag folder (only a bag folder) or "
+                        "--out file instead of refusing it")

@@ -9,7 +9,9 @@ from pathlib import Path
 
 from lar_msgs.inbox import ClockMode
 from lar_sim_node.cli.args import (
+    RECORD_IN_RUN_DIR,
     add_foxglove_arguments,
+    add_output_arguments,
     add_scenario_arguments,
     check_domain,
     check_run_window,
@@ -20,7 +22,7 @@ from lar_sim_node.cli.args import (
     run_controller,
     run_seed,
 )
-from lar_sim_node.cli.common import Progress, emit, new_folder, output_folder
+from lar_sim_node.cli.common import Progress, bag_output, emit, output_folder, replace_bag
 
 __all__ = ["register", "run"]
 
@@ -46,8 +48,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
     p.add_argument("--run-dir", type=Path, default=None,
                    help="folder for the node logs and histories (default runs/<name>-<time>)")
-    p.add_argument("--record", type=Path, default=None, metavar="OUT",
-                   help="also record every /lar topic into the bag folder OUT")
+    add_output_arguments(p, what="record every /lar topic")
     p.add_argument("--domain-id", type=domain_id, default=None,
                    help="ROS_DOMAIN_ID (default: a fresh one; DDS stays on loopback)")
     p.add_argument("--network", action="store_true",
@@ -72,6 +73,16 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.set_defaults(func=run)
 
 
+def _bag_in_run_dir(args: argparse.Namespace, name: str) -> Path:
+    """A bare ``--record``: ``RUN_DIR/bag``, in a fresh default run folder created now
+    unless ``--run-dir`` names one."""
+    from lar_sim_node.io.run_folder import DEFAULT_BAG_NAME, default_run_dir
+
+    if args.run_dir is None:
+        args.run_dir = default_run_dir(name)
+    return Path(args.run_dir) / DEFAULT_BAG_NAME
+
+
 def run(args: argparse.Namespace) -> int:
     """Run the graph; exit 0 when it completed, 1 when a node died, 130 on Ctrl-C."""
     from lar_sim_node.config.loader import resolve_scenario_path, scenario_from_args
@@ -83,7 +94,11 @@ def run(args: argparse.Namespace) -> int:
     if args.run_dir is not None:
         output_folder(args.run_dir, "--run-dir")
     if args.record is not None:
-        new_folder(args.record, "--record")
+        if args.record == RECORD_IN_RUN_DIR:
+            args.record = _bag_in_run_dir(args, sc.name)
+        bag_output(args.record, "--record", overwrite=args.overwrite)
+        if not args.dry_run:
+            replace_bag(args.record)  # --overwrite: after every check, before any process
     progress = Progress(1.0, "lar run")
     scenario = resolve_scenario_path(args.scenario, args.config_dirs)  # --config-dir first
     opts = LaunchOptions(

@@ -12,7 +12,9 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from lar_sim_node.cli.args import (
+    RECORD_IN_RUN_DIR,
     add_foxglove_arguments,
+    add_output_arguments,
     add_scenario_arguments,
     check_run_window,
     controller_name,
@@ -20,7 +22,14 @@ from lar_sim_node.cli.args import (
     positive_seconds,
     run_seed,
 )
-from lar_sim_node.cli.common import Progress, emit, new_folder, output_file, output_folder
+from lar_sim_node.cli.common import (
+    Progress,
+    bag_output,
+    emit,
+    new_output_file,
+    output_folder,
+    replace_bag,
+)
 
 if TYPE_CHECKING:
     import numpy as np
@@ -43,9 +52,8 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("--skip", type=nonnegative_float, default=0.0,
                    help="seconds at the start left out of the statistics")
     p.add_argument("--out", type=Path, help="save the full time histories (.npz)")
-    p.add_argument("--record", type=Path, default=None, metavar="OUT",
-                   help="also write the run as a bag (folder OUT): the topics, layout and "
-                        "log times of `lar run --record`, with the run's provenance")
+    add_output_arguments(p, what="write the run as a bag (the topics, layout and log "
+                                 "times of `lar run --record`, with its provenance)")
     p.add_argument("--run-dir", type=Path, default=None,
                    help="folder for summary.png (and, with --record, params.yaml and "
                         "provenance.json); default runs/<name>-<time>")
@@ -105,11 +113,17 @@ def run(args: argparse.Namespace) -> int:
     controller = args.controller or str(sc.controller.get("name", "none"))
     check_run_window(sc, duration, args.skip)  # before anything is computed
     if args.out:
-        output_file(args.out)
+        new_output_file(args.out, overwrite=args.overwrite)
     if args.run_dir is not None:
         output_folder(args.run_dir, "--run-dir")
     if args.record is not None:
-        new_folder(args.record, "--record")
+        if args.record == RECORD_IN_RUN_DIR:
+            from lar_sim_node.io.run_folder import DEFAULT_BAG_NAME, default_run_dir
+
+            args.run_dir = args.run_dir or default_run_dir(sc.name)
+            args.record = Path(args.run_dir) / DEFAULT_BAG_NAME
+        bag_output(args.record, "--record", overwrite=args.overwrite)
+        replace_bag(args.record)  # --overwrite: after every check, before the run
     run_dir = (args.run_dir or Path("runs") / f"{sc.name}-{time.strftime('%Y%m%d-%H%M%S')}")
     recorder = _bag_recorder(args, sc, controller, seed, duration, run_dir) \
         if args.record else None

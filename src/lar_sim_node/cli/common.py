@@ -18,8 +18,9 @@ from typing import Any
 
 from lar_sim_node.errors import LarConfigError
 
-__all__ = ["LOGGERS", "Progress", "configure_logging", "emit", "new_folder", "output_file",
-           "output_folder", "progress_enabled", "verbosity_level"]
+__all__ = ["LOGGERS", "Progress", "bag_output", "configure_logging", "emit", "new_folder",
+           "new_output_file", "output_file", "output_folder", "progress_enabled",
+           "replace_bag", "verbosity_level"]
 
 #: Loggers of the library packages whose records the ``lar`` command shows.
 LOGGERS = ("lar_sim_node", "lar_controller", "lar_wind", "lar_msgs")
@@ -208,3 +209,39 @@ class Progress:
         if self._bar is not None:
             self._bar.close()
             self._bar = None
+
+
+def bag_output(path: str | Path, option: str = "--record", *, overwrite: bool = False) -> Path:
+    """``path`` ready for a new bag, checked before anything starts: as
+    :func:`new_folder`, or with ``overwrite`` an existing *bag* folder that may be
+    replaced (removed by :func:`replace_bag` just before the run). Exit 2 otherwise."""
+    out = Path(path)
+    if not (overwrite and out.exists()):
+        if out.exists():
+            raise LarConfigError(f"{option} {out}: exists already; give a new folder name "
+                                 "or --overwrite")
+        return new_folder(out, option)
+    from lar_sim_node.io.run_folder import is_bag_folder
+
+    if not out.is_dir() or not is_bag_folder(out):
+        raise LarConfigError(f"{option} {out}: exists and is not a bag folder; "
+                             "--overwrite replaces only bags")
+    if not _can_write_in(out.parent):
+        raise LarConfigError(f"{option} {out}: folder {out.parent} is not writable")
+    return out
+
+
+def replace_bag(path: str | Path, option: str = "--record") -> None:
+    """Remove the bag folder ``path`` that ``--overwrite`` replaces (nothing if none)."""
+    from lar_sim_node.io.run_folder import remove_bag_folder
+
+    remove_bag_folder(path, option)
+
+
+def new_output_file(path: str | Path, option: str = "--out", *, overwrite: bool = False) -> Path:
+    """:func:`output_file`, and an existing file refused unless ``overwrite`` (exit 2)."""
+    out = Path(path)
+    if out.is_file() and not overwrite:
+        raise LarConfigError(f"{option} {out}: exists already; give a new file name or "
+                             "--overwrite")
+    return output_file(out, option)

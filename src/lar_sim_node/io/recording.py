@@ -170,16 +170,23 @@ class Recording:
                 t_ns = self._clock_sim[max(i, 0)]
             else:
                 t = self.stamper.stamp(receive_ns)
-                t_ns = receive_ns if t is None else t
+                t_ns = self._undecided_stamp(receive_ns) if t is None else t
             self.writer.write(topic, msgtype, t_ns, data)
         self._held_src = keep
 
     def release_held(self) -> None:
-        """Write the held messages (with their receive time if still undecided)."""
+        """Write the held messages (if still undecided: their receive time, or 0 in sim
+        time, so a sim-time bag never holds a wall-clock stamp)."""
         held, self._held = self._held, []
         for topic, msgtype, receive_ns, data in held:
             t_ns = self.stamper.stamp(receive_ns)
-            self.writer.write(topic, msgtype, receive_ns if t_ns is None else t_ns, data)
+            self.writer.write(topic, msgtype,
+                              self._undecided_stamp(receive_ns) if t_ns is None else t_ns, data)
+
+    def _undecided_stamp(self, receive_ns: int) -> int:
+        """Stamp of a message still held when the bag closes: in sim time (HEADER/SIM: no
+        ``/clock`` came at all) the start of sim time, 0; else the receive time."""
+        return 0 if self.stamper.mode is StampPolicy.SIM else receive_ns
 
     def housekeeping(self, now_ns: int) -> None:
         """Periodic: release held messages once a stamp is decided, flush when due."""

@@ -32,6 +32,7 @@ from dataclasses import dataclass
 
 from lar_msgs.errors import UserError
 from lar_sim_node.errors import LarError
+from lar_sim_node.io.run_folder import clear_stale_results
 from lar_sim_node.launch.handshake import LauncherNode
 from lar_sim_node.launch.plan import LaunchOptions, Plan, prepare
 from lar_sim_node.launch.processes import Children, node_commands
@@ -131,7 +132,8 @@ def _wait_ready(plan: Plan, graph: LauncherNode, children: Children) -> None:
         if gone := children.dead():
             role, rc = gone[0]
             raise NodeDiedError(f"node {role!r} exited with status {rc} before the graph "
-                                f"was ready (log: {plan.run_dir / (role + '.log')})")
+                                f"was ready (log: {plan.run_dir / (role + '.log')})"
+                                f"{children.reason(role)}")
         if time.perf_counter() > t_end:
             if plan.external and "controller" not in graph.ready:
                 raise ExternalControllerTimeoutError(
@@ -181,6 +183,7 @@ def _launch(plan: Plan) -> GraphRun:
     progress = opts.progress
     graph = LauncherNode(env, None if progress is None
                          else (lambda t: progress(t, plan.duration)))
+    clear_stale_results(plan.run_dir)  # a reused run folder never reports an earlier run
     children = Children(node_commands(plan), env, plan.run_dir)
     respawns: dict[str, int] = {}
     dead: list[tuple[str, int | None]] = []
@@ -197,7 +200,8 @@ def _launch(plan: Plan) -> GraphRun:
         graph.close()
     if dead and message is None:
         names = ", ".join(f"{r!r} (exit {rc})" for r, rc in dead)
-        message = f"node {names} died during the run (logs in {plan.run_dir})"
+        message = (f"node {names} died during the run (logs in {plan.run_dir})"
+                   f"{children.reason(dead[0][0])}")
     result = collect(plan, graph.diagnostics)
     summary = graph_summary(plan, result, graph.diagnostics, codes, dead, env)
     summary["respawns"] = respawns

@@ -9,7 +9,6 @@ is the command line that starts a node on it.
 from __future__ import annotations
 
 import sys
-import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -24,6 +23,7 @@ from lar_msgs.inbox import ClockMode
 from lar_sim_node.config.loader import load_scenario
 from lar_sim_node.devices.gps import fix_lag
 from lar_sim_node.errors import LarConfigError
+from lar_sim_node.io.run_folder import default_run_dir
 from lar_sim_node.model.scenario import Scenario
 from lar_sim_node.seeds import STREAMS
 from lar_sim_node.sim.loop import controller_context, controller_params, loop_timing
@@ -64,7 +64,7 @@ class LaunchOptions:
     controller_params : Mapping[str, object]  Extra controller parameters.
     duration : float | None  Simulated time [s] (default: the scenario's).
     seed : int | None  Run seed (default: the scenario's).
-    run_dir : Path | None  Run folder (default: ``runs/<scenario>-<time>``).
+    run_dir : Path | None  Run folder (default: a new ``runs/<scenario>-<time>[-k]``).
     record : Path | None  Bag folder: also start the recorder node.
     domain_id : int | None  ``ROS_DOMAIN_ID`` (default: fresh).
     network : bool  Leave discovery to the user's environment (no LOCALHOST).
@@ -188,8 +188,7 @@ def prepare(opts: LaunchOptions) -> Plan:
     roles = tuple(r for r in ROLES if r not in external)
     graph_roles = [*ROLES] + ([] if opts.by_hand else ["launcher"]) \
         + (["recorder"] if opts.record else []) + (["foxglove"] if opts.foxglove else [])
-    run_dir = opts.run_dir or Path("runs") / f"{sc.name}-{time.strftime('%Y%m%d-%H%M%S')}"
-    run_dir = run_dir.resolve()
+    run_dir = (opts.run_dir or default_run_dir(sc.name)).resolve()  # a fresh one by default
     common: dict[str, object] = {
         "scenario": str(Path(sc.source_path).resolve()) if sc.source_path else opts.scenario,
         "overrides": list(opts.overrides) or [""], "seed": seed, "clock": opts.clock.value,

@@ -88,6 +88,7 @@ class Children:
                  run_dir: Path) -> None:
         self.cmds, self.env, self.run_dir = dict(cmds), dict(env), run_dir
         self._logs: list[IO[bytes]] = []
+        self.log_start: dict[str, int] = {}  # byte offset of this run's part of each log
         self.procs: dict[str, subprocess.Popen[bytes]] = {}
         for role in self.cmds:
             self.spawn(role)
@@ -96,9 +97,17 @@ class Children:
         """Start (or restart) the process of ``role``, its output appended to its log."""
         log = open(self.run_dir / f"{role}.log", "ab")  # noqa: SIM115 (closed in stop_all)
         self._logs.append(log)
+        self.log_start[role] = log.tell()
         self.procs[role] = subprocess.Popen(self.cmds[role], env=self.env, stdout=log,
                                             stderr=subprocess.STDOUT,
                                             stdin=subprocess.DEVNULL, start_new_session=True)
+
+    def reason(self, role: str) -> str:
+        """``": <the log line saying why>"`` for a node that ended ("" if its log is empty)."""
+        from lar_sim_node.io.run_folder import log_reason
+
+        line = log_reason(self.run_dir / f"{role}.log", self.log_start.get(role, 0))
+        return f": {line}" if line else ""
 
     def dead(self) -> list[tuple[str, int | None]]:
         """``(role, exit status)`` of every process that has ended."""

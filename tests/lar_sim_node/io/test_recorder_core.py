@@ -223,6 +223,25 @@ def test_header_policy_never_falls_back_to_wall_time() -> None:
     assert auto.stamp(7) == 7  # the fallback HEADER must not take
 
 
+def test_header_policy_bag_closed_before_any_clock_has_no_wall_stamp(tmp_path: Path) -> None:
+    """A lockstep run whose /clock never came (the plant died compiling): what the recorder
+    held is written at sim time 0, never at its wall-clock receive time."""
+    from lar_sim_node.io.bag import BagWriter, default_typestore, read_messages, serialize
+    from lar_sim_node.io.recording import Recording
+
+    STRING = "std_msgs/msg/String"
+    cdr = serialize(default_typestore().types[STRING]("ready"), STRING)
+    rec = Recording(BagWriter(tmp_path / "bag").open(), TopicFilter(), StampPolicy.HEADER)
+    rec.add_topic("/lar/x", STRING, [])
+    rec.add_topic("/lar/y", STRING, [])
+    wall = time.time_ns()
+    rec.on_message("/lar/x", STRING, cdr, receive_ns=wall, source_ns=wall - 5)
+    rec.on_message("/lar/y", STRING, cdr, receive_ns=wall)  # no send time either
+    rec.finish()
+    assert sorted((m.topic, m.t_ns) for m in read_messages(tmp_path / "bag")) == [
+        ("/lar/x", 0), ("/lar/y", 0)]
+
+
 def test_recorder_command_passes_the_metadata_file(tmp_path: Path) -> None:
     from lar_sim_node.io.recording import parse_recorder_args
 

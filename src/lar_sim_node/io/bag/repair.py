@@ -101,14 +101,27 @@ def repair_bag(path: str | Path) -> RepairReport:
         dropped, rebuilt = _repair_mcap(sfile)
         damaged = tuple(d.describe() for d in check_mcap(sfile).damaged)
     meta = path / "metadata.yaml"
-    wrote_meta = (rebuilt or not meta.is_file()) and not damaged
+    wrote_meta = rebuilt or not meta.is_file()
     if wrote_meta:
-        _write_metadata(path, sfile)
+        _write_metadata(path, sfile, from_summary=bool(damaged))
     if damaged:  # the readers refuse the damaged chunks: count from the chunk indexes
         return RepairReport(path, _indexed_messages(sfile), dropped, rebuilt, wrote_meta,
                             damaged)
     info = bag_info(path)
     return RepairReport(path, info.message_count, dropped, rebuilt, wrote_meta)
+
+
+def _summary_counts(sfile: Path, counts: dict[int, int]) -> tuple[dict[int, int], int, int]:
+    """Per-channel message counts and first/last log time [ns] from an MCAP summary."""
+    from mcap.reader import make_reader
+
+    with sfile.open("rb") as fh:
+        summary = make_reader(fh).get_summary()
+    stats = summary.statistics if summary is not None else None
+    if stats is None:
+        return counts, 2**63 - 1, 0
+    return ({cid: int(stats.channel_message_counts.get(cid, 0)) for cid in counts},
+            int(stats.message_start_time), int(stats.message_end_time))
 
 
 def _indexed_messages(sfile: Path) -> int:
@@ -392,8 +405,10 @@ def _custom_data(path: Path, sfile: Path) -> dict[str, str]:
             for k, v in values.items()}
 
 
-def _write_metadata(path: Path, sfile: Path) -> None:
-    """Write ``metadata.yaml`` (rosbag2 version 9) describing the storage file."""
+def _write_metadata(path: Path, sfile: Path, *, from_summary: bool = False) -> None:
+    """Write ``metadata.yaml`` (rosbag2 version 9) describing the storage file: counts and
+    times from reading every message, or (``from_summary``: damaged chunks the reader
+    refuses) from the MCAP summary's statistics."""
     from rosbags.rosbag2 import Reader, ReaderError
     from rosbags.rosbag2.metadata import dump_qos_v9
 
@@ -408,7 +423,9 @@ def _write_metadata(path: Path, sfile: Path) -> None:
         conns = list(reader.connections)
         counts = {c.id: 0 for c in conns}
         t_min, t_max = 2**63 - 1, 0
-        for conn, t_ns, _ in reader.messages():
+        if from_summary:
+            counts, t_min, t_max = _summary_counts(sfile, counts)
+        for conn, t_ns, _ in () if from_summary else reader.messages():
             counts[conn.id] += 1
             t_min, t_max = min(t_min, t_ns), max(t_max, t_ns)
     except (ReaderError, sqlite3.DatabaseError, struct.error, ValueError) as exc:
