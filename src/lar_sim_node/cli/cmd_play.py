@@ -15,11 +15,25 @@ from lar_sim_node.cli.args import check_domain, domain_id, nonnegative_float, po
 __all__ = ["register"]
 
 
+def _refuse_damaged(bag: Path) -> None:
+    """Raise :class:`~lar_sim_node.io.bag.BagCorruptError` (exit 1) naming the first
+    damaged chunk of an MCAP bag, so that playback never stops half-way through."""
+    from lar_sim_node.io.bag import BagCorruptError, check_mcap
+    from lar_sim_node.io.bag.storage import storage_file
+
+    sfile = storage_file(Path(bag))
+    damaged = check_mcap(sfile).damaged if sfile.suffix == ".mcap" else []
+    if damaged:
+        raise BagCorruptError(f"play: bag {bag} has {len(damaged)} damaged chunk(s), first "
+                              f"{damaged[0].describe()}; `lar bag info --check {bag}`")
+
+
 def _play(args: argparse.Namespace) -> int:
     from lar_sim_node.io.player import playback_options, schedule
 
-    # bag and topic errors before ROS starts
+    # bag and topic errors before ROS starts: types, then every chunk's CRC
     next(iter(schedule(args.bag, playback_options(args))), None)
+    _refuse_damaged(args.bag)
     check_domain(args.domain_id)
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     if args.domain_id is not None:

@@ -21,6 +21,7 @@ chunk by its index, file offset, time range and topics.
 
 from __future__ import annotations
 
+import mmap
 import os
 import struct
 import zlib
@@ -213,7 +214,7 @@ class _ChunkRef:
     channels: set[int] = field(default_factory=set)
 
 
-def _summary_chunks(data: bytes, summary_start: int) -> tuple[list[_ChunkRef], dict[int, str]]:
+def _summary_chunks(data: Any, summary_start: int) -> tuple[list[_ChunkRef], dict[int, str]]:
     """Chunk indexes and channel topics from the summary section."""
     import io
 
@@ -222,7 +223,7 @@ def _summary_chunks(data: bytes, summary_start: int) -> tuple[list[_ChunkRef], d
 
     refs: list[_ChunkRef] = []
     topics: dict[int, str] = {}
-    reader = StreamReader(io.BytesIO(data[summary_start:]), skip_magic=True)
+    reader = StreamReader(io.BytesIO(bytes(data[summary_start:])), skip_magic=True)
     for rec in reader.records:
         if isinstance(rec, Footer):
             break
@@ -317,10 +318,20 @@ def check_mcap(sfile: str | Path) -> McapCheck:
 
     The chunks are located through the summary's chunk indexes when the summary's CRC
     holds (so a damaged chunk header cannot hide later chunks), else by walking the data
-    section. Reads the whole file into memory once.
+    section. The file is memory-mapped (read once, not loaded whole).
     """
-    data = Path(sfile).read_bytes()
-    view = memoryview(data)
+    with Path(sfile).open("rb") as fh:
+        if os.fstat(fh.fileno()).st_size == 0:
+            return McapCheck(problems=["empty file"])
+        with mmap.mmap(fh.fileno(), 0, access=mmap.ACCESS_READ) as mm:
+            view = memoryview(mm)
+            try:
+                return _check(Path(sfile), mm, view)
+            finally:
+                view.release()
+
+
+def _check(sfile: Path, data: Any, view: memoryview) -> McapCheck:
     out = McapCheck()
     refs: list[_ChunkRef] = []
     topics: dict[int, str] = {}

@@ -94,6 +94,8 @@ def test_flipped_bytes_in_a_chunk_are_detected_and_the_chunk_named(tmp_path: Pat
     assert r.stderr.count("\n") == 1 and "chunk 17" in r.stderr
     r = lar("bag", "info", str(tmp_path / "b"))  # plain info reads every message: refused
     assert r.returncode == 1 and "chunk 17" in r.stderr and "Traceback" not in r.stderr
+    r = lar("play", str(tmp_path / "b"))  # refused before ROS starts, not half-way through
+    assert r.returncode == 1 and "chunk 17" in r.stderr and r.stderr.count("\n") == 1
     r = lar("bag", "repair", str(tmp_path / "b"))
     assert r.returncode == 1 and "healthy" not in r.stdout
     assert "damaged chunk 17" in r.stdout and "cannot be restored" in r.stderr
