@@ -43,6 +43,10 @@ def open_reader(path: str | Path) -> Any:
         raise BagPathError(f"bag {path} does not exist")
     if path.is_file() and path.suffix != ".mcap":
         raise BagFormatError(f"bag {path} is neither a rosbag2 folder nor an .mcap file")
+    if path.is_dir() and not (path / "metadata.yaml").is_file() and not any(
+            p.suffix in (".mcap", ".db3") for p in path.iterdir()):
+        raise BagFormatError(f"bag {path} is a folder but not a bag (no metadata.yaml, "
+                             "no .mcap or .db3 file)")
     if path.is_dir() and not (path / "metadata.yaml").is_file():
         raise BagCorruptError(
             f"bag {path} has no metadata.yaml (recorder killed?); run `lar bag repair {path}`"

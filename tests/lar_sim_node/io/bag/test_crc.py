@@ -184,3 +184,9 @@ def test_tiny_empty_and_foreign_files_are_one_line_exit_2(tmp_path: Path, conten
         r = lar(*argv)
         assert r.returncode == 2, r.stderr
         assert r.stderr.count("\n") == 1 and why in r.stderr and "Traceback" not in r.stderr
+
+
+def test_a_folder_that_is_no_bag_is_exit_2(tmp_path: Path) -> None:
+    (tmp_path / "empty").mkdir()
+    r = lar("bag", "info", str(tmp_path / "empty"))
+    assert r.returncode == 2 and "is a folder but not a bag" in r.stderr
