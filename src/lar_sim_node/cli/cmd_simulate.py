@@ -116,15 +116,17 @@ def run(args: argparse.Namespace) -> int:
         new_output_file(args.out, overwrite=args.overwrite)
     if args.run_dir is not None:
         output_folder(args.run_dir, "--run-dir")
+    run_dir = (args.run_dir or Path("runs") / f"{sc.name}-{time.strftime('%Y%m%d-%H%M%S')}")
+    if not args.no_plot or args.record is not None:  # the default folder, before the run
+        output_folder(run_dir, "--run-dir" if args.run_dir else "the run folder")
     if args.record is not None:
         if args.record == RECORD_IN_RUN_DIR:
             from lar_sim_node.io.run_folder import DEFAULT_BAG_NAME, default_run_dir
 
-            args.run_dir = args.run_dir or default_run_dir(sc.name)
-            args.record = Path(args.run_dir) / DEFAULT_BAG_NAME
+            args.run_dir = run_dir = args.run_dir or default_run_dir(sc.name)
+            args.record = Path(run_dir) / DEFAULT_BAG_NAME
         bag_output(args.record, "--record", overwrite=args.overwrite)
         replace_bag(args.record)  # --overwrite: after every check, before the run
-    run_dir = (args.run_dir or Path("runs") / f"{sc.name}-{time.strftime('%Y%m%d-%H%M%S')}")
     recorder = _bag_recorder(args, sc, controller, seed, duration, run_dir) \
         if args.record else None
     progress = Progress(duration, f"lar simulate {sc.name}")

@@ -47,14 +47,18 @@ def fresh_run_dir(base: str | Path) -> Path:
     """Create and return a new, empty run folder ``base`` (or ``base-2``, ``base-3``, ...
     when taken; atomic, so concurrent runs never share one)."""
     base = Path(base)
-    base.parent.mkdir(parents=True, exist_ok=True)
-    for k in range(1, 10_000):
-        path = base if k == 1 else base.with_name(f"{base.name}-{k}")
-        try:
-            path.mkdir()
-        except FileExistsError:
-            continue
-        return path
+    try:
+        base.parent.mkdir(parents=True, exist_ok=True)
+        for k in range(1, 10_000):
+            path = base if k == 1 else base.with_name(f"{base.name}-{k}")
+            try:
+                path.mkdir()
+            except FileExistsError:
+                continue
+            return path
+    except OSError as exc:
+        raise LarConfigError(f"cannot create the run folder {base} ({exc.strerror or exc}); "
+                             "give a writable --run-dir") from None
     raise LarConfigError(f"no free run folder name next to {base}")
 
 

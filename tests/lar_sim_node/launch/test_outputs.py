@@ -124,6 +124,9 @@ def test_taken_or_unwritable_outputs_are_refused_before_anything_starts(
         assert why in r.stderr and r.stderr.count("\n") == 1, (argv, r.stderr)
         assert time.monotonic() - t0 < 30  # refused up front, not after a run
     assert (taken / "bag.mcap").is_file()  # nothing replaced
+    for argv in (["run", "calm", "--duration", "1"], ["simulate", "calm", "--duration", "1"]):
+        r = _lar(*argv, cwd=Path("/proc"))  # the default run folder cannot be made here
+        assert r.returncode == 2 and "run folder" in r.stderr, (argv, r.stderr)
 
 
 def test_reused_run_dir_never_reports_the_earlier_run(main_job_twice: list[Path]) -> None:
