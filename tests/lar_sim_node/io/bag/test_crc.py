@@ -101,6 +101,21 @@ def test_flipped_bytes_in_a_chunk_are_detected_and_the_chunk_named(tmp_path: Pat
     assert "damaged chunk 17" in r.stdout and "cannot be restored" in r.stderr
 
 
+def test_damaged_summary_is_detected_and_the_chunks_still_verified(tmp_path: Path) -> None:
+    write_bag(tmp_path / "b", n=20)
+    sfile = tmp_path / "b" / "b.mcap"
+    data = bytearray(sfile.read_bytes())
+    summary_start = int.from_bytes(data[-8 - 29 + 9 : -8 - 29 + 17], "little")
+    at = summary_start + 40  # inside the first summary records (a schema)
+    data[at : at + 16] = bytes(b ^ 0xFF for b in data[at : at + 16])
+    sfile.write_bytes(bytes(data))
+    check = check_mcap(sfile)
+    assert check.summary_crc == "mismatch" and check.data_crc == "ok"
+    assert not check.ok and check.chunks == 20 and not check.damaged  # found by the walk
+    r = lar("bag", "info", "--check", str(tmp_path / "b"))
+    assert r.returncode == 1 and "summary CRC mismatch" in r.stderr
+
+
 def test_unfinished_bag_with_a_damaged_chunk_keeps_the_later_chunks(tmp_path: Path) -> None:
     """A killed recorder's bag with one damaged chunk: the repair keeps every chunk after
     it (nothing cut at the damage), indexes them and names the damaged one."""
