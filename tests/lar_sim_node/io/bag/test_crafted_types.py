@@ -49,6 +49,14 @@ def test_other_names_are_refused(name: str) -> None:
         ensure_type(default_typestore(), name)
 
 
+def test_the_users_own_packages_can_be_named(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv("LAR_MSG_PACKAGES", "rig_msgs, ../evil,Bad")
+    assert check_msg_type("rig_msgs/msg/Drive") == ("rig_msgs", "Drive")
+    for name in ("this/msg/Zen", "../evil/msg/X", "Bad/msg/X"):
+        with pytest.raises(UntrustedTypeError):
+            check_msg_type(name)
+
+
 def test_msg_class_imports_nothing_for_a_refused_name(tmp_path: Path) -> None:
     code = ("import sys\n"
             "from lar_msgs.convert import msg_class\n"
