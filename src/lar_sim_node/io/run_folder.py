@@ -106,7 +106,7 @@ def remove_bag_folder(path: str | Path, option: str = "--record") -> None:
 
 def log_reason(log: str | Path, start: int = 0, limit: int = 240) -> str | None:
     """The line of a node's log (from byte ``start``) that says why it ended: the last
-    line naming an error, else the last line; ``None`` for an empty log."""
+    line naming an error (``None`` if there is none, e.g. after a SIGKILL)."""
     try:
         with Path(log).open("rb") as fh:
             fh.seek(start)
@@ -114,9 +114,9 @@ def log_reason(log: str | Path, start: int = 0, limit: int = 240) -> str | None:
             text = fh.read().decode("utf-8", "replace")
     except OSError:
         return None
-    lines = [x.strip() for x in text.splitlines() if x.strip()]
-    if not lines:
+    errors = [x.strip() for x in text.splitlines()
+              if "error" in x.lower() or "exists already" in x or "Traceback" in x]
+    if not errors:
         return None
-    errors = [x for x in lines if "error" in x.lower() or "exists already" in x]
-    line = (errors or lines)[-1]
+    line = errors[-1]
     return line if len(line) <= limit else line[: limit - 3] + "..."

@@ -65,6 +65,9 @@ def test_log_reason_takes_the_last_error_line_of_this_run(tmp_path: Path) -> Non
         fh.write("[INFO] recording\n[ERROR] [lar_recorder]: bag b exists already\n[INFO] bye\n")
     assert log_reason(log, start) == "[ERROR] [lar_recorder]: bag b exists already"
     assert log_reason(tmp_path / "none.log") is None
+    quiet = tmp_path / "plant.log"
+    quiet.write_text("[INFO] ready: all endpoints matched\n")  # killed: nothing to quote
+    assert log_reason(quiet) is None
 
 
 def _simulate(*args: str, cwd: Path) -> subprocess.CompletedProcess[str]:
