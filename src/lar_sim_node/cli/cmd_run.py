@@ -86,7 +86,7 @@ def _bag_in_run_dir(args: argparse.Namespace, name: str) -> Path:
 def run(args: argparse.Namespace) -> int:
     """Run the graph; exit 0 when it completed, 1 when a node died, 130 on Ctrl-C."""
     from lar_sim_node.config.loader import resolve_scenario_path, scenario_from_args
-    from lar_sim_node.launch import LaunchOptions, node_command, prepare, run_graph
+    from lar_sim_node.launch import LaunchOptions, launch, node_command, prepare
 
     check_domain(args.domain_id, args.network)
     sc = scenario_from_args(args)  # every value checked before a process starts
@@ -97,8 +97,6 @@ def run(args: argparse.Namespace) -> int:
         if args.record == RECORD_IN_RUN_DIR:
             args.record = _bag_in_run_dir(args, sc.name)
         bag_output(args.record, "--record", overwrite=args.overwrite)
-        if not args.dry_run:
-            replace_bag(args.record)  # --overwrite: after every check, before any process
     progress = Progress(1.0, "lar run")
     scenario = resolve_scenario_path(args.scenario, args.config_dirs)  # --config-dir first
     opts = LaunchOptions(
@@ -109,12 +107,14 @@ def run(args: argparse.Namespace) -> int:
         respawn=args.respawn, gps_latency=args.gps_latency, by_hand=args.dry_run,
         progress=progress, controller_timeout_s=args.controller_timeout,
         foxglove=(args.foxglove_host, args.foxglove_port) if args.foxglove else None)
+    plan = prepare(opts)  # the last check (controller parameters): nothing started yet
     if args.dry_run:
-        plan = prepare(opts)
         for role in (*plan.roles, *(["foxglove"] if args.foxglove else [])):
             print(" ".join(node_command(role, plan.run_dir / "params.yaml")))
         return 0
-    out = run_graph(opts)
+    if args.record is not None:
+        replace_bag(args.record)  # --overwrite: after every check, before any process
+    out = launch(plan)
     progress.close()
     if not args.no_plot and out.result is not None and len(out.result.histories["t"]):
         from lar_sim_node.cli.cmd_plot import save_summary_png

@@ -126,7 +126,6 @@ def run(args: argparse.Namespace) -> int:
             args.run_dir = run_dir = args.run_dir or default_run_dir(sc.name)
             args.record = Path(run_dir) / DEFAULT_BAG_NAME
         bag_output(args.record, "--record", overwrite=args.overwrite)
-        replace_bag(args.record)  # --overwrite: after every check, before the run
     recorder = _bag_recorder(args, sc, controller, seed, duration, run_dir) \
         if args.record else None
     progress = Progress(duration, f"lar simulate {sc.name}")
@@ -194,6 +193,7 @@ def _bag_recorder(args: argparse.Namespace, sc: object, controller: str, seed: i
                                  overrides=tuple(args.overrides or ()),
                                  controller=controller, duration=duration, seed=seed,
                                  run_dir=run_dir, record=args.record))
+    replace_bag(args.record)  # --overwrite: after the last check (prepare), before the run
     prov = provenance_of(plan.scenario, producer="lar simulate",
                          overrides=tuple(args.overrides or ()), seed=seed,
                          controller=controller, duration_s=plan.duration, clock="in-process",
