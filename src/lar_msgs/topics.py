@@ -38,6 +38,7 @@ __all__ = [
     "GRAPH_READY",
     "GRAPH_START",
     "HEARTBEAT_CHECK",
+    "INPUT_CHECK",
     "JOINT_STATES",
     "LEASH_FORCE",
     "LOAD_CELLS",
@@ -82,8 +83,12 @@ DIAGNOSTICS = "/diagnostics"
 GRAPH_READY = "/lar/graph/ready"
 GRAPH_START = "/lar/graph/start"
 
-#: Check name of every node's 1 Hz OK heartbeat on ``/diagnostics`` (``"<role>: status"``).
+#: Check name of every node's 1 Hz heartbeat on ``/diagnostics`` (``"<role>: status"``):
+#: OK, or WARN once the node dropped malformed input (the counts in its values).
 HEARTBEAT_CHECK = "status"
+#: Check name of a node's report of dropped malformed input (``"<role>: input"``, WARN;
+#: values ``topic``, ``dropped`` (count so far), ``reason``; :mod:`lar_msgs.validate`).
+INPUT_CHECK = "input"
 
 
 @dataclass(frozen=True)

@@ -62,6 +62,7 @@ class ControllerNode(LarNode):
                                          log=self.get_logger().error)
         self.clock_t = 0.0
         self.pub(tp.COMMANDS)
+        self.door.expect.n_winches = len(W)  # load cells and drive batches: n tethers
         for topic, which in ((tp.GPS_PLATFORM, "platform"), (tp.GPS_AEROSTAT, "aerostat")):
             self.sub(topic, lambda m, w=which: self._put(self.inputs.fix, w, *cv.point_from_msg(m)))
         self.sub(tp.LOAD_CELLS, lambda m: self._put(self.inputs.cells,

@@ -16,7 +16,9 @@ is None, answer them with zeros. Answer every due tick with exactly one command,
 order: the drives pair the k-th command with tick k. Arrival order between topics is not
 guaranteed (they come from different processes), which is why the pairing is by stamp.
 The same rule as :class:`lar_controller.manager.TickInputs`, without the controller
-package.
+package. :meth:`LockstepTicks.put` checks each message first (:mod:`lar_msgs.validate`:
+finite values, ``n_winches`` values per tether, sane stamps) and drops a malformed one
+(returns False, counted in ``ticks.door.counter``), so your law never sees a NaN fix.
 
 Examples
 --------
@@ -32,6 +34,7 @@ In a node (``node`` an ``rclpy.node.Node``; see ``examples/my_controller.py``)::
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterable, Iterator, Sequence
 from typing import Any
 
@@ -44,6 +47,7 @@ from lar_msgs import convert as cv
 from lar_msgs import topics as tp
 from lar_msgs.inbox import Inbox, stamp_key
 from lar_msgs.ros.qos import to_rclpy
+from lar_msgs.validate import Door, Expect
 
 __all__ = ["LockstepTicks", "announce_ready"]
 
@@ -62,6 +66,8 @@ class LockstepTicks:
         ``/lar/winch/state``.
     fix_lag_s : float  Age of the fix a tick uses [s] (parameter ``gps_lag_s``).
     drive_rate_hz : float  Drive sample rate [Hz] (parameter ``drive_rate_hz``).
+    n_winches : int, optional  Tethers of the rig (``len(winch_positions) // 3``): load
+        cells and drive samples of another width are dropped (None: any width).
 
     Values handed out per topic: a fix or the leash force as a ``(3,)`` array [m] / [N];
     the load cells as ``(tether_tensions (n,), leash_tension)`` [N]; the drive sample as
@@ -69,13 +75,22 @@ class LockstepTicks:
     """
 
     def __init__(self, rate_hz: float, inputs: Sequence[str] = (tp.GPS_PLATFORM,), *,
-                 fix_lag_s: float = 0.0, drive_rate_hz: float = 500.0) -> None:
+                 fix_lag_s: float = 0.0, drive_rate_hz: float = 500.0,
+                 n_winches: int | None = None) -> None:
         unknown = [t for t in inputs if t not in _INPUTS]
         if unknown:
             raise ValueError(f"LockstepTicks: not a tick input: {unknown}; known: {_INPUTS}")
         self.rate, self.lag, self.drive_rate = float(rate_hz), float(fix_lag_s), drive_rate_hz
         self.inputs = tuple(t for t in inputs if t != tp.LOAD_CELLS)
         self.inbox = Inbox(self._expect, first=1)
+        #: the checks of :meth:`put`; ``door.counter`` counts what was dropped, per topic
+        self.door = Door(Expect(n_winches=n_winches), now=self._now)
+
+    def _now(self) -> float:
+        """The newest load-cell stamp (the plant's time as this node saw it) [s]; before
+        the first one any stamp passes (a node started late joins a running graph)."""
+        newest = self.inbox.newest(tp.LOAD_CELLS)
+        return math.inf if newest is None else newest * 1e-9
 
     def holding(self, m: int) -> bool:
         """True for a tick before the first fix (answer it with zeros)."""
@@ -91,13 +106,18 @@ class LockstepTicks:
                                else stamp_key(t))
         return want
 
-    def put(self, topic: str, msg: Any) -> None:
-        """File a message of ``topic`` under its stamp."""
+    def put(self, topic: str, msg: Any) -> bool:
+        """File a message of ``topic`` under its stamp; False (and counted) if it was
+        malformed and dropped."""
+        if topic not in _INPUTS:
+            raise ValueError(f"LockstepTicks: not a tick input: {topic!r}")
+        if not self.door.admit(topic, msg):
+            return False
         if topic == tp.WINCH_STATE:
             b = cv.winch_state_from_msg(msg)
             self.inbox.extend(topic, round(b.t0 * self.drive_rate),
                               zip(b.payout, b.payout_rate, strict=True))
-            return
+            return True
         if topic in _FIXES:
             t, value = cv.point_from_msg(msg)
         elif topic == tp.LEASH_FORCE:
@@ -105,9 +125,10 @@ class LockstepTicks:
         elif topic == tp.LOAD_CELLS:
             t, tensions, leash = cv.load_cells_from_msg(msg)
             value = (tensions, leash)
-        else:
+        else:  # pragma: no cover - excluded above
             raise ValueError(f"LockstepTicks: not a tick input: {topic!r}")
         self.inbox.put(topic, stamp_key(t), value)
+        return True
 
     def due(self) -> Iterator[tuple[float, dict[str, Any] | None]]:
         """Ticks now complete, in order: ``(t_m [s], {topic: value})``, None when holding.

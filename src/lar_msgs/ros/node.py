@@ -17,6 +17,15 @@ table's endpoints, the start signal and ``/diagnostics``.
 Shutdown: on SIGINT/SIGTERM rclpy raises ``ExternalShutdownException`` (or
 ``KeyboardInterrupt``) from spin; :func:`run_node` ends quietly, calls the node's
 ``close()`` and ``rclpy.try_shutdown()``. A node ends the run itself with ``done = True``.
+
+Inputs (:mod:`lar_msgs.validate`): every subscription made with :meth:`LarNode.sub`, and
+the handshake's, passes through the node's :class:`~lar_msgs.validate.Door`; a malformed
+message never reaches the callback. It is counted, logged and reported on
+``/diagnostics`` as ``"<role>: input"`` (WARN; the first drop per topic at once, then at
+most once a second with the count) and in the heartbeat (level WARN and the counts in
+its values once anything was dropped). An exception out of a callback is a bug, not an
+input: it is reported as ``"<role>: callback error"`` (ERROR) and re-raised, so the
+node ends with its traceback in its log and the launcher names it.
 """
 
 from __future__ import annotations
@@ -36,7 +45,15 @@ from rclpy.timer import Timer
 from lar_msgs import convert as cv
 from lar_msgs.inbox import ClockMode
 from lar_msgs.ros.qos import to_rclpy
-from lar_msgs.topics import DIAGNOSTICS, GRAPH_READY, GRAPH_START, HEARTBEAT_CHECK, TOPIC_BY_NAME
+from lar_msgs.topics import (
+    DIAGNOSTICS,
+    GRAPH_READY,
+    GRAPH_START,
+    HEARTBEAT_CHECK,
+    INPUT_CHECK,
+    TOPIC_BY_NAME,
+)
+from lar_msgs.validate import Door
 
 __all__ = ["DEFAULT_ROLES", "HEARTBEAT_S", "GraphNode", "LarNode", "make_executor", "run_node"]
 
@@ -72,10 +89,14 @@ class GraphNode(Node):
         self.role = role
         self._ready = False
         self.peers_ready: set[str] = set()
+        #: the checks of every input (set ``door.expect.n_winches`` before subscribing)
+        self.door = Door(now=lambda: self.get_clock().now().nanoseconds * 1e-9,
+                         on_drop=self._on_drop)
         ready = TOPIC_BY_NAME[GRAPH_READY]
         self._ready_pub = self.create_publisher(cv.msg_class(ready.msg_type), GRAPH_READY,
                                                 to_rclpy(ready.qos))
-        self.create_subscription(cv.msg_class(ready.msg_type), GRAPH_READY, self._on_ready,
+        self.create_subscription(cv.msg_class(ready.msg_type), GRAPH_READY,
+                                 self.door.wrap(GRAPH_READY, self._on_ready),
                                  to_rclpy(ready.qos))
 
     @property
@@ -93,6 +114,11 @@ class GraphNode(Node):
 
     def _on_ready(self, msg: Any) -> None:
         self.peers_ready.add(cv.string_from_msg(msg))
+
+    def _on_drop(self, topic: str) -> None:
+        """A malformed message of ``topic`` was dropped: log it (rate-limited)."""
+        if self.door.counter.due(topic):
+            self.get_logger().warning(self.door.counter.line(topic))
 
     def declare_parameter(self, name: str, value: Any = None, descriptor: Any = None,
                           ignore_override: bool = False) -> Any:
@@ -131,7 +157,8 @@ class LarNode(GraphNode):
             cv.msg_class(TOPIC_BY_NAME[DIAGNOSTICS].msg_type), DIAGNOSTICS,
             to_rclpy(TOPIC_BY_NAME[DIAGNOSTICS].qos))
         start = TOPIC_BY_NAME[GRAPH_START]
-        self.create_subscription(cv.msg_class(start.msg_type), GRAPH_START, self._on_start,
+        self.create_subscription(cv.msg_class(start.msg_type), GRAPH_START,
+                                 self.door.wrap(GRAPH_START, self._on_start),
                                  to_rclpy(start.qos))
         self._ready_timer = self.wall_timer(0.05, self._check_ready)
         self.wall_timer(HEARTBEAT_S, self._heartbeat)
@@ -145,9 +172,20 @@ class LarNode(GraphNode):
         return p
 
     def sub(self, name: str, callback: Callable[[Any], None]) -> Subscription:
-        """Subscription to table topic ``name`` with its QoS."""
+        """Subscription to table topic ``name`` with its QoS; ``callback`` gets only the
+        messages that pass the door's check (see the module docstring)."""
         row = TOPIC_BY_NAME[name]
-        s = self.create_subscription(cv.msg_class(row.msg_type), name, callback,
+        guarded = self.door.wrap(name, callback)
+
+        def call(msg: Any) -> None:
+            try:
+                guarded(msg)
+            except Exception as exc:  # a bug: reported, then the node ends with it
+                self._report(cv.DiagLevel.ERROR, "callback error",
+                             f"{type(exc).__name__} in the {name} callback: {exc}"[:500])
+                raise
+
+        s = self.create_subscription(cv.msg_class(row.msg_type), name, call,
                                      to_rclpy(row.qos))
         self._subs[name] = s
         return s
@@ -159,12 +197,43 @@ class LarNode(GraphNode):
                                tuple(values))
         self._diag_pub.publish(cv.diagnostics_to_msg(t, [status]))
 
+    def _report(self, level: cv.DiagLevel, check: str, message: str,
+                values: Sequence[tuple[str, str]] = ()) -> None:
+        """A status at the node's time (best effort: the context may be shutting down)."""
+        try:
+            self.diag(self.get_clock().now().nanoseconds * 1e-9, level, check, message,
+                      values)
+        except Exception:  # reporting must not hide the original error
+            self.get_logger().error(f"{check}: {message}")
+
+    def _on_drop(self, topic: str) -> None:
+        """A malformed message was dropped: ``"<role>: input"`` (rate-limited)."""
+        if self.door.counter.due(topic):
+            self._report_drops(topic)
+
+    def _report_drops(self, topic: str) -> None:
+        counter = self.door.counter
+        line = counter.line(topic)
+        self.get_logger().warning(line)
+        self._report(cv.DiagLevel.WARN, INPUT_CHECK, line[:1000],
+                     [("topic", topic), ("dropped", str(counter.counts()[topic])),
+                      ("reason", counter.topics[topic].reason[:500])])
+
     def _heartbeat(self) -> None:
-        """``/diagnostics`` at 1 Hz: ``"<role>: status"``, OK, with the node's state."""
+        """``/diagnostics`` at 1 Hz: ``"<role>: status"`` with the node's state; WARN and
+        the counts once malformed messages were dropped (unreported drops reported)."""
         state = "running" if self.started else ("ready" if self.ready else "waiting for peers")
         t = self.get_clock().now().nanoseconds * 1e-9  # sim time with use_sim_time
-        self.diag(t, cv.DiagLevel.OK, HEARTBEAT_CHECK, state,
-                  [("started", str(self.started)), ("sim_time_s", f"{t:.3f}")])
+        for topic in self.door.counter.pending():
+            self._report_drops(topic)
+        dropped = self.door.counter.counts()
+        level = cv.DiagLevel.WARN if dropped else cv.DiagLevel.OK
+        if dropped:
+            state += f", {sum(dropped.values())} malformed messages dropped"
+        self.diag(t, level, HEARTBEAT_CHECK, state,
+                  [("started", str(self.started)), ("sim_time_s", f"{t:.3f}"),
+                   ("dropped", str(sum(dropped.values()))),
+                   *((f"dropped {k}", str(v)) for k, v in dropped.items())])
 
     # ------------------------------------------------------------ handshake
     def _expected(self) -> tuple[dict[str, int], dict[str, int]]:

@@ -4,7 +4,9 @@ Every node publishes its role on ``/lar/graph/ready`` once its endpoints have ma
 (:mod:`lar_msgs.ros.node`); :class:`LauncherNode` collects the roles, publishes
 ``/lar/graph/start`` and, during the run, records ``/diagnostics`` as
 :class:`~lar_sim_node.sim.summary.Event` records and follows ``/clock``. It runs in a
-context of its own (Ctrl-C stays with the launcher).
+context of its own (Ctrl-C stays with the launcher). Its inputs pass the same checks as
+the nodes' (:mod:`lar_msgs.validate`); what the nodes report as dropped input
+(``"<role>: input"``, heartbeat counts) becomes :attr:`LauncherNode.dropped`.
 """
 
 from __future__ import annotations
@@ -13,7 +15,8 @@ import time
 from collections.abc import Callable, Mapping
 from typing import Any
 
-from lar_msgs.topics import HEARTBEAT_CHECK
+from lar_msgs.topics import HEARTBEAT_CHECK, INPUT_CHECK
+from lar_msgs.validate import Door
 from lar_sim_node.sim.summary import Event, EventLevel
 
 __all__ = ["LauncherNode"]
@@ -51,12 +54,16 @@ class LauncherNode:
         self.ready: set[str] = set()
         self.diagnostics: list[Event] = []
         self.heartbeats: dict[str, tuple[float, str]] = {}  # role → (monotonic s, state)
+        #: malformed messages dropped, per role and topic (the nodes' reports; the
+        #: launcher's own inputs under ``"launcher"``)
+        self.dropped: dict[str, dict[str, int]] = {}
         self.sim_t = 0.0
+        self.door = Door(now=lambda: self.sim_t, on_drop=self._on_drop)
 
         def sub(name: str, cb: Callable[[Any], None]) -> None:
             row = tp.TOPIC_BY_NAME[name]
-            self.node.create_subscription(cv.msg_class(row.msg_type), name, cb,
-                                          to_rclpy(row.qos))
+            self.node.create_subscription(cv.msg_class(row.msg_type), name,
+                                          self.door.wrap(name, cb), to_rclpy(row.qos))
 
         sub(tp.GRAPH_READY, lambda m: self.ready.add(cv.string_from_msg(m)))
         sub(tp.DIAGNOSTICS, self._on_diag)
@@ -65,13 +72,42 @@ class LauncherNode:
         self.start_pub = self.node.create_publisher(cv.msg_class(start.msg_type),
                                                     tp.GRAPH_START, to_rclpy(start.qos))
 
+    def _on_drop(self, topic: str) -> None:
+        self.dropped.setdefault("launcher", {})[topic] = self.door.counter.counts()[topic]
+        if self.door.counter.due(topic):
+            line = self.door.counter.line(topic)
+            self.diagnostics.append(Event(self.sim_t, EventLevel.WARN,
+                                          f"launcher: {INPUT_CHECK}", line))
+
+    def _count_dropped(self, role: str, topic: str, count: str) -> bool:
+        """Note a node's drop count; True if it is the first report of that topic."""
+        try:
+            n = int(count)
+        except ValueError:
+            return False
+        seen = self.dropped.setdefault(role, {})
+        first = topic not in seen
+        seen[topic] = max(seen.get(topic, 0), n)
+        return first
+
     def _on_diag(self, msg: Any) -> None:
-        """Events into :attr:`diagnostics`; the nodes' 1 Hz OK heartbeats
-        (``"<role>: status"``) only into :attr:`heartbeats` (newest per node)."""
+        """Events into :attr:`diagnostics`; the nodes' 1 Hz heartbeats
+        (``"<role>: status"``) only into :attr:`heartbeats` (newest per node); dropped
+        input (``"<role>: input"`` and the heartbeats' counts) into :attr:`dropped`, the
+        first report per node and topic also into :attr:`diagnostics`."""
         t, statuses = self.cv.diagnostics_from_msg(msg)
         for s in statuses:
-            if s.level == 0 and s.name.endswith(f": {HEARTBEAT_CHECK}"):
-                self.heartbeats[s.name.split(":", 1)[0]] = (time.monotonic(), s.message)
+            role = s.name.split(":", 1)[0]
+            values = dict(s.values)
+            if s.name.endswith(f": {HEARTBEAT_CHECK}"):
+                self.heartbeats[role] = (time.monotonic(), s.message)
+                for key, v in values.items():
+                    if key.startswith("dropped "):
+                        self._count_dropped(role, key.removeprefix("dropped "), v)
+            elif s.name.endswith(f": {INPUT_CHECK}") and "topic" in values:
+                if self._count_dropped(role, values["topic"], values.get("dropped", "")):
+                    self.diagnostics.append(Event(t, EventLevel(int(s.level)), s.name,
+                                                  s.message))
             else:
                 self.diagnostics.append(Event(t, EventLevel(int(s.level)), s.name, s.message))
 

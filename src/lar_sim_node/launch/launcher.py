@@ -201,6 +201,7 @@ def _launch(plan: Plan) -> GraphRun:
     result = collect(plan, graph.diagnostics)
     summary = graph_summary(plan, result, graph.diagnostics, codes, dead, env)
     summary["respawns"] = respawns
+    summary["dropped_messages"] = {r: dict(c) for r, c in sorted(graph.dropped.items())}
     return GraphRun(plan, result, summary, codes, dead, graph.diagnostics, message)
 
 

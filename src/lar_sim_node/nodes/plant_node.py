@@ -49,6 +49,7 @@ class PlantNode(LarNode):
                      tp.TRUTH_PLATFORM_TWIST, tp.TRUTH_AEROSTAT_TWIST, tp.LOAD_CELLS,
                      tp.LEASH_FORCE, tp.WIND_PLATFORM):
             self.pub(name)
+        self.door.expect.n_winches = self.sc.geometry.n_tethers  # drive batches: (k, n)
         self.sub(tp.WINCH_STATE, self._on_winch)
         self.get_logger().info(f"scenario {self.sc.name}, seed {self.seed}, {self.core.T} s, "
                                f"clock {self.clock.value}")

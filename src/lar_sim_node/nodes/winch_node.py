@@ -43,6 +43,7 @@ class WinchNode(LarNode):
         self.pub(tp.JOINT_STATES)
         self.drive_rate = float(sc.winch.rate_hz)
         self.js_rate = float(tp.TOPIC_BY_NAME[tp.JOINT_STATES].rate_hz or 100.0)
+        self.door.expect.n_winches = sc.geometry.n_tethers  # commands: one per drive
         self.sub(tp.COMMANDS, self._on_command)
         self.sub(tp.CLOCK, self._on_clock)
         self.wall_timer(0.05 if self.clock is ClockMode.LOCKSTEP else batch_s, self._on_timer)
