@@ -46,6 +46,7 @@ from lar_msgs import convert as cv
 from lar_msgs.inbox import ClockMode
 from lar_msgs.ros.qos import to_rclpy
 from lar_msgs.topics import (
+    CLOCK,
     DIAGNOSTICS,
     GRAPH_READY,
     GRAPH_START,
@@ -92,6 +93,7 @@ class GraphNode(Node):
         #: the checks of every input (set ``door.expect.n_winches`` before subscribing)
         self.door = Door(now=lambda: self.get_clock().now().nanoseconds * 1e-9,
                          on_drop=self._on_drop)
+        self._guard_time_source()
         ready = TOPIC_BY_NAME[GRAPH_READY]
         self._ready_pub = self.create_publisher(cv.msg_class(ready.msg_type), GRAPH_READY,
                                                 to_rclpy(ready.qos))
@@ -114,6 +116,23 @@ class GraphNode(Node):
 
     def _on_ready(self, msg: Any) -> None:
         self.peers_ready.add(cv.string_from_msg(msg))
+
+    def _guard_time_source(self) -> None:
+        """Put rclpy's own ``/clock`` subscription (``use_sim_time``) behind the door.
+
+        rclpy's time source converts every ``/clock`` unchecked and raises on a negative
+        one, which ends the node; here it is re-created, same QoS, behind the ``/clock``
+        check (the one node attribute of rclpy this touches: ``_time_source``)."""
+        ts = getattr(self, "_time_source", None)
+        old = getattr(ts, "_clock_sub", None)
+        if ts is None or old is None:
+            return
+        qos = old.qos_profile
+        self.destroy_subscription(old)
+        self._time_sub: Subscription | None = self.create_subscription(
+            cv.msg_class(TOPIC_BY_NAME[CLOCK].msg_type), CLOCK,
+            self.door.wrap(CLOCK, ts.clock_callback), qos)
+        ts._clock_sub = self._time_sub
 
     def _on_drop(self, topic: str) -> None:
         """A malformed message of ``topic`` was dropped: log it (rate-limited)."""
@@ -175,6 +194,15 @@ class LarNode(GraphNode):
         """Subscription to table topic ``name`` with its QoS; ``callback`` gets only the
         messages that pass the door's check (see the module docstring)."""
         row = TOPIC_BY_NAME[name]
+        time_sub = getattr(self, "_time_sub", None)
+        if name == CLOCK and time_sub is not None:
+            # one /clock subscription: ours also feeds rclpy's time source (each drop
+            # counted once)
+            feed, own = self._time_source.clock_callback, callback
+
+            def callback(msg: Any) -> None:
+                feed(msg)
+                own(msg)
         guarded = self.door.wrap(name, callback)
 
         def call(msg: Any) -> None:
@@ -187,6 +215,9 @@ class LarNode(GraphNode):
 
         s = self.create_subscription(cv.msg_class(row.msg_type), name, call,
                                      to_rclpy(row.qos))
+        if name == CLOCK and time_sub is not None:
+            self.destroy_subscription(time_sub)
+            self._time_sub = self._time_source._clock_sub = s
         self._subs[name] = s
         return s
 

@@ -11,6 +11,7 @@ the nodes' (:mod:`lar_msgs.validate`); what the nodes report as dropped input
 
 from __future__ import annotations
 
+import logging
 import time
 from collections.abc import Callable, Mapping
 from typing import Any
@@ -20,6 +21,8 @@ from lar_msgs.validate import Door
 from lar_sim_node.sim.summary import Event, EventLevel
 
 __all__ = ["LauncherNode"]
+
+log = logging.getLogger(__name__)
 
 
 class LauncherNode:
@@ -57,6 +60,7 @@ class LauncherNode:
         #: malformed messages dropped, per role and topic (the nodes' reports; the
         #: launcher's own inputs under ``"launcher"``)
         self.dropped: dict[str, dict[str, int]] = {}
+        self._input_events: set[tuple[str, str]] = set()  # (role, topic) in diagnostics
         self.sim_t = 0.0
         self.door = Door(now=lambda: self.sim_t, on_drop=self._on_drop)
 
@@ -73,22 +77,24 @@ class LauncherNode:
                                                     tp.GRAPH_START, to_rclpy(start.qos))
 
     def _on_drop(self, topic: str) -> None:
-        self.dropped.setdefault("launcher", {})[topic] = self.door.counter.counts()[topic]
-        if self.door.counter.due(topic):
+        """One of the launcher's own inputs was malformed: counted; the first per topic
+        is also an event (logged once)."""
+        mine = self.dropped.setdefault("launcher", {})
+        if topic not in mine:
             line = self.door.counter.line(topic)
+            log.warning("lar run: %s", line)
             self.diagnostics.append(Event(self.sim_t, EventLevel.WARN,
                                           f"launcher: {INPUT_CHECK}", line))
+        mine[topic] = self.door.counter.counts()[topic]
 
-    def _count_dropped(self, role: str, topic: str, count: str) -> bool:
-        """Note a node's drop count; True if it is the first report of that topic."""
+    def _count_dropped(self, role: str, topic: str, count: str) -> None:
+        """Note a node's drop count of ``topic`` (the largest seen)."""
         try:
             n = int(count)
         except ValueError:
-            return False
+            return
         seen = self.dropped.setdefault(role, {})
-        first = topic not in seen
         seen[topic] = max(seen.get(topic, 0), n)
-        return first
 
     def _on_diag(self, msg: Any) -> None:
         """Events into :attr:`diagnostics`; the nodes' 1 Hz heartbeats
@@ -105,7 +111,9 @@ class LauncherNode:
                     if key.startswith("dropped "):
                         self._count_dropped(role, key.removeprefix("dropped "), v)
             elif s.name.endswith(f": {INPUT_CHECK}") and "topic" in values:
-                if self._count_dropped(role, values["topic"], values.get("dropped", "")):
+                self._count_dropped(role, values["topic"], values.get("dropped", ""))
+                if (role, values["topic"]) not in self._input_events:
+                    self._input_events.add((role, values["topic"]))
                     self.diagnostics.append(Event(t, EventLevel(int(s.level)), s.name,
                                                   s.message))
             else:
