@@ -35,7 +35,8 @@ class MyController(Node):
         self.dt = 1.0 / p("rate_hz", 10.0)
         self.realtime = p("clock", "lockstep") == "realtime"
         p("kp", K_P)
-        self.ticks = LockstepTicks(1.0 / self.dt, fix_lag_s=p("gps_lag_s", 0.0))
+        self.ticks = LockstepTicks(1.0 / self.dt, fix_lag_s=p("gps_lag_s", 0.0),
+                                   n_winches=len(self.W))  # malformed input is dropped
         self.u, self.offset = np.zeros(len(self.W)), None
         self.pub = self.create_publisher(Float64MultiArray, "/lar/winch/commands", QOS)
         subs = [self.create_subscription(PointStamped, "/lar/gps/platform",

@@ -53,3 +53,21 @@ def test_a_late_node_joins_at_the_newest_tick() -> None:
 def test_unknown_input_is_refused() -> None:
     with pytest.raises(ValueError, match="not a tick input"):
         LockstepTicks(10.0, ("/lar/truth/platform",))
+
+
+def test_malformed_inputs_are_dropped_and_counted() -> None:
+    ticks = LockstepTicks(10.0, (tp.GPS_PLATFORM, tp.WINCH_STATE), n_winches=3)
+    assert ticks.put(tp.LOAD_CELLS, _cells(0.1))
+    assert not ticks.put(tp.GPS_PLATFORM, cv.point_to_msg(0.1, np.array([np.nan, 0, 0])))
+    assert not ticks.put(tp.LOAD_CELLS, cv.load_cells_to_msg(0.2, np.ones(4), 1.0))
+    assert not ticks.put(tp.LOAD_CELLS, _cells(1e6))  # would make the ticks skip ahead
+    assert not ticks.put(tp.WINCH_STATE, cv.winch_state_to_msg(0.1, np.zeros((2, 2)),
+                                                               np.zeros((2, 2))))
+    assert ticks.door.counter.counts() == {tp.GPS_PLATFORM: 1, tp.LOAD_CELLS: 2,
+                                           tp.WINCH_STATE: 1}
+    assert ticks.put(tp.GPS_PLATFORM, cv.point_to_msg(0.1, np.ones(3)))
+    assert ticks.put(tp.WINCH_STATE, cv.winch_state_to_msg(0.1, np.ones((1, 3)),
+                                                           np.zeros((1, 3))))
+    (t, got), = ticks.due()
+    assert t == pytest.approx(0.1) and got is not None
+    np.testing.assert_array_equal(got[tp.GPS_PLATFORM], np.ones(3))
