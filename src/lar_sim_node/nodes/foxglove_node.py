@@ -106,17 +106,21 @@ class FoxgloveNode(GraphNode):
         """One message, then whatever else is queued on *every* subscription: a lockstep
         window arrives as a burst on all topics, and one executor wake-up per message
         (a wait set rebuilt each time) would cost the bridge ~10× more CPU."""
-        self.core.on_message(topic, data)
+        self._take(topic, data)
         for _ in range(DRAIN_ROUNDS):
             taken = 0
             for name, sub in self.subs.items():
                 with sub.handle:
                     msg = sub.handle.take_message(sub.msg_type, True)
                 if msg is not None:
-                    self.core.on_message(name, msg[0])
+                    self._take(name, msg[0])
                     taken += 1
             if not taken:
                 return
+
+    def _take(self, topic: str, data: bytes) -> None:
+        if not self.core.on_message(topic, data) and self.core.dropped.due(topic):
+            self.get_logger().warning(self.core.dropped.line(topic))  # malformed: skipped
 
     def _check_ready(self) -> None:
         if all(self.subs[n].get_publisher_count() > 0 for n in self._wanted):
@@ -129,7 +133,8 @@ class FoxgloveNode(GraphNode):
 
     def close(self) -> None:
         """Stop the WebSocket server."""
-        self.get_logger().info(f"forwarded {sum(self.core.counts.values())} messages, "
+        self.get_logger().info(f"forwarded {sum(self.core.counts.values())} messages "
+                               f"({self.core.dropped.total} malformed dropped), "
                                f"{time.process_time():.2f} s CPU")
         self.server.close()
 

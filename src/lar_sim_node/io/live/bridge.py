@@ -14,6 +14,11 @@ window, and plots would show steps), the latest ``/clock`` for header-less types
 ``scene_period`` of sim time (10 Hz) it draws the scene from the truth poses: ``/tf``,
 ``/lar/scene`` (tethers as straight chords winch → platform: the node positions are on
 no topic) and the location fixes.
+
+Malformed input (the bridge never deserialises, so it checks what its decoders read): a
+negative stamp or ``/clock``, a truth batch of an odd number of poses or with a
+non-finite platform position is dropped and counted in :attr:`BridgeCore.dropped`
+(:class:`lar_msgs.validate.DropCounter`), never forwarded and never fatal.
 """
 
 from __future__ import annotations
@@ -23,6 +28,7 @@ import struct
 import numpy as np
 
 from lar_msgs import topics as tp
+from lar_msgs.validate import DropCounter, MalformedMessageError
 from lar_sim_node.io import scene as sc
 from lar_sim_node.io.bag.storage import default_typestore
 from lar_sim_node.io.live.server import LIVE_TOPICS, LiveServer
@@ -108,25 +114,52 @@ class BridgeCore:
         self.platform: np.ndarray | None = None
         self.counts: dict[str, int] = {}
         self.stamped = {t for t, m in LIVE_TOPICS.items() if has_header(m)}
+        #: malformed messages dropped, per topic (see the module docstring)
+        self.dropped = DropCounter()
 
-    def on_message(self, topic: str, data: bytes) -> None:
-        """One serialized message of ``topic`` as the graph carried it."""
+    def on_message(self, topic: str, data: bytes) -> bool:
+        """One serialized message of ``topic`` as the graph carried it; False if it
+        was malformed (dropped and counted)."""
         self.counts[topic] = self.counts.get(topic, 0) + 1
+        try:
+            self._forward(topic, data)
+        except MalformedMessageError as exc:
+            self.dropped.drop(topic, str(exc))
+            return False
+        return True
+
+    def _forward(self, topic: str, data: bytes) -> None:
         if topic == tp.CLOCK:
-            self.t_ns = clock_cdr_ns(data)
+            t_ns = clock_cdr_ns(data)
+            if t_ns < 0:
+                raise MalformedMessageError(f"clock: negative ({t_ns} ns)")
+            self.t_ns = t_ns
             self.server.broadcast_time(self.t_ns)
         if topic == tp.TRUTH_BATCH:
             self.on_batch(data)
             return
-        self.server.log_cdr(topic, data,
-                            header_stamp_ns(data) if topic in self.stamped else self.t_ns)
+        t_ns = header_stamp_ns(data) if topic in self.stamped else self.t_ns
+        if t_ns < 0:
+            raise MalformedMessageError(f"stamp: negative ({t_ns} ns)")
+        self.server.log_cdr(topic, data, t_ns)
 
     def on_batch(self, data: bytes) -> None:
         """A window's truth: each sample's two pose channels (log time = its stamp), and
         the scene at the samples that cross a ``scene_period`` boundary (as the per-sample
         topics did: platform first, then the aerostat)."""
         log = self.server.log_cdr
-        for t, platform, aerostat, a in poses_from_batch_cdr(data, self.truth_period_ns):
+        try:
+            samples = poses_from_batch_cdr(data, self.truth_period_ns)
+        except ValueError as exc:  # odd pose count
+            raise MalformedMessageError(str(exc)) from None
+        if not samples:
+            raise MalformedMessageError("truth batch: no poses")
+        if samples[0][0] < 0:
+            raise MalformedMessageError(f"truth batch: negative stamp ({samples[0][0]} ns)")
+        for _t, platform, _a, _q in samples:
+            if not np.all(np.isfinite(np.frombuffer(platform, "<f8", 3, len(platform) - 56))):
+                raise MalformedMessageError("truth batch: platform position not finite")
+        for t, platform, aerostat, a in samples:
             log(tp.TRUTH_PLATFORM, platform, t)
             log(tp.TRUTH_AEROSTAT, aerostat, t)
             if t >= self.next_scene_ns:

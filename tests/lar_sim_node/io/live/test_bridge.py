@@ -117,6 +117,32 @@ def test_core_emits_truth_channels_and_10_hz_scene_from_batches() -> None:
     assert tp.TRUTH_PLATFORM in LIVE_TOPICS and tp.TRUTH_PLATFORM_TWIST not in LIVE_TOPICS
 
 
+def test_core_drops_malformed_input_and_goes_on() -> None:
+    sink = _Sink()
+    core = BridgeCore(sink, np.zeros((3, 3)), truth_period=0.01)  # type: ignore[arg-type]
+    good, _ = _batch(10_000_000, "lar_world", 2)
+    nan = _T("geometry_msgs/msg/PoseArray")(header=_header(0, "lar_world"), poses=[
+        _pose([float("nan"), 0.0, 0.0], [0.0, 0.0, 0.0, 1.0]), _pose([0.0] * 3, [0.0] * 4)])
+    odd = _T("geometry_msgs/msg/PoseArray")(header=_header(0, "lar_world"),
+                                            poses=[_pose([0.0] * 3, [0.0, 0.0, 0.0, 1.0])])
+    empty = _T("geometry_msgs/msg/PoseArray")(header=_header(0, "lar_world"), poses=[])
+    neg = _T("geometry_msgs/msg/PointStamped")(
+        header=_T("std_msgs/msg/Header")(stamp=_T("builtin_interfaces/msg/Time")(
+            sec=-3, nanosec=0), frame_id="lar_world"),
+        point=_T("geometry_msgs/msg/Point")(x=0.0, y=0.0, z=0.0))
+    clock = _T("rosgraph_msgs/msg/Clock")(clock=_T("builtin_interfaces/msg/Time")(
+        sec=-1, nanosec=0))
+    for msg, why in ((nan, "not finite"), (odd, "pairs"), (empty, "")):
+        assert not core.on_message(tp.TRUTH_BATCH, serialize(msg, "geometry_msgs/msg/PoseArray"))
+        assert why in core.dropped.line(tp.TRUTH_BATCH)
+    assert not core.on_message(tp.GPS_PLATFORM, serialize(neg, "geometry_msgs/msg/PointStamped"))
+    assert not core.on_message(tp.CLOCK, serialize(clock, "rosgraph_msgs/msg/Clock"))
+    assert sink.logged == [] and core.t_ns == 0
+    assert core.dropped.counts() == {tp.TRUTH_BATCH: 3, tp.GPS_PLATFORM: 1, tp.CLOCK: 1}
+    assert core.on_message(tp.TRUTH_BATCH, good)  # and the good ones still go through
+    assert [x[0] for x in sink.logged] == [tp.TRUTH_PLATFORM, tp.TRUTH_AEROSTAT] * 2
+
+
 def test_busy_port_is_a_user_error() -> None:
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
