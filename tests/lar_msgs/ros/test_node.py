@@ -25,7 +25,7 @@ pytestmark = pytest.mark.ros
 def node() -> Iterator[Any]:
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     ctx = rclpy.Context()
-    rclpy.init(context=ctx, domain_id=int(os.environ.get("LAR_TEST_DOMAIN_ID") or 0) or None)
+    rclpy.init(context=ctx, domain_id=int(os.environ.get("ROS_DOMAIN_ID") or 0) or None)
     n = LarNode("winch", context=ctx, start_parameter_services=False,
                 parameter_overrides=[Parameter("use_sim_time", value=True)])
     n.door.expect.n_winches = 3

@@ -26,8 +26,8 @@ ROLES = ("plant", "gps", "winch", "controller")
 
 
 def _domain() -> int:
-    """A fresh domain (``LAR_TEST_DOMAIN_ID`` pins one, for a machine shared by runs)."""
-    return int(os.environ.get("LAR_TEST_DOMAIN_ID") or fresh_domain_id())
+    """The environment's ``ROS_DOMAIN_ID`` (as the other graph tests), else a fresh one."""
+    return int(os.environ.get("ROS_DOMAIN_ID") or fresh_domain_id())
 
 
 def _expected_drops() -> dict[str, set[str]]:
