@@ -7,6 +7,14 @@ the first ``/clock`` decides their stamp, periodic flushes of the
 :class:`~lar_sim_node.io.bag.BagWriter`, and the rig's ``/tf`` and 3D markers derived
 from the recorded truth (:class:`~lar_sim_node.io.scene_msgs.SceneDeriver`), so a bag
 replayed in Foxglove shows the rig.
+
+Malformed input: the bag records what the wire carried, bytes unchanged, malformed
+messages included. Only what would break the bag or its timing is refused as a log time:
+a negative stamp or ``/clock``, or one more than :data:`STAMP_AHEAD_NS` past the sim
+time known. Such a message is still written, at the current sim time, does not move the
+stamper, and is counted in :attr:`Recording.malformed` (the node logs it; ``--stats``
+has the counts); a truth message the scene deriver cannot read is recorded without its
+derived scene.
 """
 
 from __future__ import annotations
@@ -14,10 +22,12 @@ from __future__ import annotations
 import argparse
 import bisect
 import json
+import struct
 from collections.abc import Collection, Sequence
 from pathlib import Path
 
 from lar_msgs.topics import CLOCK, TOPIC_BY_NAME, TRUTH_BATCH
+from lar_msgs.validate import DropCounter
 from lar_sim_node.io.bag import BagWriter, StorageFormat
 from lar_sim_node.io.recorder import (
     Stamper,
@@ -28,7 +38,11 @@ from lar_sim_node.io.recorder import (
 )
 from lar_sim_node.io.scene_msgs import SceneDeriver
 
-__all__ = ["Recording", "clock_cdr_ns", "parse_recorder_args", "ready_topics"]
+__all__ = ["STAMP_AHEAD_NS", "Recording", "clock_cdr_ns", "parse_recorder_args",
+           "ready_topics"]
+
+#: How far a stamp may lead the sim time known and still be a log time [ns] (60 s).
+STAMP_AHEAD_NS = 60 * 1_000_000_000
 
 
 def clock_cdr_ns(data: bytes) -> int:
@@ -73,6 +87,47 @@ class Recording:
         self._held_src: list[tuple[int, str, str, int, bytes]] = []
         self._clock_src: list[int] = []
         self._clock_sim: list[int] = []
+        #: messages whose stamp could not be a log time (recorded at the current sim
+        #: time instead) or whose truth the scene could not read, per topic
+        self.malformed = DropCounter()
+
+    def _insane(self, t_ns: int) -> str | None:
+        """Why stamp ``t_ns`` cannot be a log time (negative, or more than
+        :data:`STAMP_AHEAD_NS` past the sim time known), None if it can."""
+        ref = self.stamper.sim_ns
+        if t_ns < 0:
+            return f"stamp: negative ({t_ns} ns)"
+        if ref is not None and t_ns > ref + STAMP_AHEAD_NS:
+            return (f"stamp {t_ns * 1e-9:.3f} s is more than {STAMP_AHEAD_NS * 1e-9:g} s "
+                    f"ahead of {ref * 1e-9:.3f} s")
+        return None
+
+    def _sane(self, topic: str, t_ns: int) -> bool:
+        """True if ``t_ns`` can be a log time, else counted as malformed."""
+        why = self._insane(t_ns)
+        if why is not None:
+            self.malformed.drop(topic, why)
+        return why is None
+
+    def malformed_line(self, topic: str) -> str:
+        """``"3 malformed messages on /t (recorded as received): <last reason>"``."""
+        d = self.malformed.topics[topic]
+        return (f"{d.count} malformed message{'s' if d.count != 1 else ''} on {topic} "
+                f"(recorded as received): {d.reason}")
+
+    def _derive(self, topic: str, data: bytes) -> list[tuple[str, str, int, bytes]]:
+        """The scene messages derived from ``data`` ([] if its truth cannot be read)."""
+        if self.scene is None:
+            return []
+        try:
+            out = list(self.scene.on_message(topic, data))
+            why = next((w for d in out if (w := self._insane(d[2])) is not None), None)
+        except (ValueError, struct.error) as exc:  # a malformed truth message's bytes
+            why = str(exc)
+        if why is not None:
+            self.malformed.drop(topic, f"no scene derived: {why}")
+            return []
+        return out
 
     @classmethod
     def open(cls, args: argparse.Namespace) -> Recording:
@@ -90,7 +145,8 @@ class Recording:
     def write_stats(self, path: Path, bag: Path) -> None:
         """Write the message counts as JSON (``--stats``)."""
         path.write_text(json.dumps({"bag": str(bag), "messages": self.writer.counts,
-                                    "total": self.writer.message_count}))
+                                    "total": self.writer.message_count,
+                                    "malformed": self.malformed.counts()}))
 
     def add_topic(self, topic: str, msgtype: str, offered: Sequence[object]) -> None:
         """Open the bag connection of ``topic`` with the publishers' ``offered`` QoS."""
@@ -107,17 +163,16 @@ class Recording:
                    source_ns: int | None = None) -> None:
         """Stamp and write (or hold) one serialized message received at ``receive_ns``
         [ns, wall], sent at ``source_ns`` [ns, the publisher's wall clock; optional]."""
-        if self.scene is not None:
-            for d_topic, d_type, t_ns, d in self.scene.on_message(topic, data):
-                if (d_topic, d_type) not in self._derived:
-                    self.writer.add_topic(d_topic, d_type, [])
-                    self._derived.add((d_topic, d_type))
-                self.writer.write(d_topic, d_type, t_ns, d)
+        for d_topic, d_type, t_ns, d in self._derive(topic, data):
+            if (d_topic, d_type) not in self._derived:
+                self.writer.add_topic(d_topic, d_type, [])
+                self._derived.add((d_topic, d_type))
+            self.writer.write(d_topic, d_type, t_ns, d)
         if self._use_header:
             self._on_message_header(topic, msgtype, data, receive_ns, source_ns)
             return
-        if topic == CLOCK:
-            self.stamper.on_clock(clock_cdr_ns(data))
+        if topic == CLOCK and self._sane(topic, c_ns := clock_cdr_ns(data)):
+            self.stamper.on_clock(c_ns)
         t_ns = self.stamper.stamp(receive_ns)
         if t_ns is None:
             self._held.append((topic, msgtype, receive_ns, data))
@@ -135,6 +190,9 @@ class Recording:
         topics in); without a send time, the latest sim time known."""
         if msgtype in self._header_types or topic == CLOCK:
             t_ns = header_stamp_ns(data) if topic != CLOCK else clock_cdr_ns(data)
+            if not self._sane(topic, t_ns):  # recorded all the same, at the sim time known
+                self.writer.write(topic, msgtype, self.stamper.sim_ns or 0, data)
+                return
             self.stamper.on_clock(t_ns)
             if topic == CLOCK and source_ns is not None:
                 self._clock_src.append(source_ns)

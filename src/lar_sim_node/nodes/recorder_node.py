@@ -102,6 +102,8 @@ class RecorderNode(GraphNode):
             self.rec.stamper.keep_waiting()
         if self.error is None:
             self._guard(self.rec.housekeeping, time.time_ns())
+        for topic in [t for t in self.rec.malformed.topics if self.rec.malformed.due(t)]:
+            self.get_logger().warning(self.rec.malformed_line(topic))  # at most 1/s each
 
     def _guard(self, fn: Any, *args: Any) -> None:
         """Call ``fn``; a bag error ends the node (exit 1)."""

@@ -229,3 +229,47 @@ def test_recorder_command_passes_the_metadata_file(tmp_path: Path) -> None:
     cmd = recorder_command(tmp_path / "bag", stamp="header", metadata_file=tmp_path / "p.json")
     args = parse_recorder_args(cmd[3:])
     assert args.stamp == "header" and args.metadata == tmp_path / "p.json"
+
+
+@pytest.mark.parametrize("policy", [StampPolicy.HEADER, StampPolicy.AUTO])
+def test_malformed_stamps_are_recorded_at_the_sim_time_and_counted(
+        tmp_path: Path, policy: StampPolicy) -> None:
+    """A negative /clock or header stamp would not fit the bag's log time, one far ahead
+    would wreck its timing: both recorded as received, at the sim time known, counted;
+    a truth batch the scene cannot read is recorded without its scene."""
+    from lar_sim_node.io.bag import BagWriter, default_typestore, read_messages, serialize
+    from lar_sim_node.io.recording import Recording
+
+    POINT, CLOCK, BATCH = ("geometry_msgs/msg/PointStamped", "rosgraph_msgs/msg/Clock",
+                           "geometry_msgs/msg/PoseArray")
+    T = default_typestore().types
+    pose = T["geometry_msgs/msg/Pose"](T["geometry_msgs/msg/Point"](0.0, 0.0, 0.0),
+                                       T["geometry_msgs/msg/Quaternion"](0.0, 0.0, 0.0, 1.0))
+    odd = serialize(T[BATCH](T["std_msgs/msg/Header"](T["builtin_interfaces/msg/Time"](0, 0),
+                                                      "lar_world"), [pose]), BATCH)
+    rec = Recording(BagWriter(tmp_path / "bag").open(), TopicFilter(), policy,
+                    winches=[0.0] * 9)
+    for topic, kind in (("/lar/gps/platform", POINT), ("/clock", CLOCK),
+                        ("/lar/truth/batch", BATCH)):
+        rec.add_topic(topic, kind, [])
+    rec.on_message("/clock", CLOCK, _clock_cdr(1_000_000_000), 10**18)
+    rec.on_message("/clock", CLOCK, _clock_cdr(-10**9), 10**18)  # negative
+    rec.on_message("/clock", CLOCK, _clock_cdr(10**18), 10**18)  # 1e9 s ahead
+    rec.on_message("/lar/gps/platform", POINT, _point_cdr(-5 * 10**9), 10**18)
+    rec.on_message("/lar/gps/platform", POINT, _point_cdr(2 * 10**18), 10**18)
+    rec.on_message("/lar/truth/batch", BATCH, odd, 10**18)
+    rec.on_message("/clock", CLOCK, _clock_cdr(1_100_000_000), 10**18)
+    rec.on_message("/lar/gps/platform", POINT, _point_cdr(1_050_000_000), 10**18)
+    rec.finish()
+    got = [(m.topic, m.t_ns) for m in read_messages(tmp_path / "bag")]
+    assert sorted(t for t, _ in got) == ["/clock"] * 4 + ["/lar/gps/platform"] * 3 + \
+        ["/lar/truth/batch"]  # everything recorded, no scene from the odd batch
+    assert all(0 <= t <= 1_100_000_000 for _, t in got), got
+    counts = rec.malformed.counts()
+    assert counts["/lar/truth/batch"] == 1 and "pairs" in rec.malformed_line("/lar/truth/batch")
+    if policy is StampPolicy.HEADER:  # header stamps are log times only in HEADER
+        assert counts["/clock"] == 2 and counts["/lar/gps/platform"] == 2
+        assert [t for topic, t in got if topic == "/lar/gps/platform"] == \
+            [1_000_000_000, 1_000_000_000, 1_050_000_000]
+    else:
+        assert counts["/clock"] == 2
