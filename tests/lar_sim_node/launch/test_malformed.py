@@ -39,7 +39,8 @@ def _expected_drops() -> dict[str, set[str]]:
     return out
 
 
-def _hostile_run(tmp_path: Path, clock: str, duration: float) -> tuple[dict, dict, str]:
+def _hostile_run(tmp_path: Path, clock: str, duration: float,
+                 *extra: str) -> tuple[dict, dict, str]:
     """``lar run`` with the hostile publisher on its domain; (summary, hostile, stderr)."""
     domain = _domain()
     env = graph_env(domain)
@@ -52,7 +53,7 @@ def _hostile_run(tmp_path: Path, clock: str, duration: float) -> tuple[dict, dic
         run = subprocess.run(
             [*LAR, "run", "calm", "--controller", "pid", "--clock", clock, "--duration",
              str(duration), "--json", "--domain-id", str(domain), "--run-dir",
-             str(tmp_path / "run"), "--grace", "3"],
+             str(tmp_path / "run"), "--grace", "3", *extra],
             env=env, capture_output=True, text=True, timeout=300, check=False)
     finally:
         hostile.send_signal(signal.SIGTERM)
@@ -82,8 +83,15 @@ def _check_reported(summary: dict, hostile: dict) -> None:
 
 def test_lockstep_drops_malformed_and_keeps_the_trajectory(tmp_path: Path) -> None:
     T = 30.0
-    summary, hostile, _err = _hostile_run(tmp_path, "lockstep", T)
+    bag = tmp_path / "bag"
+    summary, hostile, _err = _hostile_run(tmp_path, "lockstep", T, "--record", str(bag))
     _check_reported(summary, hostile)
+    # the recorder kept everything, malformed messages included, and finalised the bag
+    from lar_sim_node.io.bag import read_messages
+
+    topics = {m.topic for m in read_messages(bag)}
+    assert {tp.COMMANDS, tp.WINCH_STATE, tp.CLOCK, tp.TRUTH_PLATFORM} <= topics
+    assert (bag / "metadata.yaml").is_file()
     got = np.load(tmp_path / "run" / "plant.npz")
     ref = run_in_process(load_scenario("calm"), duration=T, controller="pid",
                          seed=int(summary["seed"])).histories
