@@ -30,6 +30,7 @@ from lar_msgs.qos import PROFILES
 
 __all__ = [
     "AEROSTAT_FRAME",
+    "CALLBACK_ERROR_CHECK",
     "CLOCK",
     "COMMANDS",
     "DIAGNOSTICS",
@@ -89,6 +90,9 @@ HEARTBEAT_CHECK = "status"
 #: Check name of a node's report of dropped malformed input (``"<role>: input"``, WARN;
 #: values ``topic``, ``dropped`` (count so far), ``reason``; :mod:`lar_msgs.validate`).
 INPUT_CHECK = "input"
+#: Check name of a node's report of an exception out of one of its callbacks (a bug;
+#: ERROR, then the node ends): ``"<role>: callback error"``.
+CALLBACK_ERROR_CHECK = "callback error"
 
 
 @dataclass(frozen=True)

@@ -46,6 +46,7 @@ from lar_msgs import convert as cv
 from lar_msgs.inbox import ClockMode
 from lar_msgs.ros.qos import to_rclpy
 from lar_msgs.topics import (
+    CALLBACK_ERROR_CHECK,
     CLOCK,
     DIAGNOSTICS,
     GRAPH_READY,
@@ -209,7 +210,7 @@ class LarNode(GraphNode):
             try:
                 guarded(msg)
             except Exception as exc:  # a bug: reported, then the node ends with it
-                self._report(cv.DiagLevel.ERROR, "callback error",
+                self._report(cv.DiagLevel.ERROR, CALLBACK_ERROR_CHECK,
                              f"{type(exc).__name__} in the {name} callback: {exc}"[:500])
                 raise
 
