@@ -7,7 +7,8 @@ derail a lockstep inbox (a load cell stamped in the future makes the controller 
 ahead). A node of the graph must survive any message another process on the domain
 sends. The rules per topic (:func:`check`):
 
-- **finite**: every float a consumer uses is finite. The wire contract's "NaN without
+- **finite**: every float a consumer uses is finite (the truth batch's attitudes are
+  not checked: the GPS reads positions only). The wire contract's "NaN without
   aerostat" values (the aerostat fix, the aerostat truth, the leash force) may be NaN as
   a whole vector — a partly NaN vector or an infinity is malformed.
 - **lengths**: commands, load cells and drive batches carry one value per winch/tether;
@@ -41,9 +42,11 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Callable, Iterable
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
+
+import numpy as np
 
 from lar_msgs import topics as tp
 
@@ -71,7 +74,6 @@ LIMITS: dict[str, float] = {
     "payout_rate_mps": 1.0e3,  # payout speed |u̇|
     "position_m": 1.0e6,      # positions in lar_world (GPS, truth)
     "force_N": 1.0e8,         # tensions, leash force
-    "quaternion": 1.0e3,      # quaternion components (normalised on use)
     "batch_samples": 1.0e5,   # samples in one drive or truth batch
     "diag_values": 1.0e3,     # key/value pairs of one diagnostic status
     "diag_statuses": 1.0e3,   # statuses of one DiagnosticArray
@@ -101,31 +103,43 @@ def _bad(what: str) -> MalformedMessageError:
     return MalformedMessageError(what)
 
 
-def _floats(values: Any, what: str) -> list[float]:
+def _floats(values: Any, what: str) -> np.ndarray:
+    """The values as a float64 array (one dimension)."""
     try:
-        out = [float(v) for v in values]
+        out = np.asarray(values, dtype=float)
     except (TypeError, ValueError, OverflowError):
         raise _bad(f"{what}: not numbers") from None
+    if out.ndim != 1:
+        raise _bad(f"{what}: not a flat array of numbers")
     return out
 
 
-def _finite(values: Iterable[float], what: str, limit: float) -> None:
-    for v in values:
-        if not math.isfinite(v):
-            raise _bad(f"{what}: {v!r} is not finite")
-        if abs(v) > limit:
-            raise _bad(f"{what}: |{v:g}| exceeds {limit:g}")
-
-
-def _finite_or_absent(values: list[float], what: str, limit: float) -> None:
-    """Finite, or NaN as a whole (the contract's "not modelled")."""
-    if all(math.isnan(v) for v in values):
+def _finite(values: np.ndarray, what: str, limit: float) -> None:
+    """Every value finite and at most ``limit`` in magnitude."""
+    if values.size <= 16:  # a plain loop beats numpy's call overhead on a few values
+        for v in values.ravel().tolist():
+            if not math.isfinite(v):
+                raise _bad(f"{what}: {v!r} is not finite")
+            if abs(v) > limit:
+                raise _bad(f"{what}: |{v:g}| exceeds {limit:g}")
         return
-    _finite(values, what, limit)
+    ok = np.isfinite(values)
+    if not ok.all():
+        raise _bad(f"{what}: {float(values[~ok].flat[0])!r} is not finite")
+    if values.size and (big := float(np.max(np.abs(values)))) > limit:
+        raise _bad(f"{what}: |{big:g}| exceeds {limit:g}")
 
 
-def _xyz(v: Any) -> list[float]:
-    return [v.x, v.y, v.z]
+def _finite_or_absent(values: np.ndarray, what: str, limit: float) -> None:
+    """Finite, or NaN as a whole (the contract's "not modelled"); rows of a 2-D array
+    each on their own."""
+    rows = np.atleast_2d(values)
+    absent = np.isnan(rows).all(axis=1)
+    _finite(rows[~absent], what, limit)
+
+
+def _xyz(v: Any) -> tuple[float, float, float]:
+    return v.x, v.y, v.z
 
 
 def _text(s: Any, what: str) -> None:
@@ -135,10 +149,10 @@ def _text(s: Any, what: str) -> None:
         raise _bad(f"{what}: {len(s)} characters (at most {MAX_TEXT})")
 
 
-def _length(values: list[float], n: int | None, what: str) -> None:
+def _length(values: np.ndarray, n: int | None, what: str) -> None:
     if n is not None and len(values) != n:
         raise _bad(f"{what}: {len(values)} values, expected {n}")
-    if not values:
+    if not values.size:
         raise _bad(f"{what}: empty")
 
 
@@ -235,15 +249,10 @@ def _truth_batch(msg: Any, ctx: _Ctx) -> None:
         raise _bad(f"truth batch: {len(poses)} poses are not platform/aerostat pairs")
     if len(poses) > 2 * LIMITS["batch_samples"]:
         raise _bad(f"truth batch: {len(poses)} poses")
-    for i, pose in enumerate(poses):
-        p = _floats(_xyz(pose.position), "truth position")
-        o = pose.orientation
-        q = _floats([o.x, o.y, o.z, o.w], "truth orientation")
-        if i % 2 == 0:
-            _finite(p, "truth platform position", LIMITS["position_m"])
-        else:
-            _finite_or_absent(p, "truth aerostat position", LIMITS["position_m"])
-        _finite_or_absent(q, "truth orientation", LIMITS["quaternion"])
+    # positions only: the GPS, the one node that decodes the batch, reads no attitude
+    a = np.array([(q.position.x, q.position.y, q.position.z) for q in poses], dtype=float)
+    _finite(a[0::2].ravel(), "truth platform position", LIMITS["position_m"])
+    _finite_or_absent(a[1::2], "truth aerostat position", LIMITS["position_m"])
     _stamp(msg.header.stamp, ctx)
 
 
