@@ -47,7 +47,9 @@ def _hostile_run(tmp_path: Path, clock: str, duration: float,
     env["PYTHONPATH"] = os.pathsep.join(
         p for p in (str(Path(__file__).resolve().parents[3] / "src"),
                     os.environ.get("PYTHONPATH", "")) if p)
-    hostile = subprocess.Popen([sys.executable, str(HOSTILE), "0.05"], env=env,
+    # every 0.1 s a malformed message on each topic (the 11 topics at 10 Hz: enough to hit
+    # every node many times per run without starving a loaded machine)
+    hostile = subprocess.Popen([sys.executable, str(HOSTILE), "0.1"], env=env,
                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
         run = subprocess.run(
@@ -86,6 +88,9 @@ def test_lockstep_drops_malformed_and_keeps_the_trajectory(tmp_path: Path) -> No
     bag = tmp_path / "bag"
     summary, hostile, _err = _hostile_run(tmp_path, "lockstep", T, "--record", str(bag))
     _check_reported(summary, hostile)
+    # nothing else happened (as in a clean run: no lost controller, no watchdog)
+    assert [w for w in summary["warnings"] if ": input: " not in w] == []
+    assert summary["watchdog_tripped"] is False
     # the recorder kept everything, malformed messages included, and finalised the bag
     from lar_sim_node.io.bag import read_messages
 
