@@ -169,6 +169,7 @@ class _Ctx:
 
 
 def _stamp_s(stamp: Any, what: str = "stamp") -> float:
+    """A well-formed ``builtin_interfaces/Time`` [s]: ``sec`` ≥ 0, ``nanosec`` < 1e9."""
     sec, nsec = stamp.sec, stamp.nanosec
     if not (isinstance(sec, int) and isinstance(nsec, int)):
         raise _bad(f"{what}: not integers")
@@ -179,10 +180,11 @@ def _stamp_s(stamp: Any, what: str = "stamp") -> float:
     return sec + nsec * 1e-9
 
 
-def _stamp(stamp: Any, ctx: _Ctx, span_s: float = 0.0) -> float:
+def _stamp(stamp: Any, ctx: _Ctx) -> float:
+    """A data stamp [s]: well-formed and at most ``ahead_s`` past the node's time."""
     t = _stamp_s(stamp)
     ref = ctx.reference()
-    if t + span_s > ref + ctx.expect.ahead_s:
+    if t > ref + ctx.expect.ahead_s:
         raise _bad(f"stamp {t:.3f} s is more than {ctx.expect.ahead_s:g} s ahead of the "
                    f"node's time {ref:.3f} s")
     return t
