@@ -30,6 +30,7 @@ from lar_msgs.qos import PROFILES
 
 __all__ = [
     "AEROSTAT_FRAME",
+    "CALLBACK_ERROR_CHECK",
     "CLOCK",
     "COMMANDS",
     "DIAGNOSTICS",
@@ -38,6 +39,7 @@ __all__ = [
     "GRAPH_READY",
     "GRAPH_START",
     "HEARTBEAT_CHECK",
+    "INPUT_CHECK",
     "JOINT_STATES",
     "LEASH_FORCE",
     "LOAD_CELLS",
@@ -82,8 +84,15 @@ DIAGNOSTICS = "/diagnostics"
 GRAPH_READY = "/lar/graph/ready"
 GRAPH_START = "/lar/graph/start"
 
-#: Check name of every node's 1 Hz OK heartbeat on ``/diagnostics`` (``"<role>: status"``).
+#: Check name of every node's 1 Hz heartbeat on ``/diagnostics`` (``"<role>: status"``):
+#: OK, or WARN once the node dropped malformed input (the counts in its values).
 HEARTBEAT_CHECK = "status"
+#: Check name of a node's report of dropped malformed input (``"<role>: input"``, WARN;
+#: values ``topic``, ``dropped`` (count so far), ``reason``; :mod:`lar_msgs.validate`).
+INPUT_CHECK = "input"
+#: Check name of a node's report of an exception out of one of its callbacks (a bug;
+#: ERROR, then the node ends): ``"<role>: callback error"``.
+CALLBACK_ERROR_CHECK = "callback error"
 
 
 @dataclass(frozen=True)

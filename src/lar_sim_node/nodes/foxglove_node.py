@@ -107,7 +107,8 @@ class FoxgloveNode(GraphNode):
         self.wall_timer(1.0 / poll_hz, self._poll)
 
     def _poll(self) -> None:
-        """Take everything queued on every subscription, hand it to the core at once."""
+        """Take everything queued on every subscription, hand it to the core at once;
+        malformed messages (skipped by the core) reported at most once a second."""
         polled: dict[str, list[bytes]] = {}
         for name, sub in self.subs.items():
             with sub.handle:
@@ -115,6 +116,9 @@ class FoxgloveNode(GraphNode):
                     polled.setdefault(name, []).append(msg[0])
         if polled:
             self.core.on_poll(polled, time.monotonic())
+            for topic in polled:
+                if self.core.dropped.due(topic):
+                    self.get_logger().warning(self.core.dropped.line(topic))
 
     def _check_ready(self) -> None:
         if all(self.subs[n].get_publisher_count() > 0 for n in self._wanted):
@@ -127,7 +131,8 @@ class FoxgloveNode(GraphNode):
 
     def close(self) -> None:
         """Stop the WebSocket server."""
-        self.get_logger().info(f"forwarded {sum(self.core.counts.values())} messages, "
+        self.get_logger().info(f"forwarded {sum(self.core.counts.values())} messages "
+                               f"({self.core.dropped.total} malformed dropped), "
                                f"{time.process_time():.2f} s CPU")
         self.server.close()
         self.inbox.destroy_node()

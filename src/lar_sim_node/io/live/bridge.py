@@ -26,6 +26,11 @@ once per lockstep window instead cost the lockstep graph a fifth of its speed on
 cores.
 Header-less messages (the commands) are logged at the
 ``/clock`` they followed: the k-th newest of a poll at the k-th newest clock.
+
+Malformed input (the bridge never deserialises, so it checks what its decoders read): a
+negative stamp or ``/clock``, a truth batch of an odd number of poses or with a
+non-finite platform position is dropped and counted in :attr:`BridgeCore.dropped`
+(:class:`lar_msgs.validate.DropCounter`), never forwarded and never fatal.
 """
 
 from __future__ import annotations
@@ -35,6 +40,7 @@ import struct
 import numpy as np
 
 from lar_msgs import topics as tp
+from lar_msgs.validate import DropCounter, MalformedMessageError
 from lar_sim_node.io import scene as sc
 from lar_sim_node.io.bag.storage import default_typestore
 from lar_sim_node.io.live.server import LIVE_TOPICS, LiveServer
@@ -137,18 +143,34 @@ class BridgeCore:
         self.platform: np.ndarray | None = None
         self.counts: dict[str, int] = {}
         self.stamped = {t for t, m in LIVE_TOPICS.items() if has_header(m)}
+        #: malformed messages dropped, per topic (see the module docstring)
+        self.dropped = DropCounter()
 
-    def on_message(self, topic: str, data: bytes) -> None:
-        """One serialized message of ``topic`` as the graph carried it."""
+    def on_message(self, topic: str, data: bytes) -> bool:
+        """One serialized message of ``topic`` as the graph carried it; False if it
+        was malformed (dropped and counted)."""
         self.counts[topic] = self.counts.get(topic, 0) + 1
+        try:
+            self._forward(topic, data)
+        except MalformedMessageError as exc:
+            self.dropped.drop(topic, str(exc))
+            return False
+        return True
+
+    def _forward(self, topic: str, data: bytes) -> None:
         if topic == tp.CLOCK:
-            self.t_ns = clock_cdr_ns(data)
+            t_ns = clock_cdr_ns(data)
+            if t_ns < 0:
+                raise MalformedMessageError(f"clock: negative ({t_ns} ns)")
+            self.t_ns = t_ns
             self.server.broadcast_time(self.t_ns)
         if topic == tp.TRUTH_BATCH:
             self.on_batch(data)
             return
-        self.server.log_cdr(topic, data,
-                            header_stamp_ns(data) if topic in self.stamped else self.t_ns)
+        t_ns = header_stamp_ns(data) if topic in self.stamped else self.t_ns
+        if t_ns < 0:
+            raise MalformedMessageError(f"stamp: negative ({t_ns} ns)")
+        self.server.log_cdr(topic, data, t_ns)
 
     def on_poll(self, polled: dict[str, list[bytes]], now: float) -> None:
         """What one poll took at wall time ``now`` [s], per topic in arrival order: each
@@ -162,20 +184,15 @@ class BridgeCore:
         log = self.server.log_cdr
         for topic, msgs in polled.items():
             self.counts[topic] = self.counts.get(topic, 0) + len(msgs)
-        clocks = [clock_cdr_ns(d) for d in polled.get(tp.CLOCK, [])]
+        good_clocks = self._stamped(tp.CLOCK, polled.get(tp.CLOCK, []))
+        clocks = [t for t, _d in good_clocks]
         for topic, msgs in polled.items():
             if topic == tp.TRUTH_BATCH:
                 self._poll_batches(msgs)
                 continue
-            for i in thin(len(msgs), self._allow(topic, len(msgs))):
-                if topic in self.stamped:
-                    t = header_stamp_ns(msgs[i])
-                elif topic == tp.CLOCK:
-                    t = clocks[i]
-                else:  # header-less: the clock it followed
-                    j = len(clocks) - len(msgs) + i
-                    t = clocks[j] if 0 <= j < len(clocks) else self.t_ns
-                log(topic, msgs[i], t)
+            good = good_clocks if topic == tp.CLOCK else self._stamped(topic, msgs, clocks)
+            for i in thin(len(good), self._allow(topic, len(good))):
+                log(topic, good[i][1], good[i][0])
         if clocks:
             self.t_ns = clocks[-1]
             self.server.broadcast_time(self.t_ns)
@@ -189,8 +206,36 @@ class BridgeCore:
         self.tokens[channel] = have - k
         return k
 
+    def _stamped(self, topic: str, msgs: list[bytes], clocks: list[int] | None = None
+                 ) -> list[tuple[int, bytes]]:
+        """``(log time [ns], message)`` of the well-formed ``msgs`` (the others dropped
+        and counted); header-less ones at the clock they followed, the k-th newest at the
+        k-th newest of ``clocks``."""
+        out = []
+        for i, data in enumerate(msgs):
+            try:
+                if topic == tp.CLOCK:
+                    t = clock_cdr_ns(data)
+                elif topic in self.stamped:
+                    t = header_stamp_ns(data)
+                else:
+                    j = len(clocks or ()) - len(msgs) + i
+                    t = clocks[j] if clocks and 0 <= j < len(clocks) else self.t_ns
+                if t < 0:
+                    raise MalformedMessageError(f"stamp: negative ({t} ns)")
+            except (MalformedMessageError, ValueError, IndexError, struct.error) as exc:
+                self.dropped.drop(topic, str(exc))
+                continue
+            out.append((t, data))
+        return out
+
     def _poll_batches(self, batches: list[bytes]) -> None:
-        samples = [s for b in batches for s in poses_from_batch_cdr(b, self.truth_period_ns)]
+        samples = []
+        for b in batches:
+            try:
+                samples.extend(self._samples(b))
+            except MalformedMessageError as exc:
+                self.dropped.drop(tp.TRUTH_BATCH, str(exc))
         log = self.server.log_cdr
         for i in thin(len(samples), self._allow(tp.TRUTH_PLATFORM, len(samples))):
             t, platform, aerostat, _a = samples[i]
@@ -202,12 +247,28 @@ class BridgeCore:
             self.platform = np.frombuffer(platform, "<f8", 3, len(platform) - 56).copy()
             self.scene(t, self.platform, a[:3].copy(), _euler(a[3:]))
 
+    def _samples(self, data: bytes) -> list[tuple[int, bytes, bytes, np.ndarray]]:
+        """A truth batch's samples (:func:`poses_from_batch_cdr`), checked: an odd or empty
+        batch, a negative stamp or a non-finite platform position is malformed."""
+        try:
+            samples = poses_from_batch_cdr(data, self.truth_period_ns)
+        except (ValueError, struct.error) as exc:  # odd pose count, short message
+            raise MalformedMessageError(str(exc)) from None
+        if not samples:
+            raise MalformedMessageError("truth batch: no poses")
+        if samples[0][0] < 0:
+            raise MalformedMessageError(f"truth batch: negative stamp ({samples[0][0]} ns)")
+        for _t, platform, _a, _q in samples:
+            if not np.all(np.isfinite(np.frombuffer(platform, "<f8", 3, len(platform) - 56))):
+                raise MalformedMessageError("truth batch: platform position not finite")
+        return samples
+
     def on_batch(self, data: bytes) -> None:
         """A window's truth: each sample's two pose channels (log time = its stamp), and
         the scene at the samples that cross a ``scene_period`` boundary (as the per-sample
         topics did: platform first, then the aerostat)."""
         log = self.server.log_cdr
-        for t, platform, aerostat, a in poses_from_batch_cdr(data, self.truth_period_ns):
+        for t, platform, aerostat, a in self._samples(data):
             log(tp.TRUTH_PLATFORM, platform, t)
             log(tp.TRUTH_AEROSTAT, aerostat, t)
             if t >= self.next_scene_ns:
