@@ -16,13 +16,18 @@ table's endpoints, the start signal and ``/diagnostics``.
 
 Shutdown: on SIGINT/SIGTERM rclpy raises ``ExternalShutdownException`` (or
 ``KeyboardInterrupt``) from spin; :func:`run_node` ends quietly, calls the node's
-``close()`` and ``rclpy.try_shutdown()``. A node ends the run itself with ``done = True``.
+``close()`` (a second SIGINT ignored meanwhile) and ``rclpy.try_shutdown()``. A node ends
+the run itself with ``done = True``. A node the launcher started gets SIGINT when the
+launcher dies, even by SIGKILL (:func:`lar_msgs.lifetime.die_with_parent`).
 """
 
 from __future__ import annotations
 
+import contextlib
+import signal
 import sys
-from collections.abc import Callable, Sequence
+import threading
+from collections.abc import Callable, Iterator, Sequence
 from typing import Any
 
 import rclpy
@@ -35,6 +40,7 @@ from rclpy.timer import Timer
 
 from lar_msgs import convert as cv
 from lar_msgs.inbox import ClockMode
+from lar_msgs.lifetime import die_with_parent
 from lar_msgs.ros.qos import to_rclpy
 from lar_msgs.topics import DIAGNOSTICS, GRAPH_READY, GRAPH_START, HEARTBEAT_CHECK, TOPIC_BY_NAME
 
@@ -243,6 +249,20 @@ def make_executor(context: Any = None) -> Any:
     return SingleThreadedExecutor(context=context)
 
 
+@contextlib.contextmanager
+def _no_second_interrupt() -> Iterator[None]:
+    """SIGINT ignored while a stopping node saves its data (main thread only; the
+    launcher's stop sequence goes on with SIGTERM, then SIGKILL)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
 def run_node(factory: Callable[[], Node], args: Sequence[str] | None = None) -> int:
     """Create the node with ``factory`` inside ``rclpy.init``, spin it, shut down.
 
@@ -251,6 +271,7 @@ def run_node(factory: Callable[[], Node], args: Sequence[str] | None = None) -> 
     ``exit_code`` (int, read after ``close``). A ``SystemExit`` raised in a callback ends
     the spin; its nonzero code is returned, else ``exit_code`` (0 when absent).
     """
+    die_with_parent()  # a node started by the launcher ends with it (lar_msgs.lifetime)
     argv = list(sys.argv if args is None else args)
     code = 0
     node: Node | None = None
@@ -282,6 +303,7 @@ def run_node(factory: Callable[[], Node], args: Sequence[str] | None = None) -> 
         if node is not None:
             close = getattr(node, "close", None)
             if callable(close):
-                close()
+                with _no_second_interrupt():  # a second Ctrl-C must not cut a bag short
+                    close()
         rclpy.try_shutdown()
     return code or int(getattr(node, "exit_code", 0))

@@ -2,7 +2,10 @@
 
 Every node is its own OS process (``python -m <module> --ros-args --params-file
 params.yaml``) in a session of its own, with one log per node in the run folder. The
-stop sequence is ``ros2 launch``'s: SIGINT, wait, SIGTERM, wait, SIGKILL.
+stop sequence is ``ros2 launch``'s: SIGINT, wait, SIGTERM, wait, SIGKILL. Every child
+carries this process's pid (:data:`lar_msgs.lifetime.PARENT_ENV`) and ends with it, also
+when the launcher is killed by SIGKILL and runs no stop sequence at all
+(:func:`lar_msgs.lifetime.die_with_parent`: the parent-death signal).
 """
 
 from __future__ import annotations
@@ -86,7 +89,10 @@ class Children:
 
     def __init__(self, cmds: Mapping[str, list[str]], env: Mapping[str, str],
                  run_dir: Path) -> None:
-        self.cmds, self.env, self.run_dir = dict(cmds), dict(env), run_dir
+        from lar_msgs.lifetime import parent_env
+
+        self.cmds, self.run_dir = dict(cmds), run_dir
+        self.env = {**env, **parent_env()}
         self._logs: list[IO[bytes]] = []
         self.procs: dict[str, subprocess.Popen[bytes]] = {}
         for role in self.cmds:
