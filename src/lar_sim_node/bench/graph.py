@@ -59,7 +59,8 @@ def run(json: bool = False, *, lockstep_s: float = 30.0, realtime_s: float = 60.
     out: dict[str, object] = {"scenario": label, "controller": "pid"}
     with tempfile.TemporaryDirectory(prefix="lar-bench-graph-") as tmp:
         lock = run_graph(LaunchOptions(name, overrides=overrides, controller="pid",
-                                       duration=lockstep_s, run_dir=Path(tmp) / "lockstep"))
+                                       duration=lockstep_s, run_dir=Path(tmp) / "lockstep"),
+                         reraise_interrupt=True)
         if not lock.ok:
             raise LarError(f"bench graph: lockstep run failed: {lock.message}")
         out["rtf_lockstep"] = lock.summary["rtf"]
@@ -72,7 +73,8 @@ def run(json: bool = False, *, lockstep_s: float = 30.0, realtime_s: float = 60.
             rt = run_graph(LaunchOptions(name, overrides=overrides, controller="pid",
                                          duration=realtime_s, clock=ClockMode.REALTIME,
                                          rt_priority=prio,
-                                         run_dir=Path(tmp) / f"realtime{suffix}"))
+                                         run_dir=Path(tmp) / f"realtime{suffix}"),
+                           reraise_interrupt=True)
             if not rt.ok:
                 raise LarError(f"bench graph: realtime{suffix} run failed: {rt.message}")
             if not suffix:

@@ -75,7 +75,8 @@ def _lockstep(name: str, overrides: tuple[str, ...], seconds: float, run_dir: Pa
     ru0 = resource.getrusage(resource.RUSAGE_CHILDREN)
     out = run_graph(LaunchOptions(name, overrides=overrides, controller="pid",
                                   duration=seconds, run_dir=run_dir, domain_id=domain_id,
-                                  foxglove=None if port is None else ("127.0.0.1", port)))
+                                  foxglove=None if port is None else ("127.0.0.1", port)),
+                    reraise_interrupt=True)
     if not out.ok:
         raise LarError(f"bench graph --foxglove: lockstep run failed: {out.message}")
     ru1 = resource.getrusage(resource.RUSAGE_CHILDREN)

@@ -150,7 +150,8 @@ def bench_record_graph(
                 duration=duration_s,
                 run_dir=tmp / "run",
                 record=tmp / "bag",
-            )
+            ),
+            reraise_interrupt=True,
         )
         if out.message:
             raise RuntimeError(f"lar run {scenario}: {out.message}")

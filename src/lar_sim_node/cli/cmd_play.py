@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import sys
 from pathlib import Path
 
 from lar_sim_node.cli.args import check_domain, domain_id, nonnegative_float, positive_float
@@ -25,7 +26,10 @@ def _play(args: argparse.Namespace) -> int:
     if args.domain_id is not None:
         os.environ["ROS_DOMAIN_ID"] = str(args.domain_id)
     from lar_sim_node.nodes import player_node
-    return player_node.run(args)
+    status = player_node.run(args)
+    if status == 130:  # Ctrl-C: what was published so far is printed above
+        print("lar play: interrupted", file=sys.stderr)
+    return status
 
 
 def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:

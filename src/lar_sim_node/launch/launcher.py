@@ -45,6 +45,7 @@ __all__ = ["ExternalControllerTimeoutError", "GraphRun", "NodeDiedError", "launc
 log = logging.getLogger(__name__)
 
 CONTRACT = "docs/controller_contract.md"
+INTERRUPTED = "interrupted"  # GraphRun.message of a run ended by Ctrl-C or SIGTERM
 
 
 class NodeDiedError(LarError, RuntimeError):
@@ -72,6 +73,11 @@ class GraphRun:
     def ok(self) -> bool:
         """True when the run completed and no node died."""
         return self.message is None
+
+    @property
+    def interrupted(self) -> bool:
+        """True when Ctrl-C (SIGINT) or SIGTERM ended the run (partial results kept)."""
+        return self.message == INTERRUPTED
 
 
 def _interrupt(signum: int, frame: object) -> None:
@@ -168,8 +174,8 @@ def _watch(plan: Plan, graph: LauncherNode, children: Children,
         if gone and died_at is None:
             died_at = time.perf_counter()
         dead += gone
-        if died_at is not None and time.perf_counter() - died_at > opts.grace_s:
-            return
+        if died_at is not None and not time.perf_counter() - died_at <= opts.grace_s:
+            return  # (written so that even a NaN grace ends the wait)
 
 
 def _launch(plan: Plan) -> GraphRun:
@@ -191,7 +197,7 @@ def _launch(plan: Plan) -> GraphRun:
         _watch(plan, graph, children, dead, respawns)
         graph.spin(0.5)  # last diagnostics; the GPS fix of T reaches the recorder
     except KeyboardInterrupt:
-        message = "interrupted"
+        message = INTERRUPTED
     finally:
         codes = children.stop_all()
         graph.close()
@@ -204,6 +210,12 @@ def _launch(plan: Plan) -> GraphRun:
     return GraphRun(plan, result, summary, codes, dead, graph.diagnostics, message)
 
 
-def run_graph(opts: LaunchOptions) -> GraphRun:
-    """:func:`~lar_sim_node.launch.plan.prepare` then :func:`launch`."""
-    return launch(prepare(opts))
+def run_graph(opts: LaunchOptions, *, reraise_interrupt: bool = False) -> GraphRun:
+    """:func:`~lar_sim_node.launch.plan.prepare` then :func:`launch`.
+
+    ``reraise_interrupt``: a run ended by Ctrl-C raises ``KeyboardInterrupt`` once the
+    graph is stopped and its folder complete (a benchmark's caller then exits 130)."""
+    out = launch(prepare(opts))
+    if reraise_interrupt and out.interrupted:
+        raise KeyboardInterrupt
+    return out

@@ -8,6 +8,7 @@ is the command line that starts a node on it.
 
 from __future__ import annotations
 
+import math
 import sys
 import time
 from collections.abc import Callable, Mapping
@@ -168,6 +169,8 @@ def prepare(opts: LaunchOptions) -> Plan:
     if not (opts.gps_latency >= 0.0 and abs(steps - round(steps)) < 1e-9):
         raise LarConfigError(f"gps latency must be a multiple of "
                              f"{tm.truth_every * tm.dt:g} s and >= 0, got {opts.gps_latency!r}")
+    if not (math.isfinite(opts.grace_s) and opts.grace_s >= 0.0):  # a NaN would never end
+        raise LarConfigError(f"grace must be finite and >= 0 s, got {opts.grace_s!r}")
     prio = DEFAULT_PRIORITY if opts.rt_priority is None else int(opts.rt_priority)
     if not 0 <= prio <= 99:
         raise LarConfigError(f"rt priority must be 0 (off) or 1-99, got {prio}")

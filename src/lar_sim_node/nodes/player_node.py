@@ -67,9 +67,8 @@ class PlayerNode(GraphNode):
             self.pubs[topic] = self.create_publisher(cls, topic, replay_qos(latched))
         self.clock_pub = (self.create_publisher(cv.msg_class("rosgraph_msgs/msg/Clock"), CLOCK,
                                                 QoSProfile(depth=100)) if options.clock else None)
-        self.published = 0
-        self.elapsed = 0.0
-        self.done = False
+        self.published, self.elapsed = 0, 0.0
+        self.done = self.stopped = False  # stopped: Ctrl-C / SIGTERM before the end
 
     def _all_pubs(self) -> list[Any]:
         return [*self.pubs.values(), *([self.clock_pub] if self.clock_pub else [])]
@@ -101,7 +100,8 @@ class PlayerNode(GraphNode):
         min_clock_dt = 1.0 / self.options.clock_hz
         last_clock = -1.0
         for item in schedule(self.bag, self.options):
-            if not rclpy.ok():
+            if not rclpy.ok():  # a signal shut the context down
+                self.stopped = True
                 break
             delay = start + item.wall_offset - time.perf_counter()
             if delay > 0:
@@ -122,7 +122,7 @@ class PlayerNode(GraphNode):
 
 
 def run(args: argparse.Namespace, ros_args: Sequence[str] | None = None) -> int:
-    """Play the bag once; print what was published; returns the exit status."""
+    """Play the bag once; print what was published; exit status 0, 130 if interrupted."""
     options = playback_options(args)
     next(iter(schedule(args.bag, options)), None)  # validate bag and topics before ROS starts
     made: list[PlayerNode] = []
@@ -137,7 +137,7 @@ def run(args: argparse.Namespace, ros_args: Sequence[str] | None = None) -> int:
     if made and made[0].done:  # the result line of ``lar play`` (stdout)
         print(f"published {made[0].published} messages from {args.bag} in "
               f"{made[0].elapsed:.3f} s", flush=True)
-    return 0
+    return 130 if made and (made[0].stopped or not made[0].done) else 0
 
 
 def main(argv: Sequence[str] | None = None) -> int:

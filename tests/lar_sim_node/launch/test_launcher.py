@@ -85,3 +85,12 @@ def test_stop_process_escalates_to_sigterm(tmp_path: Path) -> None:
     rc = stop_process(proc, sigint_s=0.5, sigterm_s=2.0)
     assert rc == -15  # SIGTERM
     assert 0.4 < time.perf_counter() - t0 < 3.0
+
+
+@pytest.mark.parametrize("grace", [float("nan"), float("inf"), -1.0])
+def test_grace_that_would_never_end_is_refused_before_any_node(tmp_path: Path,
+                                                               grace: float) -> None:
+    # a NaN grace compared false forever: the run would hang once a node died
+    with pytest.raises(LarConfigError, match=r"grace must be finite and >= 0 s"):
+        prepare(LaunchOptions("calm", grace_s=grace, run_dir=tmp_path / "run"))
+    assert not (tmp_path / "run" / "params.yaml").exists()
