@@ -49,7 +49,7 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         "plot", help="draw the summary picture of a bag or run folder",
         description="Platform x/y/z about the set point, tether tensions, winch payouts and "
                     "aerostat attitude of a run, from a bag (folder or .mcap; any bag of the "
-                    "LAR topics) or a run folder of lar run (plant.npz).")
+                    "LAR topics) or a run folder of lar run (its plant histories).")
     p.add_argument("source", metavar="BAG|RUN_DIR", help="bag folder, .mcap file or run folder")
     p.add_argument("--out", type=Path, default=None, metavar="PNG",
                    help="output file (default: RUN_DIR/summary.png, or <bag>_summary.png "

@@ -1,6 +1,7 @@
 """The outcome of a graph run from its run folder: histories, timing, summary.
 
-The plant's ``plant.npz`` and ``plant_timing.json`` and the controller's
+The plant's histories (``plant.parts/``, :mod:`lar_sim_node.sim.chunks`), its
+``plant_timing.json`` and the controller's
 ``controller.npz`` become a :class:`~lar_sim_node.sim.loop.RunResult`
 (:func:`collect`); :func:`graph_summary` has the keys of ``lar simulate``
 (:func:`lar_sim_node.sim.summary.summarize`) plus ``rtf``, ``late_steps_fraction``,
@@ -27,11 +28,11 @@ __all__ = ["collect", "graph_summary"]
 
 def collect(plan: Plan, diagnostics: Sequence[Event]) -> RunResult | None:
     """The run's result from its folder (None if the plant wrote nothing)."""
-    f = plan.run_dir / "plant.npz"
-    if not f.exists():
+    from lar_sim_node.sim.chunks import load_histories
+
+    hist = load_histories(plan.run_dir)  # the plant's parts (or plant.npz)
+    if hist is None:
         return None
-    with np.load(f) as z:
-        hist = {k: z[k] for k in z.files if k != "lar_sim_version"}  # histories only
     c = plan.run_dir / "controller.npz"
     if c.exists():
         with np.load(c) as z:

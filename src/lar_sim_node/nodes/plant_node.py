@@ -8,7 +8,8 @@ period per drive batch (reproduces :func:`lar_sim_node.sim.loop.run_in_process`)
 under ``SCHED_FIFO`` ``realtime_priority`` (default 20, 0 = off) on the last CPU when
 permitted (:mod:`lar_sim_node.sim.realtime`). The GPS gets each window's truth as one
 batch; the per-sample truth, twist and wind topics go out while someone subscribes.
-At the end: ``plant.npz`` and ``plant_timing.json`` in ``run_dir``, exit 0.
+The histories go into ``run_dir`` in parts while it runs (``plant.parts/``,
+:mod:`lar_sim_node.sim.chunks`); at the end the last part and ``plant_timing.json``, exit 0.
 """
 
 from __future__ import annotations
@@ -43,7 +44,8 @@ class PlantNode(LarNode):
         self.window_s, self.rt_priority = (float(p("realtime_window_s", 0.01).value),
                                            int(p("realtime_priority", DEFAULT_PRIORITY).value))
         self.seed = self.sc.simulation.seed if seed < 0 else seed
-        self.core = PlantStepper(self.sc, self.seed, duration if duration > 0 else None)
+        self.core = PlantStepper(self.sc, self.seed, duration if duration > 0 else None,
+                                 self.run_dir or None)  # histories streamed into run_dir
         self.done = False
         for name in (tp.CLOCK, tp.TRUTH_BATCH, tp.TRUTH_PLATFORM, tp.TRUTH_AEROSTAT,
                      tp.TRUTH_PLATFORM_TWIST, tp.TRUTH_AEROSTAT_TWIST, tp.LOAD_CELLS,

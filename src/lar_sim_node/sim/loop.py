@@ -252,6 +252,11 @@ class History:
         self.parts["payout"].append(payout)
         self.parts["payout_rate"].append(rate)
 
+    @property
+    def rows(self) -> int:
+        """Rows recorded so far."""
+        return sum(len(a) for a in self.parts["t"])
+
     def histories(self) -> dict[str, np.ndarray]:
         """The rows as arrays, one per key."""
         return {k: np.concatenate(v) for k, v in self.parts.items()}

@@ -31,23 +31,54 @@ from lar_msgs.inbox import Inbox
 from lar_sim_node.devices.winch import drive_rows
 from lar_sim_node.model.scenario import Scenario
 from lar_sim_node.plant import Plant, PlantOutputs
+from lar_sim_node.sim.chunks import StreamedHistory
 from lar_sim_node.sim.loop import History, loop_timing
 
 __all__ = ["Lateness", "PlantStepper"]
 
 
 class Lateness:
-    """Lateness of realtime plant steps [s], overall and since the last report."""
+    """Lateness of realtime plant steps [s], overall and since the last report.
+
+    Memory stays bounded however long the run: the overall figures come from counts, the
+    exact maximum and a histogram of the late steps (:data:`BINS_PER_DECADE` logarithmic
+    bins from 0.1 µs to 100 s), so the 99th percentile is exact when it is 0 and
+    otherwise the geometric centre of its bin (within 1.2 %), never above the maximum.
+    """
+
+    BINS_PER_DECADE = 100
+    LO, DECADES = 1e-7, 9
 
     def __init__(self) -> None:
-        self.parts: list[np.ndarray] = []
+        self.n = self.n_late = 0
+        self.max = 0.0
+        self.hist = np.zeros(self.BINS_PER_DECADE * self.DECADES + 1, dtype=np.int64)
         self._window: list[np.ndarray] = []
 
     def add(self, finished: float, deadlines: np.ndarray) -> None:
         """Steps with these wall ``deadlines`` [s] were ready at wall time ``finished``."""
         late = np.maximum(0.0, finished - deadlines)
-        self.parts.append(late)
         self._window.append(late)
+        pos = late[late > 0.0]
+        self.n += late.size
+        if pos.size:
+            self.n_late += pos.size
+            self.max = max(self.max, float(pos.max()))
+            np.add.at(self.hist, self._bin(pos), 1)
+
+    def _bin(self, x: np.ndarray) -> np.ndarray:
+        b = np.floor(np.log10(np.maximum(x, self.LO) / self.LO) * self.BINS_PER_DECADE)
+        return np.minimum(b.astype(np.int64), self.hist.size - 1)
+
+    def _quantile(self, q: float) -> float:
+        """The ``q`` quantile [s] of every step's lateness (zeros included)."""
+        rank = q * (self.n - 1)
+        zeros = self.n - self.n_late
+        if rank < zeros:
+            return 0.0
+        i = int(np.searchsorted(np.cumsum(self.hist), rank - zeros, side="right"))
+        centre = self.LO * 10.0 ** ((i + 0.5) / self.BINS_PER_DECADE)
+        return min(centre, self.max)
 
     def report(self) -> tuple[float, float] | None:
         """``(fraction late, worst [s])`` since the last report, None if nothing was late."""
@@ -59,12 +90,11 @@ class Lateness:
 
     def stats(self) -> dict[str, float]:
         """``late_steps_fraction``, ``step_lateness_p99_ms`` (and ``_max_ms`` if measured)."""
-        if not self.parts:
+        if not self.n:
             return {"late_steps_fraction": 0.0, "step_lateness_p99_ms": 0.0}
-        lat = np.concatenate(self.parts)
-        return {"late_steps_fraction": float(np.mean(lat > 0.0)),
-                "step_lateness_p99_ms": float(np.percentile(lat, 99) * 1e3),
-                "step_lateness_max_ms": float(lat.max() * 1e3)}
+        return {"late_steps_fraction": self.n_late / self.n,
+                "step_lateness_p99_ms": self._quantile(0.99) * 1e3,
+                "step_lateness_max_ms": self.max * 1e3}
 
 
 class PlantStepper:
@@ -75,9 +105,12 @@ class PlantStepper:
     scenario : Scenario
     seed : int  Run seed.
     duration : float | None  Simulated time [s] (default: the scenario's).
+    run_dir : path, optional  Run folder: the rows are streamed into it in parts
+        (:class:`~lar_sim_node.sim.chunks.StreamedHistory`); without one they stay in RAM.
     """
 
-    def __init__(self, scenario: Scenario, seed: int, duration: float | None = None) -> None:
+    def __init__(self, scenario: Scenario, seed: int, duration: float | None = None,
+                 run_dir: str | Path | None = None) -> None:
         self.tm = loop_timing(scenario, duration)
         self.T = self.tm.n_periods / self.tm.control_rate_hz
         self.plant = Plant(scenario, seed=seed, duration=self.T)
@@ -89,7 +122,7 @@ class PlantStepper:
         tpp = self.tm.ticks_per_period
         self.inbox = Inbox(lambda m: {"drive": range(m * tpp, (m + 1) * tpp)})
         self.inbox.put("drive", 0, (np.zeros(self.n), np.zeros(self.n)))
-        self.history = History()
+        self.history = History() if not run_dir else StreamedHistory(run_dir)
         self.lateness = Lateness()
         self.wall0 = 0.0  # wall time of the start [s] (perf_counter)
         #: realtime: what was in effect (:meth:`lar_sim_node.sim.realtime.RealtimeSetup.as_dict`)
@@ -109,7 +142,7 @@ class PlantStepper:
     @property
     def steps(self) -> int:
         """Plant steps recorded so far."""
-        return sum(len(o) for o in self.history.parts["t"])
+        return self.history.rows
 
     # ------------------------------------------------------------ lockstep
     def windows(self) -> Iterator[PlantOutputs]:
@@ -217,12 +250,16 @@ class PlantStepper:
         return out
 
     def save(self, run_dir: str | Path, wall: float) -> None:
-        """Write ``plant.npz`` (histories, ``lar_sim_version``) and ``plant_timing.json``
-        into ``run_dir``."""
+        """Write the histories (the last part of a streamed history, else ``plant.npz``
+        with ``lar_sim_version``) and ``plant_timing.json`` into ``run_dir``."""
         from lar_sim_node import version
 
         d = Path(run_dir)
         d.mkdir(parents=True, exist_ok=True)
-        np.savez(d / "plant.npz", **self.history.histories(),
-                 lar_sim_version=np.array(version()))
-        (d / "plant_timing.json").write_text(json.dumps(self.timing(wall), indent=1))
+        if isinstance(self.history, StreamedHistory):
+            self.history.flush()
+        else:
+            np.savez(d / "plant.npz", **self.history.histories(),
+                     lar_sim_version=np.array(version()))
+        timing = {**self.timing(wall), "lar_sim_version": version()}
+        (d / "plant_timing.json").write_text(json.dumps(timing, indent=1))

@@ -129,12 +129,17 @@ def series_from_bag(path: str | Path) -> RunSeries:
 
 
 def series_from_run_dir(run_dir: str | Path) -> RunSeries:
-    """Series of a ``lar run`` folder (``plant.npz``; the set point from ``params.yaml``)."""
+    """Series of a ``lar run`` folder (the plant's histories,
+    :func:`lar_sim_node.sim.chunks.load_histories`; the set point from ``params.yaml``)."""
     import yaml
 
+    from lar_sim_node.errors import LarConfigError
+    from lar_sim_node.sim.chunks import load_histories
+
     run_dir = Path(run_dir)
-    with np.load(run_dir / "plant.npz") as z:
-        hist = {k: z[k] for k in z.files}
+    hist = load_histories(run_dir)
+    if hist is None:
+        raise LarConfigError(f"{run_dir}: the plant wrote no histories")
     sp = None
     params = run_dir / "params.yaml"
     if params.is_file():
@@ -146,7 +151,7 @@ def series_from_run_dir(run_dir: str | Path) -> RunSeries:
 
 
 def series_from_path(path: str | Path) -> RunSeries:
-    """Series of a bag (folder or ``.mcap``) or of a run folder (``plant.npz``, else the
+    """Series of a bag (folder or ``.mcap``) or of a run folder (plant histories, else the
     one bag inside it). Raises ``LarConfigError`` when ``path`` is neither."""
     from lar_sim_node.errors import LarConfigError
 
@@ -155,12 +160,14 @@ def series_from_path(path: str | Path) -> RunSeries:
         raise LarConfigError(f"{path} does not exist")
     if path.is_file() or (path / "metadata.yaml").is_file() or any(path.glob("*.mcap")):
         return series_from_bag(path)
-    if (path / "plant.npz").is_file():
+    from lar_sim_node.sim.chunks import has_histories
+
+    if has_histories(path):
         return series_from_run_dir(path)
     bags = sorted(p.parent for p in path.glob("*/metadata.yaml"))
     if len(bags) == 1:
         return series_from_bag(bags[0])
-    raise LarConfigError(f"{path} is neither a bag nor a run folder (no plant.npz, "
+    raise LarConfigError(f"{path} is neither a bag nor a run folder (no plant histories, "
                          f"{len(bags)} bags inside)")
 
 

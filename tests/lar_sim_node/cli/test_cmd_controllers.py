@@ -126,7 +126,10 @@ def test_plugin_law_runs_in_the_graph(site: Path, tmp_path: Path) -> None:
                "--run-dir", str(run), "--domain-id", str(domain), env=graph_env(domain))
     assert out.returncode == 0, out.stderr
     assert json.loads(out.stdout)["controller"] == "reel"
-    with np.load(run / "plant.npz") as z:
-        assert z["payout_rate"][-1] == pytest.approx(np.full(3, -0.02), abs=1e-12)
+    from lar_sim_node.sim.chunks import load_histories
+
+    hist = load_histories(run)
+    assert hist is not None
+    assert hist["payout_rate"][-1] == pytest.approx(np.full(3, -0.02), abs=1e-12)
     with np.load(run / "controller.npz") as z:
         assert len(z["active_controller"]) == 10 and set(z["active_controller"]) == {"reel"}
