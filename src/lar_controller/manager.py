@@ -67,29 +67,47 @@ class ControlLog:
     ``control_t`` [s], ``gps_platform`` and ``gps_aerostat`` (n, 3) [m],
     ``measured_payout`` (n, n_tethers) [m], ``commands`` (n, n_tethers) [m/s] and
     ``active_controller`` (names).
+
+    Every :attr:`PACK` rows the small per-tick arrays are packed into one block per key
+    (a tick then costs its ~100 bytes of data, not ~1 kB of small objects), so an hour at
+    10 Hz stays a few MB.
     """
 
     KEYS = ("control_t", "gps_platform", "gps_aerostat", "measured_payout", "commands",
             "active_controller")
+    PACK = 500
 
     def __init__(self, n_tethers: int) -> None:
         self.n = n_tethers
         self.rows: dict[str, list[np.ndarray]] = {k: [] for k in self.KEYS}
+        self._blocks: dict[str, list[np.ndarray]] = {k: [] for k in self.KEYS}
+        self._packed = 0
 
     def append(self, m: Measurement, command: np.ndarray, name: str) -> None:
         """Add the row of one tick."""
         for k, v in zip(self.KEYS, (m.t, m.platform_position, m.aerostat_position, m.payout,
                                     command, name), strict=True):
             self.rows[k].append(np.asarray(v))
+        if len(self.rows["control_t"]) >= self.PACK:
+            self._pack()
+
+    def _pack(self) -> None:
+        self._packed += len(self.rows["control_t"])
+        for k in self.KEYS:
+            self._blocks[k].append(np.array(self.rows[k]))
+            self.rows[k] = []
 
     def __len__(self) -> int:
-        return len(self.rows["control_t"])
+        return self._packed + len(self.rows["control_t"])
 
     def arrays(self, keys: Iterable[str] = KEYS) -> dict[str, np.ndarray]:
         """The rows as arrays (empty ones shaped ``(0,)`` or ``(0, n)``)."""
-        return {k: (np.array(self.rows[k]) if self.rows[k] else np.zeros(
-            (0,) if k in ("control_t", "active_controller") else (0, self.n)))
-            for k in keys}
+        out = {}
+        for k in keys:
+            parts = [*self._blocks[k], *([np.array(self.rows[k])] if self.rows[k] else [])]
+            out[k] = (np.concatenate(parts) if len(parts) > 1 else parts[0]) if parts \
+                else np.zeros((0,) if k in ("control_t", "active_controller") else (0, self.n))
+        return out
 
     def save(self, path: str | Path) -> None:
         """Write the rows as ``.npz`` (``controller.npz`` of a graph run), with the

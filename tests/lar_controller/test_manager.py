@@ -189,3 +189,29 @@ def test_realtime_takes_the_newest_inputs() -> None:
 
 def test_context_fixture_is_the_toy_rig(context: ControllerContext) -> None:
     assert context.n_tethers == WINCHES.shape[0] == 3
+
+
+def test_control_log_packs_its_rows_and_returns_them_unchanged() -> None:
+    from types import SimpleNamespace
+
+    from lar_controller.manager import ControlLog
+
+    rng = np.random.default_rng(2)
+    packed, plain = ControlLog(3), ControlLog(3)
+    plain.PACK = 10**9  # type: ignore[misc]  # never packs: the per-tick arrays only
+    names = ["pid"] * 700 + ["ff_lqg"] * 600
+    for i, name in enumerate(names):
+        m = SimpleNamespace(t=i * 0.1, platform_position=rng.standard_normal(3),
+                            aerostat_position=rng.standard_normal(3),
+                            payout=rng.standard_normal(3))
+        cmd = rng.standard_normal(3)
+        packed.append(m, cmd, name)  # type: ignore[arg-type]
+        plain.append(m, cmd, name)  # type: ignore[arg-type]
+    assert len(packed) == len(plain) == 1300
+    assert sum(len(v) for v in packed.rows.values()) == 6 * 300  # the rest is in blocks
+    a, b = packed.arrays(), plain.arrays()
+    for k in ControlLog.KEYS:
+        assert a[k].dtype == b[k].dtype and a[k].shape == b[k].shape
+        assert np.array_equal(a[k], b[k]), k
+    empty = ControlLog(3).arrays()
+    assert empty["commands"].shape == (0, 3) and empty["control_t"].shape == (0,)

@@ -1,12 +1,12 @@
-"""``lar bench [core|graph|design|record|studies|cli]``: benchmarks that print figures (not
-tests)."""
+"""``lar bench [core|graph|design|record|studies|cli|soak]``: benchmarks that print figures
+(not tests)."""
 
 from __future__ import annotations
 
 import argparse
 
 from lar_msgs.errors import UserError
-from lar_sim_node.cli.args import positive_int, positive_seconds
+from lar_sim_node.cli.args import positive_float, positive_int, positive_seconds
 from lar_sim_node.cli.common import emit
 
 __all__ = ["register"]
@@ -21,9 +21,10 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
                                    "engine's speed-up (--workers 1, local pool, Ray) on a "
                                    "10-case study of --seconds passive runs; cli: wall time "
                                    "(min, median of --runs) of 'lar --help' and other short "
-                                   "command lines.")
+                                   "command lines; soak: RSS of every node over a realtime "
+                                   "run of --minutes (start, end, peak, growth per hour).")
     p.add_argument("what", nargs="?", default="core",
-                   choices=["core", "graph", "design", "record", "studies", "cli"])
+                   choices=["core", "graph", "design", "record", "studies", "cli", "soak"])
     p.add_argument("--seconds", type=positive_seconds, default=None,
                    help="simulated seconds to time (default 20; studies: 240 per case)")
     p.add_argument("--compare", action="store_true",
@@ -32,6 +33,10 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
                         "real-time factor")
     p.add_argument("--runs", type=positive_int, default=10,
                    help="cli: processes per command line (10)")
+    p.add_argument("--minutes", type=positive_float, default=None, metavar="N",
+                   help="soak: wall (= sim) minutes of the realtime run (60)")
+    p.add_argument("--record", action="store_true",
+                   help="soak: also record every topic (the recorder's RSS too)")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.add_argument("--foxglove", action="store_true",
                    help="graph: also the live view's cost (lockstep without / with "
@@ -44,6 +49,8 @@ def run(args: argparse.Namespace) -> int:
                                                              else 20.0)
     if args.compare and args.what != "core":
         raise UserError(f"--compare goes with 'lar bench core', not {args.what!r}")
+    if (args.minutes is not None or args.record) and args.what != "soak":
+        raise UserError(f"--minutes and --record go with 'lar bench soak', not {args.what!r}")
     if args.what == "core":
         from lar_sim_node.bench.core import bench_core
 
@@ -60,6 +67,12 @@ def run(args: argparse.Namespace) -> int:
     elif args.what == "design":
         from lar_sim_node.bench import design as bench_design
         result = dict(bench_design.run())
+    elif args.what == "soak":
+        from lar_sim_node.bench import soak as bench_soak
+        result = dict(bench_soak.run(60.0 if args.minutes is None else args.minutes,
+                                     record=args.record))
+        if not args.json:  # one line per process
+            result.update(bench_soak.rss_lines(result.pop("rss")))  # type: ignore[arg-type]
     elif args.what == "cli":
         from lar_sim_node.bench import startup as bench_startup
         result = dict(bench_startup.run(args.runs))

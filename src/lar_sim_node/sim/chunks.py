@@ -107,15 +107,26 @@ def load_histories(run_dir: str | Path) -> dict[str, np.ndarray] | None:
     """
     run_dir = Path(run_dir)
     if (run_dir / PARTS).is_dir():
-        rows: dict[str, list[np.ndarray]] = {}
-        for f in _part_files(run_dir):
+        files = _part_files(run_dir)
+        if not files:  # the plant ended before its first part
+            return None
+        sizes = []
+        for f in files:  # the row counts first: each key is filled in place (one copy)
+            with np.load(f) as z:
+                sizes.append(len(z["t"]))
+        out: dict[str, np.ndarray] = {}
+        row = 0
+        for f, n in zip(files, sizes, strict=True):
             with np.load(f) as z:
                 for k in z.files:
-                    if k != "lar_sim_version":
-                        rows.setdefault(k, []).append(z[k])
-        if not rows:  # the plant ended before its first part
-            return None
-        return {k: np.concatenate(v) for k, v in rows.items()}
+                    if k == "lar_sim_version":
+                        continue
+                    a = z[k]
+                    if k not in out:
+                        out[k] = np.empty((sum(sizes), *a.shape[1:]), dtype=a.dtype)
+                    out[k][row:row + n] = a
+            row += n
+        return out
     if (run_dir / _SINGLE).is_file():
         with np.load(run_dir / _SINGLE) as z:
             return {k: z[k] for k in z.files if k != "lar_sim_version"}

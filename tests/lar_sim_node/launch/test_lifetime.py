@@ -80,3 +80,34 @@ def test_sigkilled_launcher_leaves_no_process_and_a_readable_bag(tmp_path: Path)
     assert {"/clock", "/lar/winch/commands"} <= topics
     # and the plant saved what it had simulated
     assert (run_dir / "plant_timing.json").exists()
+
+
+def test_sigkilled_plant_keeps_its_histories_but_the_last_part(tmp_path: Path) -> None:
+    import json
+
+    from lar_sim_node.sim.chunks import CHUNK_ROWS, load_histories
+
+    domain = fresh_domain_id()
+    run_dir = tmp_path / "run"
+    proc = subprocess.Popen(
+        [*LAR, "run", "calm", "--controller", "pid", "--duration", "600", "--domain-id",
+         str(domain), "--run-dir", str(run_dir), "--json", "--no-plot", "--grace", "1"],
+        env=graph_env(domain), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        _wait_clock(domain, 12.0, proc)
+        plant = next(p for p in _children(proc.pid)
+                     if b"plant_node" in Path(f"/proc/{p}/cmdline").read_bytes())
+        os.kill(plant, signal.SIGKILL)  # no chance to save anything at the end
+        out, err = proc.communicate(timeout=120)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert proc.returncode == 1 and "'plant' (exit -9)" in err, err[-2000:]
+    summary = json.loads(out)
+    hist = load_histories(run_dir)
+    assert hist is not None
+    n = len(hist["t"])
+    # every complete part survived (>= 10 s of the >= 12 s simulated), only whole parts
+    assert n >= 2 * CHUNK_ROWS and n % CHUNK_ROWS == 0
+    assert summary["samples"] == n
+    assert hist["t"][-1] == pytest.approx(n * 1e-3)
