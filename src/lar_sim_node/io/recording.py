@@ -30,6 +30,12 @@ from lar_sim_node.io.scene_msgs import SceneDeriver
 
 __all__ = ["Recording", "clock_cdr_ns", "parse_recorder_args", "ready_topics"]
 
+#: Send times of ``/clock`` kept to stamp late header-less messages [ns of wall time]: a
+#: message sent longer before the newest ``/clock`` gets the oldest sim time kept (the
+#: table would otherwise grow by 100 entries per second for the whole recording).
+CLOCK_KEEP_NS = 10_000_000_000
+_PRUNE_AT = 4096  # table length at which old entries are dropped
+
 
 def clock_cdr_ns(data: bytes) -> int:
     """Sim time [ns] of a serialized ``rosgraph_msgs/Clock`` (little-endian CDR: 4-byte
@@ -139,6 +145,8 @@ class Recording:
             if topic == CLOCK and source_ns is not None:
                 self._clock_src.append(source_ns)
                 self._clock_sim.append(t_ns)
+                if len(self._clock_src) > _PRUNE_AT:
+                    self._prune_clock()
             self.writer.write(topic, msgtype, t_ns, data)
             if self._held:
                 self.release_held()
@@ -173,6 +181,17 @@ class Recording:
                 t_ns = receive_ns if t is None else t
             self.writer.write(topic, msgtype, t_ns, data)
         self._held_src = keep
+
+    def _prune_clock(self) -> None:
+        """Drop the ``/clock`` send times older than :data:`CLOCK_KEEP_NS` before the
+        newest one (never one a held message still needs, never the newest)."""
+        oldest_held = min((item[0] for item in self._held_src), default=None)
+        cut = bisect.bisect_left(self._clock_src, self._clock_src[-1] - CLOCK_KEEP_NS)
+        if oldest_held is not None:
+            cut = min(cut, bisect.bisect_right(self._clock_src, oldest_held) - 1)
+        cut = max(0, min(cut, len(self._clock_src) - 1))
+        del self._clock_src[:cut]
+        del self._clock_sim[:cut]
 
     def release_held(self) -> None:
         """Write the held messages (with their receive time if still undecided)."""

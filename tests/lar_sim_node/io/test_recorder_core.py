@@ -229,3 +229,30 @@ def test_recorder_command_passes_the_metadata_file(tmp_path: Path) -> None:
     cmd = recorder_command(tmp_path / "bag", stamp="header", metadata_file=tmp_path / "p.json")
     args = parse_recorder_args(cmd[3:])
     assert args.stamp == "header" and args.metadata == tmp_path / "p.json"
+
+
+def test_header_policy_keeps_a_bounded_clock_table(tmp_path: Path) -> None:
+    # an hour of 100 Hz /clock would be 360 000 send times; only the last 10 s are kept
+    # (and any a held message still needs), and late messages still get their sim time
+    from lar_sim_node.io import recording
+    from lar_sim_node.io.bag import BagWriter, default_typestore, read_messages, serialize
+    from lar_sim_node.io.recording import Recording
+
+    CLOCK, STRING = "rosgraph_msgs/msg/Clock", "std_msgs/msg/String"
+    rec = Recording(BagWriter(tmp_path / "bag").open(), TopicFilter(), StampPolicy.HEADER)
+    rec.add_topic("/clock", CLOCK, [])
+    rec.add_topic("/lar/x", STRING, [])
+    cmd = serialize(default_typestore().types[STRING]("go"), STRING)
+    step = 10_000_000  # 10 ms of send time and of sim time per /clock
+    rec.on_message("/lar/x", STRING, cmd, 10**18, source_ns=5 * step + 1)  # held early
+    for k in range(6000):  # 60 s
+        rec.on_message("/clock", CLOCK, _clock_cdr(k * step), 10**18, source_ns=k * step)
+    n_keep = recording.CLOCK_KEEP_NS // step
+    assert len(rec._clock_src) <= recording._PRUNE_AT + 1
+    assert len(rec._clock_src) == len(rec._clock_sim) >= n_keep
+    late = 5999 * step - 5 * 10**9 + 3  # sent 5 s before the newest /clock
+    rec.on_message("/lar/x", STRING, cmd, 10**18, source_ns=late)
+    rec.on_message("/clock", CLOCK, _clock_cdr(6000 * step), 10**18, source_ns=6000 * step)
+    rec.finish()
+    got = [m.t_ns for m in read_messages(tmp_path / "bag") if m.topic == "/lar/x"]
+    assert got == [5 * step, (5999 - 500) * step]
