@@ -21,6 +21,7 @@ from dataclasses import dataclass
 from enum import Enum
 
 from lar_controller.errors import ControllerConfigError
+from lar_msgs.errors import shown
 
 __all__ = [
     "FF_PARAMS",
@@ -133,14 +134,15 @@ class ParamSpec:
             value, ok = float(value), True
         if not ok:
             msg = (
-                f"{owner}: parameter {self.name!r} must be of type {self.type.__name__}, "
-                f"got {type(value).__name__} {value!r}"
+                f"{owner}: parameter {shown(self.name)} must be of type {self.type.__name__}, "
+                f"got {type(value).__name__} {shown(value)}"
             )
             raise ControllerConfigError(msg)
         if self.validator is not None:
             reason = self.validator(value)
             if reason is not None:
-                msg = f"{owner}: parameter {self.name!r} {reason} [{self.unit}], got {value!r}"
+                msg = (f"{owner}: parameter {shown(self.name)} {reason} [{self.unit}], "
+                       f"got {shown(value)}")
                 raise ControllerConfigError(msg)
         return value
 
@@ -158,7 +160,7 @@ def validate_param(
     """
     table = {p.name: p for p in schema}
     if name not in table:
-        msg = f"{owner}: unknown parameter {name!r}; known: {', '.join(sorted(table))}"
+        msg = f"{owner}: unknown parameter {shown(name)}; known: {', '.join(sorted(table))}"
         raise ControllerConfigError(msg)
     return table[name].coerce(value, owner=owner)
 

@@ -37,6 +37,7 @@ from types import MappingProxyType
 from typing import TYPE_CHECKING, cast
 
 from lar_controller.errors import ControllerPluginError, UnknownControllerError
+from lar_msgs.errors import shown
 
 if TYPE_CHECKING:  # NumPy: not needed to list or check controller names (lar --help)
     from lar_controller.interface import Controller
@@ -120,7 +121,7 @@ class ControllerInfo:
 
     def _plugin_error(self, what: str) -> ControllerPluginError:
         return ControllerPluginError(
-            f"controller plugin {self.name!r} ({ENTRY_POINT_GROUP} entry point "
+            f"controller plugin {shown(self.name)} ({ENTRY_POINT_GROUP} entry point "
             f"'{self.name} = {self.target}' of {self.plugin}) {what}")
 
 
@@ -178,7 +179,7 @@ def controller_info(name: str) -> ControllerInfo:
     try:
         return all_controllers()[name]
     except KeyError:
-        msg = f"unknown controller {name!r}; available: {', '.join(available_controllers())}"
+        msg = f"unknown controller {shown(name)}; available: {', '.join(available_controllers())}"
         raise UnknownControllerError(msg) from None
 
 

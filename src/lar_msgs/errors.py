@@ -11,7 +11,34 @@ ValueError)``, ``ControllerConfigError``, ``WindError``).
 
 from __future__ import annotations
 
-__all__ = ["UnknownQosProfileError", "UnknownTopicError", "UserError"]
+import reprlib
+
+__all__ = ["SHOWN_CHARS", "UnknownQosProfileError", "UnknownTopicError", "UserError", "shown"]
+
+#: Longest echo of a user's value in an error message [characters], ellipsis included
+SHOWN_CHARS = 80
+
+_REPR = reprlib.Repr()
+_REPR.maxlevel, _REPR.maxlist, _REPR.maxtuple, _REPR.maxdict = 3, 8, 8, 6
+_REPR.maxstring, _REPR.maxother = SHOWN_CHARS + 2, SHOWN_CHARS
+
+
+def shown(value: object, limit: int = SHOWN_CHARS) -> str:
+    """``repr(value)`` for an error message, cut to ``limit`` characters with ``...``.
+
+    Bounded in work as in length: a string is cut before it is quoted and a container
+    is walked only 3 levels deep and 8 items wide (:mod:`reprlib`), so a 2 GB value or
+    a YAML alias bomb costs nothing to report. Control characters come out escaped, so
+    the message stays on one line.
+    """
+    try:
+        if isinstance(value, str | bytes):
+            text = repr(value[: limit + 1])
+        else:
+            text = _REPR.repr(value)
+    except Exception:  # a repr that fails (an int past Python's 4300 digits, a broken object)
+        text = f"<{type(value).__name__}>"
+    return text if len(text) <= limit else text[: limit - 3] + "..."
 
 
 class UserError(Exception):

@@ -28,6 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
+from lar_msgs.errors import shown
 from lar_wind.errors import WindParameterError
 from lar_wind.profile import check_profile_parameters, check_reference, gradient_speed, mean_speed
 from lar_wind.statistics import turbulence_sigmas
@@ -41,7 +42,7 @@ def _finite(parameter: str, value: object) -> float:
     try:
         number = float(value)  # type: ignore[arg-type]
     except (TypeError, ValueError):
-        raise WindParameterError.of(parameter, f"must be a number, got {value!r}") from None
+        raise WindParameterError.of(parameter, f"must be a number, got {shown(value)}") from None
     if not math.isfinite(number):
         raise WindParameterError.of(parameter, f"must be finite, got {number}")
     return number
@@ -61,7 +62,7 @@ def _knots(trend: object) -> Knots:
     try:
         knots = np.asarray(trend, dtype=np.float64)
     except (TypeError, ValueError) as exc:
-        reason = f"must be a sequence of (t_s, factor) pairs, got {trend!r}"
+        reason = f"must be a sequence of (t_s, factor) pairs, got {shown(trend)}"
         raise WindParameterError.of("trend", reason) from exc
     if knots.size == 0:
         return ()

@@ -23,6 +23,8 @@ import argparse
 import math
 from typing import TYPE_CHECKING
 
+from lar_msgs.errors import shown
+
 if TYPE_CHECKING:
     from lar_sim_node.model.scenario import Scenario
 
@@ -65,14 +67,14 @@ def _float(text: str) -> float:
     try:
         return float(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a number, got {text!r}") from None
+        raise argparse.ArgumentTypeError(f"must be a number, got {shown(text)}") from None
 
 
 def _int(text: str) -> int:
     try:
         return int(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a whole number, got {text!r}") from None
+        raise argparse.ArgumentTypeError(f"must be a whole number, got {shown(text)}") from None
 
 
 def positive_float(text: str) -> float:
@@ -246,7 +248,7 @@ def add_foxglove_arguments(p: argparse.ArgumentParser) -> None:
 def _known(text: str, names: tuple[str, ...]) -> str:
     if text not in names:
         raise argparse.ArgumentTypeError(
-            f"names an unknown controller {text!r}; available: {', '.join(names)}")
+            f"names an unknown controller {shown(text)}; available: {', '.join(names)}")
     return text
 
 
@@ -255,7 +257,7 @@ def controller_name(text: str) -> str:
     from lar_controller.registry import RESERVED_NAMES, available_controllers
 
     if text in RESERVED_NAMES:
-        raise argparse.ArgumentTypeError(f"{text!r} (a controller node of your own) is for "
+        raise argparse.ArgumentTypeError(f"{shown(text)} (a controller node of your own) is for "
                                          "'lar run' only (docs/controller_contract.md)")
     return _known(text, available_controllers())
 

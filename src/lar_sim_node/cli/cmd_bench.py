@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import argparse
 
-from lar_msgs.errors import UserError
+from lar_msgs.errors import UserError, shown
 from lar_sim_node.cli.args import positive_int, positive_seconds
 from lar_sim_node.cli.common import emit
 
@@ -43,7 +43,7 @@ def run(args: argparse.Namespace) -> int:
     seconds = args.seconds if args.seconds is not None else (240.0 if args.what == "studies"
                                                              else 20.0)
     if args.compare and args.what != "core":
-        raise UserError(f"--compare goes with 'lar bench core', not {args.what!r}")
+        raise UserError(f"--compare goes with 'lar bench core', not {shown(args.what)}")
     if args.what == "core":
         from lar_sim_node.bench.core import bench_core
 

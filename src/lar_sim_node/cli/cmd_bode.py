@@ -13,6 +13,7 @@ import argparse
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from lar_msgs.errors import shown
 from lar_sim_node.cli.args import add_scenario_arguments, positive_float, positive_int
 from lar_sim_node.cli.common import emit, output_file
 from lar_sim_node.errors import LarConfigError, LarError
@@ -93,7 +94,7 @@ def run(args: argparse.Namespace) -> int:
         raise LarConfigError(f"need 0 < --fmin < --fmax and --points >= 2, got "
                              f"{args.fmin}, {args.fmax}, {args.points}")
     if args.out.suffix.lower() not in (".png", ".svg", ".pdf"):
-        raise LarConfigError(f"--out must end in .png, .svg or .pdf, got {args.out.name!r}")
+        raise LarConfigError(f"--out must end in .png, .svg or .pdf, got {shown(args.out.name)}")
     output_file(args.out)
     lm = linearize(sc, full=args.full)
     f = np.logspace(np.log10(args.fmin), np.log10(args.fmax), args.points)

@@ -15,6 +15,7 @@ import argparse
 import math
 from pathlib import Path
 
+from lar_msgs.errors import shown
 from lar_sim_node.cli.args import nonnegative_float, positive_float
 from lar_sim_node.cli.common import emit
 from lar_sim_node.errors import LarConfigError
@@ -45,10 +46,10 @@ def _orders(text: str) -> tuple[int, ...]:
     try:
         orders = tuple(int(v) for v in text.split(","))
     except ValueError:
-        raise LarConfigError(f"--orders: expected three of 1 or 2 like 1,2,1, got {text!r}") \
+        raise LarConfigError(f"--orders: expected three of 1 or 2 like 1,2,1, got {shown(text)}") \
             from None
     if len(orders) != 3 or any(o not in (1, 2) for o in orders):
-        raise LarConfigError(f"--orders: expected three of 1 or 2 like 1,2,1, got {text!r}")
+        raise LarConfigError(f"--orders: expected three of 1 or 2 like 1,2,1, got {shown(text)}")
     return orders
 
 

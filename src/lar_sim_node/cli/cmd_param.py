@@ -8,6 +8,7 @@ from __future__ import annotations
 import argparse
 import json
 
+from lar_msgs.errors import shown
 from lar_sim_node.cli.args import check_domain, positive_seconds
 from lar_sim_node.cli.cmd_topic import add_domain_arguments
 
@@ -23,7 +24,7 @@ def parse_value(text: str) -> object:
     try:
         value = yaml.safe_load(text)
     except yaml.YAMLError:
-        raise LarConfigError(f"VALUE {text!r}: not a YAML value (e.g. 0.5, true, [0.0, 0.0, "
+        raise LarConfigError(f"VALUE {shown(text)}: not a YAML value (e.g. 0.5, true, [0.0, 0.0, "
                              "175.0], pid)") from None
     if isinstance(value, list) and value and all(isinstance(v, int | float) for v in value):
         return [float(v) for v in value]

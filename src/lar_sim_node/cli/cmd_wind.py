@@ -40,7 +40,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from lar_msgs.errors import UserError
+from lar_msgs.errors import UserError, shown
 from lar_sim_node.cli.args import (
     add_scenario_arguments,
     nonnegative_float,
@@ -88,9 +88,9 @@ def _heights(text: str | None, h_ref: float) -> np.ndarray:
             base = [float(v) for v in text.split(",") if v.strip()]
         except ValueError as exc:
             raise LarConfigError(
-                f"--heights: expected comma-separated metres, got {text!r}") from exc
+                f"--heights: expected comma-separated metres, got {shown(text)}") from exc
         if not base or any(not math.isfinite(h) or h < 0.0 for h in base):
-            raise LarConfigError(f"--heights: heights must be finite and >= 0 m, got {text!r}")
+            raise LarConfigError(f"--heights: heights must be finite and >= 0 m, got {shown(text)}")
     if text is None:  # drop a default height that nearly duplicates the reference height
         base = [h for h in base if abs(h - h_ref) > 2.0]
     return np.array(sorted(set([*base, h_ref])))

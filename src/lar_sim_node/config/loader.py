@@ -38,6 +38,7 @@ from typing import TYPE_CHECKING
 
 import yaml
 
+from lar_msgs.errors import SHOWN_CHARS, shown
 from lar_sim_node.config.parts import (
     PART_FILES,
     Parts,
@@ -141,11 +142,15 @@ def parse_override(text_: str) -> tuple[tuple[str, ...], object]:
     key, sep, value = text_.partition("=")
     path = tuple(part.strip() for part in key.strip().split("."))
     if not sep or not key.strip() or any(not part for part in path):
-        raise LarConfigError(f"--set {text_!r}: expected KEY.PATH=VALUE, e.g. wind.speed_mps=3.2")
+        raise LarConfigError(f"--set {shown(text_)}: expected KEY.PATH=VALUE, "
+                             "e.g. wind.speed_mps=3.2")
     try:
         parsed = yaml_load(value) if value.strip() else None
-    except yaml.YAMLError:
-        raise LarConfigError(f"--set {text_!r}: value {value!r} is not valid YAML") from None
+    except yaml.YAMLError as exc:
+        problem = str(getattr(exc, "problem", None) or "")
+        why = f" ({problem[:2 * SHOWN_CHARS]})" if problem else ""
+        raise LarConfigError(f"--set {shown(text_)}: value {shown(value)} is not valid "
+                             f"YAML{why}") from None
     return path, parsed
 
 
@@ -175,8 +180,8 @@ def apply_overrides(raw: Mapping[str, object], overrides: Sequence[str]) -> dict
                 child = node[key] = {"name": child}
             if not isinstance(child, dict):
                 where = ".".join(path[: depth + 1])
-                raise LarConfigError(f"--set {item!r}: {where!r} is a value ({child!r}), "
-                                     "not a section")
+                raise LarConfigError(f"--set {shown(item)}: {shown(where)} is a value "
+                                     f"({shown(child)}), not a section")
             node = child
         node[path[-1]] = value
     return out
@@ -191,7 +196,7 @@ def _part_ref(raw: object, where: Where) -> dict[str, object]:
         if "name" not in raw:
             raise where.child("name").error("missing required key")
         return dict(raw)
-    raise where.error(f"expected a part name or a mapping with 'name', got {raw!r}")
+    raise where.error(f"expected a part name or a mapping with 'name', got {shown(raw)}")
 
 
 def _line(ref: Mapping[str, object], parts: Parts, schema: Mapping[str, Field],
@@ -241,8 +246,8 @@ def _aerostat(raw: object, parts: Parts, cable_cd: float, where: Where) -> Aeros
         body["model"] = flown  # its keys must be there, and it sets the drag area
     for key in AEROSTAT_REQUIRED[str(body["model"])]:
         if body.get(key) is None:
-            raise where.child(key).error(f"missing or null for model {body['model']!r} "
-                                         f"(aerostat {name!r})")
+            raise where.child(key).error(f"missing or null for model {shown(body['model'])} "
+                                         f"(aerostat {shown(name)})")
     extra: dict[str, float] = {"accessory_drag_coefficient": cable_cd}
     for key, value in body.items():
         if key in ("net_lift_N", "total_mass_kg") or not isinstance(value, float):
@@ -302,7 +307,7 @@ def _leash_force(raw: object, model: AerostatModel, source: Path, where: Where) 
     if mode is LeashForceMode.PLATFORM and model is not AerostatModel.PRESCRIBED:
         raise where.child("mode").error(
             f"'platform' needs aerostat.model 'prescribed' (no leash is modelled), "
-            f"got {model.value!r}")
+            f"got {shown(model.value)}")
     series = lf["series_file"]
     if series is not None:
         path = Path(str(series))
@@ -324,8 +329,8 @@ def _simulation(raw: object, where: Where) -> SimulationParams:
     dt, step = s.num("dt_s"), s.num("integrator_step_s")
     if s["integrator"] == "ros2" and not (_whole(step / dt) and _whole(0.01 / step)):
         raise where.child("integrator_step_s").error(
-            f"must be a whole number of dt_s ({dt!r} s) that divides the 10 ms truth period, "
-            f"got {step!r}")
+            f"must be a whole number of dt_s ({shown(dt)} s) that divides the 10 ms truth period, "
+            f"got {shown(step)}")
     return SimulationParams(duration=s.num("duration_s"), seed=s.whole("seed"), dt=dt,
                             gps_sigma=s.num("gps_sigma_m"), payout_sigma=s.num("payout_sigma_m"),
                             integrator=str(s["integrator"]), integrator_step=step)
@@ -377,7 +382,7 @@ def _controller(raw: object, where: Where) -> dict[str, object]:
     if raw is None:
         raw = {}
     if not isinstance(raw, Mapping):
-        raise where.error(f"expected a mapping of keys, got {raw!r}")
+        raise where.error(f"expected a mapping of keys, got {shown(raw)}")
     loop = check_section({k: v for k, v in raw.items() if k in CONTROLLER}, CONTROLLER, where)
     name = str(loop["name"])
     schema = controller_schema(name, where.child("name"))
@@ -390,7 +395,7 @@ def _controller(raw: object, where: Where) -> dict[str, object]:
             continue  # switching a tuned scenario off (--set controller.name=none) keeps its gains
         if key not in schema:
             valid = [*CONTROLLER, *schema]
-            raise w.error(unknown_key_message(str(key), valid) + f" for controller {name!r}")
+            raise w.error(unknown_key_message(str(key), valid) + f" for controller {shown(name)}")
         try:
             out[str(key)] = schema[key].coerce(value, owner=name)  # type: ignore[attr-defined]
         except ControllerConfigError as exc:
@@ -554,7 +559,7 @@ def resolve_scenario_path(name_or_path: str | Path,
                 return found
         names = sorted({n for d in dirs for n in scenario_files(d.path)})
         close = difflib.get_close_matches(p.name, names, n=1, cutoff=0.6)
-        hint = f"did you mean {close[0]!r}? " if close else ""
+        hint = f"did you mean {shown(close[0])}? " if close else ""
         raise LarConfigError(f"{p}: no such scenario file or name ({hint}available: "
                              f"{', '.join(names) or 'none'}; {where_looked(dirs)})")
     raise LarConfigError(f"{p}: file not found")

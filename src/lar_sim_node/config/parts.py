@@ -17,6 +17,7 @@ from pathlib import Path
 
 import yaml
 
+from lar_msgs.errors import SHOWN_CHARS, shown
 from lar_sim_node.config.schema import (
     AEROSTAT,
     AEROSTAT_REQUIRED,
@@ -70,24 +71,67 @@ class Parts:
 
 
 # ---------------------------------------------------------------- files
-class _Loader(yaml.SafeLoader):
-    """Safe YAML loader that reads ``38e9`` as a float and rejects duplicate keys.
+#: Largest configuration file read [bytes]: a scenario or parts file is a few kB
+MAX_YAML_BYTES = 1 << 20
+#: Deepest nesting of lists and mappings in a configuration file or ``--set`` value
+MAX_YAML_DEPTH = 16
+#: Most digits of a YAML integer (Python refuses to convert more than 4300)
+MAX_INT_DIGITS = 30
 
-    PyYAML follows YAML 1.1, where an exponent needs a sign (``38.0e+9``) and ``38e9``
-    would silently be a string; it also keeps the last of two equal keys without a word.
+
+class _Loader(yaml.SafeLoader):
+    """Safe YAML loader for configuration: strict, and bounded in time and memory.
+
+    It reads ``38e9`` as a float and rejects duplicate keys: PyYAML follows YAML 1.1,
+    where an exponent needs a sign (``38.0e+9``) and ``38e9`` would silently be a string,
+    and keeps the last of two equal keys without a word. It refuses anchors and aliases
+    (``&name``, ``*name``, and so ``<<`` merge keys): a configuration file does not need
+    them, and nine nested aliases of nine items make a 2.5 kB file expand to 9⁹ values
+    (an "alias bomb"). It refuses nesting deeper than :data:`MAX_YAML_DEPTH` (the
+    composer recurses) and integers of more than :data:`MAX_INT_DIGITS` digits.
     """
+
+    _depth = 0
+
+    def compose_node(self, parent: yaml.Node | None, index: object) -> yaml.Node | None:
+        event = self.peek_event()  # type: ignore[no-untyped-call]
+        if isinstance(event, yaml.AliasEvent) or getattr(event, "anchor", None) is not None:
+            raise yaml.composer.ComposerError(
+                None, None, "anchors and aliases (&name, *name, <<) are not allowed; "
+                "write the values out", event.start_mark)
+        if self._depth >= MAX_YAML_DEPTH:
+            raise yaml.composer.ComposerError(
+                None, None, f"nested deeper than {MAX_YAML_DEPTH} levels", event.start_mark)
+        self._depth += 1
+        try:
+            return super().compose_node(parent, index)  # type: ignore[no-untyped-call, no-any-return]
+        finally:
+            self._depth -= 1
+
+    def construct_yaml_int(self, node: yaml.ScalarNode) -> int:
+        digits = sum(c.isdigit() for c in str(node.value))
+        if digits > MAX_INT_DIGITS:
+            raise yaml.constructor.ConstructorError(
+                None, None, f"an integer of {digits} digits (at most {MAX_INT_DIGITS})",
+                node.start_mark)
+        return super().construct_yaml_int(node)  # type: ignore[no-untyped-call, no-any-return]
 
     def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict[object, object]:
         seen: set[object] = set()
         for key_node, _ in node.value:
             key = self.construct_object(key_node, deep=True)  # type: ignore[no-untyped-call]
-            if key in seen:
+            try:
+                duplicate = key in seen
+                seen.add(key)
+            except TypeError:  # an unhashable key (a list): the base class says so
+                break
+            if duplicate:
                 raise yaml.constructor.ConstructorError(
-                    None, None, f"duplicate key {key!r}", key_node.start_mark)
-            seen.add(key)
+                    None, None, f"duplicate key {shown(key)}", key_node.start_mark)
         return super().construct_mapping(node, deep=deep)
 
 
+_Loader.add_constructor("tag:yaml.org,2002:int", _Loader.construct_yaml_int)
 _Loader.add_implicit_resolver(
     "tag:yaml.org,2002:float",
     re.compile(r"^[-+]?(?:[0-9][0-9_]*)(?:\.[0-9_]*)?[eE][-+]?[0-9]+$"),
@@ -96,7 +140,13 @@ _Loader.add_implicit_resolver(
 
 
 def yaml_load(source: str) -> object:
-    """Parse YAML text with :class:`_Loader`."""
+    """Parse YAML text with :class:`_Loader` (no anchors or aliases, bounded nesting).
+
+    Raises
+    ------
+    yaml.YAMLError
+        Bad syntax, a duplicate key, an anchor or alias, nesting too deep, a huge integer.
+    """
     return yaml.load(source, Loader=_Loader)  # a SafeLoader subclass: no arbitrary objects
 
 
@@ -122,19 +172,31 @@ def read_yaml(path: str | Path) -> object:
     """
     p = Path(path)
     try:
-        source = p.read_text(encoding="utf-8")
+        size = p.stat().st_size
+        if size > MAX_YAML_BYTES:
+            raise LarConfigError(f"{p}: {size} bytes, more than a configuration file may "
+                                 f"have ({MAX_YAML_BYTES} bytes)")
+        raw = p.read_bytes()
     except FileNotFoundError:
         raise LarConfigError(f"{p}: file not found") from None
-    except (IsADirectoryError, PermissionError, UnicodeDecodeError) as exc:
-        raise LarConfigError(f"{p}: cannot read ({exc.__class__.__name__})") from None
+    except OSError as exc:
+        raise LarConfigError(f"{p}: cannot read ({exc.strerror or exc.__class__.__name__})"
+                             ) from None
+    if b"\0" in raw:
+        raise LarConfigError(f"{p}: a binary file, not YAML text")
+    try:
+        source = raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise LarConfigError(f"{p}: not UTF-8 text (byte {exc.start})") from None
     try:
         return yaml_load(source)
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         line = f":{mark.line + 1}" if mark is not None else ""
         problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
-        kind = ("invalid YAML" if isinstance(exc, yaml.constructor.ConstructorError)
-                else "YAML syntax error")
+        problem = str(problem)[: 2 * SHOWN_CHARS]
+        syntax = yaml.scanner.ScannerError | yaml.parser.ParserError | yaml.reader.ReaderError
+        kind = "YAML syntax error" if isinstance(exc, syntax) else "invalid YAML"
         raise LarConfigError(f"{p}{line}: {kind}: {problem}") from None
 
 
@@ -144,13 +206,14 @@ def read_mapping(path: Path) -> dict[str, object]:
     if data is None:
         data = {}
     if not isinstance(data, dict):
-        raise LarConfigError(f"{path}: expected a mapping of keys at the top, got {data!r}")
+        raise LarConfigError(f"{path}: expected a mapping of keys at the top, "
+                             f"got {type(data).__name__}")
     return data
 
 
 def _named(raw: object, schema: Mapping[str, Field], where: Where) -> dict[str, dict[str, object]]:
     if not isinstance(raw, Mapping) or not raw:
-        raise where.error(f"expected a non-empty mapping of named entries, got {raw!r}")
+        raise where.error(f"expected a non-empty mapping of named entries, got {shown(raw)}")
     return {str(name): check_section(body, schema, where.child(str(name)))
             for name, body in raw.items()}
 
@@ -159,8 +222,9 @@ def unknown_name_error(kind: str, name: str, available: Sequence[str],
                        where: Where) -> LarConfigError:
     """``"unknown <kind> 'x' (did you mean 'y'? available: a, b)"`` at ``where``."""
     close = difflib.get_close_matches(name, list(available), n=1, cutoff=0.6)
-    hint = f"did you mean {close[0]!r}? " if close else ""
-    return where.error(f"unknown {kind} {name!r} ({hint}available: {', '.join(sorted(available))})")
+    hint = f"did you mean {shown(close[0])}? " if close else ""
+    return where.error(f"unknown {kind} {shown(name)} "
+                       f"({hint}available: {', '.join(sorted(available))})")
 
 
 _Named = dict[str, dict[str, object]]
@@ -222,7 +286,7 @@ def _load_aerostats(path: Path) -> dict[str, dict[str, object]]:
         for key in AEROSTAT_REQUIRED[str(body["model"])]:
             if body.get(key) is None:
                 raise where.child(name).child(key).error(
-                    f"missing required key for model {body['model']!r}")
+                    f"missing required key for model {shown(body['model'])}")
     return merged
 
 

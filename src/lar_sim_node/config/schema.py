@@ -18,6 +18,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from enum import Enum
 
+from lar_msgs.errors import shown
 from lar_sim_node.errors import LarConfigError
 from lar_sim_node.model.scenario import AerostatModel, LeashForceMode
 
@@ -155,7 +156,7 @@ def _check_bounds(value: float, spec: Field, where: Where) -> None:
     """Raise unless ``value`` lies in the field's range (``value`` is int or float)."""
     unit = f" {spec.unit}" if spec.unit else ""
     if not math.isfinite(value):
-        raise where.error(f"must be a finite number, got {value!r}")
+        raise where.error(f"must be a finite number, got {shown(value)}")
     lo_ok = (spec.ge is None or value >= spec.ge) and (spec.gt is None or value > spec.gt)
     hi_ok = (spec.le is None or value <= spec.le) and (spec.lt is None or value < spec.lt)
     if lo_ok and hi_ok:
@@ -170,20 +171,20 @@ def _check_bounds(value: float, spec: Field, where: Where) -> None:
         rule = f"must be >= {spec.ge:g}{unit}"
     else:
         rule = f"must be in {low}, {high}{unit}"
-    raise where.error(f"{rule}, got {value!r}")
+    raise where.error(f"{rule}, got {shown(value)}")
 
 
 def _check_pairs(value: object, where: Where) -> tuple[tuple[float, float], ...]:
     if not isinstance(value, list | tuple):
-        raise where.error(f"expected {Kind.PAIRS.value}, got {value!r}")
+        raise where.error(f"expected {Kind.PAIRS.value}, got {shown(value)}")
     knots: list[tuple[float, float]] = []
     for i, item in enumerate(value):
         if not (isinstance(item, list | tuple) and len(item) == 2
                 and all(_is_number(v) for v in item)):
-            raise where.child(str(i)).error(f"expected a [time_s, factor] pair, got {item!r}")
+            raise where.child(str(i)).error(f"expected a [time_s, factor] pair, got {shown(item)}")
         t, factor = float(item[0]), float(item[1])
         if t < 0.0 or factor < 0.0 or not (math.isfinite(t) and math.isfinite(factor)):
-            raise where.child(str(i)).error(f"time and factor must be >= 0, got {item!r}")
+            raise where.child(str(i)).error(f"time and factor must be >= 0, got {shown(item)}")
         if knots and t <= knots[-1][0]:
             raise where.child(str(i)).error(
                 f"times must increase strictly, got {t:g} s after {knots[-1][0]:g} s")
@@ -205,24 +206,24 @@ def check_value(value: object, spec: Field, where: Where) -> object:
         raise where.error(f"expected {spec.kind.value}, got null")
     if spec.kind is Kind.REAL:
         if not _is_number(value):
-            raise where.error(f"expected {spec.kind.value}, got {value!r}")
+            raise where.error(f"expected {spec.kind.value}, got {shown(value)}")
         _check_bounds(value, spec, where)  # type: ignore[arg-type]
         return float(value)  # type: ignore[arg-type]
     if spec.kind is Kind.INT:
         if not isinstance(value, int) or isinstance(value, bool):
-            raise where.error(f"expected {spec.kind.value}, got {value!r}")
+            raise where.error(f"expected {spec.kind.value}, got {shown(value)}")
         _check_bounds(value, spec, where)
         return int(value)
     if spec.kind is Kind.TEXT:
         if not isinstance(value, str):
-            raise where.error(f"expected {spec.kind.value}, got {value!r}")
+            raise where.error(f"expected {spec.kind.value}, got {shown(value)}")
         if spec.choices and value not in spec.choices:
-            raise where.error(f"must be one of {', '.join(spec.choices)}, got {value!r}")
+            raise where.error(f"must be one of {', '.join(spec.choices)}, got {shown(value)}")
         return value
     if spec.kind is Kind.VEC3:
         if not (isinstance(value, list | tuple) and len(value) == 3
                 and all(_is_number(v) and math.isfinite(v) for v in value)):
-            raise where.error(f"expected {spec.kind.value}, got {value!r}")
+            raise where.error(f"expected {spec.kind.value}, got {shown(value)}")
         return tuple(float(v) for v in value)
     return _check_pairs(value, where)
 
@@ -234,7 +235,7 @@ class Values(dict[str, object]):
         """The number at ``key`` as a float."""
         value = self[key]
         if not isinstance(value, int | float):
-            raise TypeError(f"{key}: expected a number, got {value!r}")
+            raise TypeError(f"{key}: expected a number, got {shown(value)}")
         return float(value)
 
     def opt_num(self, key: str) -> float | None:
@@ -245,7 +246,7 @@ class Values(dict[str, object]):
         """The integer at ``key``."""
         value = self[key]
         if not isinstance(value, int):
-            raise TypeError(f"{key}: expected an integer, got {value!r}")
+            raise TypeError(f"{key}: expected an integer, got {shown(value)}")
         return value
 
     def vec(self, key: str) -> tuple[float, float, float] | None:
@@ -254,7 +255,7 @@ class Values(dict[str, object]):
         if value is None:
             return None
         if not (isinstance(value, tuple) and len(value) == 3):
-            raise TypeError(f"{key}: expected a 3-vector, got {value!r}")
+            raise TypeError(f"{key}: expected a 3-vector, got {shown(value)}")
         return (float(value[0]), float(value[1]), float(value[2]))
 
     def rad(self, key: str) -> float:
@@ -266,7 +267,7 @@ def unknown_key_message(key: str, valid: list[str]) -> str:
     """``"unknown key (did you mean 'x'?)"``, or the list of valid keys if none is close."""
     close = difflib.get_close_matches(key, valid, n=1, cutoff=0.6)
     if close:
-        return f"unknown key (did you mean {close[0]!r}?)"
+        return f"unknown key (did you mean {shown(close[0])}?)"
     if len(valid) > 16:
         return "unknown key (config/README.md lists the valid keys)"
     return f"unknown key (valid keys: {', '.join(sorted(valid))})"
@@ -296,7 +297,7 @@ def check_section(raw: object, schema: Mapping[str, Field], where: Where, *,
     if raw is None:
         raw = {}
     if not isinstance(raw, Mapping):
-        raise where.error(f"expected a mapping of keys, got {raw!r}")
+        raise where.error(f"expected a mapping of keys, got {shown(raw)}")
     for key in raw:
         if key not in schema:
             raise where.child(str(key)).error(unknown_key_message(str(key), list(schema)))

@@ -28,6 +28,7 @@ from functools import cache
 from importlib import resources
 from pathlib import Path
 
+from lar_msgs.errors import shown
 from lar_sim_node.errors import LarConfigError
 
 __all__ = [
@@ -102,7 +103,7 @@ def search_dirs(config_dirs: Sequence[str | Path] = ()) -> list[SearchDir]:
             if not p.is_dir():
                 what = "not a directory" if p.exists() else "no such directory"
                 label = f"--config-dir {entry}" if origin == "--config-dir" \
-                    else f"{ENV_VAR} entry {entry!r}"
+                    else f"{ENV_VAR} entry {shown(entry)}"
                 raise LarConfigError(f"{label}: {what}")
             out.append(SearchDir(p.resolve(), origin))
     out.append(SearchDir(shipped_config_dir(), "shipped"))
