@@ -3,7 +3,8 @@
 Messages name the object and the values involved, e.g.
 ``"tether 2: unstretched length must be > 0 m, got -3.0"``. The CLI turns every
 :class:`LarError` into one line on stderr and a non-zero exit status: 2 for user errors
-(:class:`lar_msgs.errors.UserError`: :class:`LarConfigError` and the user errors of
+(:class:`lar_msgs.errors.UserError`: :class:`LarConfigError`, a scenario whose platform
+target is outside the workspace or would need a slack tether, and the user errors of
 ``lar_controller``, ``lar_wind`` and ``lar_msgs``), 1 for the others.
 """
 
@@ -33,12 +34,16 @@ class StaticSolveError(LarError, RuntimeError):
     """The static equilibrium solver did not converge."""
 
 
-class UnreachableGeometryError(StaticSolveError):
-    """The commanded platform position cannot be held by the tethers (outside the workspace)."""
+class UnreachableGeometryError(StaticSolveError, UserError):
+    """The commanded platform position cannot be held by the tethers (outside the workspace).
+
+    A user error (exit status 2): the scenario's geometry asks for it."""
 
 
-class SlackTetherError(StaticSolveError):
-    """Holding the commanded position would need a slack (zero or compressive) tether."""
+class SlackTetherError(StaticSolveError, UserError):
+    """Holding the commanded position would need a slack (zero or compressive) tether.
+
+    A user error (exit status 2): the scenario's geometry, wind or leash force asks for it."""
 
 
 class NumericalInstabilityError(LarError, FloatingPointError):

@@ -12,7 +12,8 @@ cannot run) are checked by the ``check_*`` functions, which each command calls r
 after loading the scenario and before anything is computed or started; they raise
 :class:`~lar_sim_node.errors.LarConfigError` (exit status 2).
 
-This module imports only the standard library at module level (the controller registry
+This module imports only the standard library (and the stdlib-only
+:mod:`lar_msgs.errors`) at module level (the controller registry
 and the loop inside the functions that need them): the parser of every subcommand is
 built from it on each ``lar`` call, ``lar --help`` included.
 """
@@ -21,16 +22,23 @@ from __future__ import annotations
 
 import argparse
 import math
-from typing import TYPE_CHECKING
+from collections.abc import Callable
+from typing import TYPE_CHECKING, TypeVar
 
 from lar_msgs.errors import shown
 
 if TYPE_CHECKING:
     from lar_sim_node.model.scenario import Scenario
 
+_T = TypeVar("_T")
+
 __all__ = [
     "DESIGN_CHOICES",
     "LOCALHOST_DOMAINS",
+    "MAX_COUNT",
+    "MAX_DURATION_S",
+    "MAX_SEED",
+    "MAX_WAIT_S",
     "REPLAY_CHOICES",
     "add_scenario_arguments",
     "check_control_rate",
@@ -38,6 +46,8 @@ __all__ = [
     "check_run_window",
     "controller_name",
     "domain_id",
+    "float_in",
+    "int_in",
     "nonnegative_float",
     "nonnegative_int",
     "positive_float",
@@ -46,6 +56,7 @@ __all__ = [
     "replay_controller",
     "run_controller",
     "run_seed",
+    "seconds_in",
 ]
 
 #: ``--controller`` words of ``lar replay`` besides the controller names
@@ -63,6 +74,20 @@ DESIGN_CHOICES = ("lqr", "lqg", "ff_lqg", "ff_pid")
 LOCALHOST_DOMAINS = ((0, 101), (215, 232))
 
 
+#: Longest simulated time [s] a command accepts (``simulation.duration_s`` of a scenario
+#: has the same bound; a test keeps the two equal): about 116 days
+MAX_DURATION_S = 1e7
+
+#: Longest wall-clock wait, timeout or hold [s] a command accepts: one day
+MAX_WAIT_S = 86400.0
+
+#: Largest count (points, runs, messages, seeds) a command accepts
+MAX_COUNT = 1_000_000
+
+#: Largest run seed: a signed 64-bit integer, what a ROS 2 integer parameter holds
+MAX_SEED = 2**63 - 1
+
+
 def _float(text: str) -> float:
     try:
         return float(text)
@@ -73,7 +98,7 @@ def _float(text: str) -> float:
 def _int(text: str) -> int:
     try:
         return int(text)
-    except ValueError:
+    except ValueError:  # also past Python's 4300 digits
         raise argparse.ArgumentTypeError(f"must be a whole number, got {shown(text)}") from None
 
 
@@ -118,8 +143,64 @@ def nonnegative_int(text: str) -> int:
 
 
 def run_seed(text: str) -> int:
-    """A run seed: a whole number >= 0 (``numpy.random.SeedSequence`` entropy)."""
-    return nonnegative_int(text)
+    """A run seed: a whole number in 0..:data:`MAX_SEED` (``numpy.random.SeedSequence``
+    entropy, passed to the nodes as a 64-bit ROS 2 parameter)."""
+    value = nonnegative_int(text)
+    if value > MAX_SEED:
+        raise argparse.ArgumentTypeError(f"must be <= 2**63-1, got {shown(value)}")
+    return value
+
+
+def _named(check: Callable[[str], _T], name: str, doc: str) -> Callable[[str], _T]:
+    check.__name__ = check.__qualname__ = name
+    check.__doc__ = doc
+    return check
+
+
+def float_in(low: float, high: float, *, low_open: bool = True,
+             unit: str = "") -> Callable[[str], float]:
+    """A type for a finite number in ``(low, high]`` (``[low, high]`` if not ``low_open``).
+
+    Below ``low`` (or ``nan``, ``inf``) it says what :func:`positive_float` or
+    :func:`nonnegative_float` say for ``low`` = 0; above ``high``: ``"must be <= 1000
+    Hz, got 2000"``. ``unit`` is named in the messages.
+    """
+    u = f" {unit}" if unit else ""
+
+    def check(text: str) -> float:
+        value = _float(text)
+        if not math.isfinite(value):
+            raise argparse.ArgumentTypeError(f"must be finite and "
+                                             f"{'>' if low_open else '>='} {low:g}{u}, "
+                                             f"got {value}")
+        if value < low or (low_open and value == low):
+            raise argparse.ArgumentTypeError(f"must be {'>' if low_open else '>='} "
+                                             f"{low:g}{u}, got {value:g}")
+        if value > high:
+            raise argparse.ArgumentTypeError(f"must be <= {high:g}{u}, got {value:g}")
+        return value
+
+    return _named(check, f"float_in_{low:g}_{high:g}",
+                  f"A finite number in {'(' if low_open else '['}{low:g}, {high:g}]{u}.")
+
+
+def seconds_in(high: float, *, zero: bool = False) -> Callable[[str], float]:
+    """A type for a finite time in (0, ``high``] s (``[0, high]`` with ``zero``)."""
+    return float_in(0.0, high, low_open=not zero, unit="s")
+
+
+def int_in(low: int, high: int) -> Callable[[str], int]:
+    """A type for a whole number in ``low..high``."""
+
+    def check(text: str) -> int:
+        value = _int(text)
+        if value < low:
+            raise argparse.ArgumentTypeError(f"must be >= {low}, got {shown(value)}")
+        if value > high:
+            raise argparse.ArgumentTypeError(f"must be in {low}..{high}, got {shown(value)}")
+        return value
+
+    return _named(check, f"int_in_{low}_{high}", f"A whole number in {low}..{high}.")
 
 
 def domain_id(text: str) -> int:

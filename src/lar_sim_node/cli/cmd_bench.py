@@ -6,7 +6,7 @@ from __future__ import annotations
 import argparse
 
 from lar_msgs.errors import UserError, shown
-from lar_sim_node.cli.args import positive_int, positive_seconds
+from lar_sim_node.cli.args import MAX_WAIT_S, int_in, seconds_in
 from lar_sim_node.cli.common import emit
 
 __all__ = ["register"]
@@ -24,13 +24,13 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
                                    "command lines.")
     p.add_argument("what", nargs="?", default="core",
                    choices=["core", "graph", "design", "record", "studies", "cli"])
-    p.add_argument("--seconds", type=positive_seconds, default=None,
+    p.add_argument("--seconds", type=seconds_in(MAX_WAIT_S), default=None,
                    help="simulated seconds to time (default 20; studies: 240 per case)")
     p.add_argument("--compare", action="store_true",
                    help="core: also run MoorDyn (pip moordyn, dev extra) on the same three "
                         "tethers and end motions at its stable step, and print our/its "
                         "real-time factor")
-    p.add_argument("--runs", type=positive_int, default=10,
+    p.add_argument("--runs", type=int_in(1, 10_000), default=10,
                    help="cli: processes per command line (10)")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.add_argument("--foxglove", action="store_true",

@@ -14,7 +14,11 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from lar_msgs.errors import shown
-from lar_sim_node.cli.args import add_scenario_arguments, positive_float, positive_int
+from lar_sim_node.cli.args import (
+    add_scenario_arguments,
+    float_in,
+    int_in,
+)
 from lar_sim_node.cli.common import emit, output_file
 from lar_sim_node.errors import LarConfigError, LarError
 
@@ -32,12 +36,15 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
                                    "of winch I (1-based, the thesis' tether #I) from the "
                                    "linear model; writes a PNG like Figure 5.1.")
     add_scenario_arguments(p)
-    p.add_argument("--winch", type=positive_int, required=True, metavar="I", help="winch 1..n")
+    p.add_argument("--winch", type=int_in(1, 6), required=True, metavar="I", help="winch 1..n")
     p.add_argument("--out", type=Path, required=True, metavar="FILE.png", help="figure file")
     p.add_argument("--full", action="store_true", help="complete model with the aerostat")
-    p.add_argument("--fmin", type=positive_float, default=0.01, help="lowest frequency [Hz]")
-    p.add_argument("--fmax", type=positive_float, default=3.0, help="highest frequency [Hz]")
-    p.add_argument("--points", type=positive_int, default=400, help="frequencies (log spaced)")
+    p.add_argument("--fmin", type=float_in(0.0, 1000.0, unit="Hz"),
+                   default=0.01, help="lowest frequency [Hz]")
+    p.add_argument("--fmax", type=float_in(0.0, 1000.0, unit="Hz"),
+                   default=3.0, help="highest frequency [Hz]")
+    p.add_argument("--points", type=int_in(2, 100_000),
+                   default=400, help="frequencies (log spaced)")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=run)
 

@@ -21,8 +21,7 @@ from lar_sim_node.cli.args import (
     DESIGN_CHOICES,
     add_scenario_arguments,
     check_control_rate,
-    nonnegative_float,
-    positive_float,
+    float_in,
 )
 from lar_sim_node.cli.common import Progress, emit, output_file
 from lar_sim_node.errors import LarConfigError
@@ -45,20 +44,22 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     add_scenario_arguments(p)
     p.add_argument("--controller", required=True, choices=DESIGN_CHOICES,
                    help="what to design (lqr: the full-state gain only)")
-    p.add_argument("--rate", type=positive_float, metavar="HZ",
+    p.add_argument("--rate", type=float_in(0.0, 10000.0, unit="Hz"), metavar="HZ",
                    help="control rate [Hz] (default: the scenario's controller.rate_hz)")
-    p.add_argument("--q", type=positive_float, nargs="+", metavar="Q",
+    p.add_argument("--q", type=float_in(0.0, 1e12), nargs="+", metavar="Q",
                    help="output weight: one value (Q_y = q I) or three (diag q_x q_y q_z) [1/m^2]")
-    p.add_argument("--r", type=positive_float, default=1.0, help="input weight R = r I [s^2/m^2]")
-    p.add_argument("--accel-weight", type=nonnegative_float,
+    p.add_argument("--r", type=float_in(0.0, 1e12),
+                   default=1.0, help="input weight R = r I [s^2/m^2]")
+    p.add_argument("--accel-weight", type=float_in(0.0, 1e12, low_open=False),
                    help="LQR weight on the winch accelerations (not in the thesis; default "
                         "0 up to 10 Hz, 0.3 above)")
-    p.add_argument("--sigma-gps", type=positive_float, metavar="M",
+    p.add_argument("--sigma-gps", type=float_in(0.0, 10.0, unit="m"), metavar="M",
                    help="GPS noise assumed by the Kalman filter [m] (default: automatic "
                         "detuning, the smallest multiple of the scenario's gps_sigma_m whose "
                         "loop keeps the predicted commands within budget; the thesis' eq. "
                         "6.16 uses the true 0.005)")
-    p.add_argument("--payout-noise", type=nonnegative_float, default=1e-6, metavar="M2_PER_S",
+    p.add_argument("--payout-noise", type=float_in(0.0, 10.0, low_open=False),
+                   default=1e-6, metavar="M2_PER_S",
                    help="fictitious process noise on the payout states [m^2/s]")
     p.add_argument("--shaping", default="table6.3", metavar="table6.3|RECORD",
                    help="disturbance shaping filter: Table 6.3 or a fit to a leash-force "

@@ -16,7 +16,11 @@ import math
 from pathlib import Path
 
 from lar_msgs.errors import shown
-from lar_sim_node.cli.args import nonnegative_float, positive_float
+from lar_sim_node.cli.args import (
+    MAX_DURATION_S,
+    float_in,
+    seconds_in,
+)
 from lar_sim_node.cli.common import emit
 from lar_sim_node.errors import LarConfigError
 
@@ -30,13 +34,13 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("record", type=Path, help="CSV t_s,wx_N,wy_N,wz_N or .npz (t, w)")
     p.add_argument("--orders", default="1,2,1",
                    help="model order per axis x,y,z (Table 6.3: 1,2,1)")
-    p.add_argument("--mass", type=positive_float, default=17.9,
+    p.add_argument("--mass", type=float_in(0.0, 1000.0, unit="kg"), default=17.9,
                    help="platform mass m_p [kg]: w = F/m_p (eq. 6.2); 1 keeps newtons")
-    p.add_argument("--rate", type=positive_float, default=10.0,
+    p.add_argument("--rate", type=float_in(0.0, 10000.0, unit="Hz"), default=10.0,
                    help="resample to this rate [Hz]")
-    p.add_argument("--max-lag", type=positive_float,
+    p.add_argument("--max-lag", type=seconds_in(MAX_DURATION_S),
                    help="longest lag fitted [s] (default: a tenth of the record)")
-    p.add_argument("--skip", type=nonnegative_float, default=0.0,
+    p.add_argument("--skip", type=seconds_in(MAX_DURATION_S, zero=True), default=0.0,
                    help="seconds left out at the start")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=run)

@@ -6,7 +6,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from lar_sim_node.cli.args import add_scenario_arguments, positive_float
+from lar_sim_node.cli.args import add_scenario_arguments, float_in
 from lar_sim_node.cli.common import emit, output_file
 
 __all__ = ["register"]
@@ -25,7 +25,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("--format", choices=["npz", "mat"], default=None,
                    help="file format of --out: NumPy .npz, or MATLAB .mat (scipy.io.savemat); "
                         "default from the suffix of --out (.mat: mat, else npz)")
-    p.add_argument("--fmax", type=positive_float, default=2.0,
+    p.add_argument("--fmax", type=float_in(0.0, 1000.0, unit="Hz"), default=2.0,
                    help="list modes up to this frequency [Hz]")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=run)

@@ -9,7 +9,7 @@ import argparse
 import json
 
 from lar_msgs.errors import shown
-from lar_sim_node.cli.args import check_domain, positive_seconds
+from lar_sim_node.cli.args import MAX_WAIT_S, check_domain, seconds_in
 from lar_sim_node.cli.cmd_topic import add_domain_arguments
 
 __all__ = ["parse_value", "register"]
@@ -52,7 +52,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     s.add_argument("name")
     s.add_argument("value", help="YAML value: 0.5, true, [0.0, 0.0, 175.0], pid")
     for q in (ls, d, du, g, s):
-        q.add_argument("--timeout", type=positive_seconds, default=30.0,
+        q.add_argument("--timeout", type=seconds_in(MAX_WAIT_S), default=30.0,
                        help="seconds to wait for the node and its parameter services")
         add_domain_arguments(q)
     p.set_defaults(func=run)

@@ -10,7 +10,14 @@ import argparse
 import os
 from pathlib import Path
 
-from lar_sim_node.cli.args import check_domain, domain_id, nonnegative_float, positive_float
+from lar_sim_node.cli.args import (
+    MAX_DURATION_S,
+    MAX_WAIT_S,
+    check_domain,
+    domain_id,
+    float_in,
+    seconds_in,
+)
 
 __all__ = ["register"]
 
@@ -36,15 +43,18 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         description="Publish the stored serialized messages paced by their log times.",
     )
     p.add_argument("bag", type=Path)
-    p.add_argument("--rate", type=positive_float, default=1.0, help="speed factor (default 1)")
-    p.add_argument("--start-offset", type=nonnegative_float, default=0.0, metavar="S",
+    p.add_argument("--rate", type=float_in(0.0, 1000.0),
+                   default=1.0, help="speed factor (default 1)")
+    p.add_argument("--start-offset", type=seconds_in(MAX_DURATION_S, zero=True),
+                   default=0.0, metavar="S",
                    help="skip S s")
     p.add_argument("--topics", nargs="+", default=None, help="only these topics")
     p.add_argument("--clock", action="store_true", help="publish /clock from the bag time")
-    p.add_argument("--clock-hz", type=positive_float, default=1000.0, help="max /clock rate [Hz]")
+    p.add_argument("--clock-hz", type=float_in(0.0, 10000.0, unit="Hz"),
+                   default=1000.0, help="max /clock rate [Hz]")
     p.add_argument(
         "--wait-for-subscribers",
-        type=nonnegative_float,
+        type=seconds_in(MAX_WAIT_S, zero=True),
         default=0.0,
         metavar="S",
         help="wait up to S s until every topic has a subscriber",

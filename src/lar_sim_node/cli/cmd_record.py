@@ -12,7 +12,12 @@ import argparse
 import os
 from pathlib import Path
 
-from lar_sim_node.cli.args import check_domain, domain_id, positive_seconds
+from lar_sim_node.cli.args import (
+    MAX_DURATION_S,
+    check_domain,
+    domain_id,
+    seconds_in,
+)
 from lar_sim_node.cli.common import new_folder, output_file
 
 __all__ = ["register"]
@@ -44,7 +49,7 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     p.add_argument("out", type=Path, help="new bag folder")
     p.add_argument("--topics", nargs="+", help="names or patterns, e.g. /lar/gps/* /clock")
     p.add_argument("--storage", choices=["mcap", "sqlite3"], default="mcap")
-    p.add_argument("--duration", type=positive_seconds, default=None, metavar="S",
+    p.add_argument("--duration", type=seconds_in(MAX_DURATION_S), default=None, metavar="S",
                    help="stop after S s")
     p.add_argument(
         "--stamp",
@@ -56,7 +61,7 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     p.add_argument("--stats", type=Path, default=None, help="write JSON counts here on exit")
     p.add_argument("--domain-id", type=domain_id, default=None, help="ROS_DOMAIN_ID of the graph")
     p.add_argument(
-        "--flush-period", type=positive_seconds, default=1.0, metavar="S",
+        "--flush-period", type=seconds_in(3600.0), default=1.0, metavar="S",
         help="flush every S s (1)",
     )
     p.add_argument("--node-name", default="lar_recorder")

@@ -12,7 +12,12 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from lar_sim_node.cli.args import nonnegative_float, replay_controller, run_seed
+from lar_sim_node.cli.args import (
+    MAX_DURATION_S,
+    replay_controller,
+    run_seed,
+    seconds_in,
+)
 from lar_sim_node.cli.common import Progress, emit, output_folder
 
 __all__ = ["register"]
@@ -79,7 +84,7 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
                         "baseline, default); sag = the tangent at the aerostat, eq. 4.2 "
                         "plus half the leash weight and mean-wind drag")
     p.add_argument("--seed", type=run_seed, default=0, help="seed of the run and its GPS noise")
-    p.add_argument("--skip", type=nonnegative_float, default=0.0,
+    p.add_argument("--skip", type=seconds_in(MAX_DURATION_S, zero=True), default=0.0,
                    help="seconds at the start left out of the statistics")
     p.add_argument("--detrend-z", action="store_true",
                    help="remove a linear trend from z before sigma_z (tether creep, "

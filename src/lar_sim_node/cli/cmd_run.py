@@ -9,16 +9,18 @@ from pathlib import Path
 
 from lar_msgs.inbox import ClockMode
 from lar_sim_node.cli.args import (
+    MAX_DURATION_S,
+    MAX_WAIT_S,
     add_foxglove_arguments,
     add_scenario_arguments,
     check_domain,
     check_run_window,
     domain_id,
+    int_in,
     nonnegative_float,
-    nonnegative_int,
-    positive_seconds,
     run_controller,
     run_seed,
+    seconds_in,
 )
 from lar_sim_node.cli.common import Progress, emit, new_folder, output_folder
 
@@ -38,10 +40,11 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("--controller", type=run_controller, default=None,
                    help="controller name (default: scenario's); 'external': start no "
                         "controller node, wait for your own (docs/controller_contract.md)")
-    p.add_argument("--controller-timeout", type=positive_seconds, default=120.0, metavar="S",
+    p.add_argument("--controller-timeout", type=seconds_in(MAX_WAIT_S), default=120.0, metavar="S",
                    help="with --controller external: wall seconds to wait for your node "
                         "(120); then exit 2 naming what is missing")
-    p.add_argument("--duration", type=positive_seconds, default=None, help="simulated time [s]")
+    p.add_argument("--duration", type=seconds_in(MAX_DURATION_S),
+                   default=None, help="simulated time [s]")
     p.add_argument("--seed", type=run_seed, default=None, help="run seed (default: scenario's)")
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
     p.add_argument("--run-dir", type=Path, default=None,
@@ -54,14 +57,14 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
                    help="do not force LOCALHOST discovery (a real network setup)")
     p.add_argument("--grace", type=nonnegative_float, default=3.0,
                    help="wall seconds the graph keeps running after a node died (3)")
-    p.add_argument("--rt-priority", type=nonnegative_int, default=None, metavar="N",
+    p.add_argument("--rt-priority", type=int_in(0, 99), default=None, metavar="N",
                    help="realtime: SCHED_FIFO priority N (1-99) of plant and drives, the plant "
                         "pinned to one CPU; default 20 where permitted (a one-line notice "
                         "where not); 0 = the default scheduler")
-    p.add_argument("--respawn", type=nonnegative_int, default=0, metavar="N",
+    p.add_argument("--respawn", type=int_in(0, 100), default=0, metavar="N",
                    help="restart a dead node other than the plant up to N times (0: a dead "
                         "node ends the run)")
-    p.add_argument("--gps-latency", type=nonnegative_float, default=0.0, metavar="S",
+    p.add_argument("--gps-latency", type=seconds_in(5.0, zero=True), default=0.0, metavar="S",
                    help="GPS latency [s], a multiple of 0.01 (default 0)")
     p.add_argument("--no-plot", action="store_true",
                    help="do not write RUN_DIR/summary.png")

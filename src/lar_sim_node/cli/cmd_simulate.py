@@ -12,13 +12,16 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from lar_sim_node.cli.args import (
+    MAX_DURATION_S,
+    MAX_WAIT_S,
     add_foxglove_arguments,
     add_scenario_arguments,
     check_run_window,
     controller_name,
+    float_in,
     nonnegative_float,
-    positive_seconds,
     run_seed,
+    seconds_in,
 )
 from lar_sim_node.cli.common import Progress, emit, new_folder, output_file, output_folder
 
@@ -35,7 +38,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
                        description="Run the scenario in one process from its static "
                                    "equilibrium and print summary statistics.")
     add_scenario_arguments(p)
-    p.add_argument("--duration", type=positive_seconds,
+    p.add_argument("--duration", type=seconds_in(MAX_DURATION_S),
                    help="simulated time [s] (default: scenario)")
     p.add_argument("--seed", type=run_seed, help="random seed (default: scenario)")
     p.add_argument("--controller", type=controller_name,
@@ -52,10 +55,11 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("--no-plot", action="store_true", help="do not write summary.png")
     p.add_argument("--json", action="store_true", help="print JSON")
     add_foxglove_arguments(p)
-    p.add_argument("--pace", type=nonnegative_float, default=1.0, metavar="X",
+    p.add_argument("--pace", type=float_in(0.0, 1e6, low_open=False), default=1.0, metavar="X",
                    help="with --foxglove: sim seconds per wall second (1 = real time; "
                         "0 = as fast as it goes)")
-    p.add_argument("--foxglove-hold", type=nonnegative_float, default=0.0, metavar="S",
+    p.add_argument("--foxglove-hold", type=seconds_in(MAX_WAIT_S, zero=True),
+                   default=0.0, metavar="S",
                    help="with --foxglove: keep serving S wall seconds after the run")
     p.set_defaults(func=run)
 

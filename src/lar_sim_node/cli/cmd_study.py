@@ -16,7 +16,7 @@ import sys
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from lar_msgs.errors import shown
+from lar_sim_node.cli.args import int_in
 from lar_sim_node.errors import LarConfigError
 
 if TYPE_CHECKING:
@@ -26,16 +26,6 @@ __all__ = ["register"]
 
 RUNS = Path("runs") / "studies"
 """Default output root (relative to the working directory)."""
-
-
-def _positive_int(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a whole number, got {shown(text)}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"must be >= 1, got {value}")
-    return value
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -50,7 +40,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     r.add_argument("--all", action="store_true", help="every study (with --fast: the fast ones)")
     r.add_argument("--fast", action="store_true",
                    help="with --all: only the fast studies; every study: its short variant")
-    r.add_argument("--seeds", type=_positive_int, default=None,
+    r.add_argument("--seeds", type=int_in(1, 10_000), default=None,
                    help="ensemble size (default: each study's own)")
     r.add_argument("--out", type=Path, default=None,
                    help="output folder (default runs/studies/ID; with several studies the "
@@ -65,7 +55,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     r.add_argument("--address", default=None,
                    help="Ray cluster address (HOST:PORT, ray://HOST:PORT, auto); "
                         "default: start a local Ray")
-    r.add_argument("--workers", type=_positive_int, default=None,
+    r.add_argument("--workers", type=int_in(1, 1024), default=None,
                    help="worker processes / Ray CPUs (default: every core)")
     r.set_defaults(func=run_run)
     ix = ss.add_parser("index", help="write docs/studies.md from the results")

@@ -8,11 +8,12 @@ import sys
 from typing import Any
 
 from lar_sim_node.cli.args import (
+    MAX_COUNT,
+    MAX_WAIT_S,
     check_domain,
     domain_id,
-    nonnegative_float,
-    positive_int,
-    positive_seconds,
+    int_in,
+    seconds_in,
 )
 from lar_sim_node.cli.common import emit
 
@@ -32,16 +33,16 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p = sub.add_parser("topic", help="list, echo or measure the rate of topics of a graph")
     tsub = p.add_subparsers(dest="topic_command", metavar="ACTION", required=True)
     lp = tsub.add_parser("list", help="topics and types seen on the graph")
-    lp.add_argument("--wait", type=nonnegative_float, default=5.0,
+    lp.add_argument("--wait", type=seconds_in(MAX_WAIT_S, zero=True), default=5.0,
                     help="longest discovery time [s]; returns once the list is stable")
     lp.add_argument("--json", action="store_true")
     ep = tsub.add_parser("echo", help="print messages of a topic")
     ep.add_argument("topic")
-    ep.add_argument("--count", type=positive_int, default=1)
-    ep.add_argument("--timeout", type=positive_seconds, default=10.0)
+    ep.add_argument("--count", type=int_in(1, MAX_COUNT), default=1)
+    ep.add_argument("--timeout", type=seconds_in(MAX_WAIT_S), default=10.0)
     hp = tsub.add_parser("hz", help="message rate of a topic (wall and sim time)")
     hp.add_argument("topic")
-    hp.add_argument("--window", type=positive_seconds, default=3.0, help="measuring window [s]")
+    hp.add_argument("--window", type=seconds_in(3600.0), default=3.0, help="measuring window [s]")
     hp.add_argument("--json", action="store_true")
     for q in (lp, ep, hp):
         add_domain_arguments(q)

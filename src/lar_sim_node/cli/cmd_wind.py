@@ -42,13 +42,12 @@ from typing import TYPE_CHECKING
 
 from lar_msgs.errors import UserError, shown
 from lar_sim_node.cli.args import (
+    MAX_DURATION_S,
     add_scenario_arguments,
-    nonnegative_float,
-    nonnegative_int,
-    positive_float,
-    positive_int,
-    positive_seconds,
+    float_in,
+    int_in,
     run_seed,
+    seconds_in,
 )
 from lar_sim_node.errors import LarConfigError, LarError
 
@@ -78,6 +77,12 @@ def _wind_errors(fn: Callable[[argparse.Namespace], int]) -> Callable[[argparse.
     return run
 
 
+#: Most samples per height of ``lar wind generate`` (--duration / --dt)
+MAX_SAMPLES = 10_000_000
+#: Most heights, and the highest one [m], of ``lar wind generate --heights``
+MAX_HEIGHTS, MAX_HEIGHT_M = 100, 10000.0
+
+
 def _heights(text: str | None, h_ref: float) -> np.ndarray:
     import numpy as np
 
@@ -91,6 +96,9 @@ def _heights(text: str | None, h_ref: float) -> np.ndarray:
                 f"--heights: expected comma-separated metres, got {shown(text)}") from exc
         if not base or any(not math.isfinite(h) or h < 0.0 for h in base):
             raise LarConfigError(f"--heights: heights must be finite and >= 0 m, got {shown(text)}")
+        if max(base) > MAX_HEIGHT_M or len(base) > MAX_HEIGHTS:
+            raise LarConfigError(f"--heights: at most {MAX_HEIGHTS} heights of at most "
+                                 f"{MAX_HEIGHT_M:g} m, got {len(base)} up to {max(base):g} m")
     if text is None:  # drop a default height that nearly duplicates the reference height
         base = [h for h in base if abs(h - h_ref) > 2.0]
     return np.array(sorted(set([*base, h_ref])))
@@ -107,10 +115,13 @@ def _generate(args: argparse.Namespace) -> int:
 
     sc = scenario_from_args(args)
     seed = sc.simulation.seed if args.seed is None else args.seed
-    out = output_file(args.out if args.out else f"wind_{sc.name}_seed{seed}.npz")
-    field = build_scenario_wind(sc, duration=args.duration, seed=seed)
+    if args.dt > args.duration or args.duration / args.dt > MAX_SAMPLES:
+        raise LarConfigError(f"--dt {args.dt:g} s must be <= --duration {args.duration:g} s "
+                             f"and give at most {MAX_SAMPLES} samples")
     w = sc.wind
     heights = _heights(args.heights, w.reference_height)
+    out = output_file(args.out if args.out else f"wind_{sc.name}_seed{seed}.npz")
+    field = build_scenario_wind(sc, duration=args.duration, seed=seed)
     xy = sc.geometry.platform_target()[:2]
     pts = np.column_stack([np.full(heights.size, xy[0]), np.full(heights.size, xy[1]), heights])
     t = np.arange(0.0, args.duration + 0.5 * args.dt, args.dt)
@@ -240,10 +251,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
                        description="Build the scenario's wind as 'lar simulate' does and write "
                                    "it on a vertical line through the platform to .npz.")
     add_scenario_arguments(g)
-    g.add_argument("--duration", type=positive_seconds, required=True, help="length [s]")
+    g.add_argument("--duration", type=seconds_in(MAX_DURATION_S), required=True, help="length [s]")
     g.add_argument("--seed", type=run_seed, default=None, help="run seed (default: the scenario's)")
     g.add_argument("--out", default=None, help="output .npz (default wind_<scenario>_seed<K>.npz)")
-    g.add_argument("--dt", type=positive_seconds, default=0.1,
+    g.add_argument("--dt", type=seconds_in(3600.0), default=0.1,
                    help="output sample interval [s] (0.1)")
     g.add_argument("--heights", default=None,
                    help="comma-separated heights [m] (default 25,50,...,350 and the "
@@ -254,7 +265,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
                                    "against eq. 3.29 and the -5/3 slope (like Figure 4.6).")
     q.add_argument("file", metavar="FILE", help=".npz written by 'lar wind generate'")
     q.add_argument("--out", default=None, help="output PNG (default FILE with .png)")
-    q.add_argument("--height", type=nonnegative_float, default=None,
+    q.add_argument("--height", type=float_in(0.0, 10000.0, low_open=False, unit="m"), default=None,
                    help="height [m] to analyse (default: the reference height)")
     q.set_defaults(func=_wind_errors(_psd))
     f = sub.add_parser("fit", help="fit a measured wind record (section 4.2.2)",
@@ -262,10 +273,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
                                    "CSV record (time_s, speed_mps, direction_deg or "
                                    "direction_from_deg), and the scenario wind keys.")
     f.add_argument("record", metavar="RECORD.csv")
-    f.add_argument("--height", type=positive_float, default=175.0,
+    f.add_argument("--height", type=float_in(0.0, 10000.0, unit="m"), default=175.0,
                    help="measurement height [m] (175, the platform)")
-    f.add_argument("--degree", type=nonnegative_int, default=2, help="trend polynomial degree (2)")
-    f.add_argument("--knots", type=positive_int, default=11,
+    f.add_argument("--degree", type=int_in(0, 10), default=2, help="trend polynomial degree (2)")
+    f.add_argument("--knots", type=int_in(1, 1000), default=11,
                    help="trend knots for the scenario (11)")
     f.add_argument("--json", action="store_true", help="print JSON")
     f.set_defaults(func=_wind_errors(_fit))

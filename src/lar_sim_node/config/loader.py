@@ -76,6 +76,7 @@ from lar_sim_node.config.schema import (
 from lar_sim_node.config.search import scenario_files, search_dirs, where_looked
 from lar_sim_node.errors import LarConfigError
 from lar_sim_node.model.environment import Environment
+from lar_sim_node.model.forcing import read_force_series
 from lar_sim_node.model.scenario import (
     AerostatModel,
     AerostatParams,
@@ -313,7 +314,12 @@ def _leash_force(raw: object, model: AerostatModel, source: Path, where: Where) 
         path = Path(str(series))
         path = path if path.is_absolute() else (source.parent / path).resolve()
         if not path.is_file():
-            raise where.child("series_file").error(f"file not found: {path}")
+            what = "not a regular file" if path.exists() else "file not found"
+            raise where.child("series_file").error(f"{what}: {path}")
+        try:
+            read_force_series(path)  # the whole file checked now, before anything runs
+        except LarConfigError as exc:
+            raise where.child("series_file").error(str(exc)) from None
         series = str(path)
     return LeashForceSpec(mode=mode, steady=lf.vec("steady_N"),
                           series_file=None if series is None else str(series))

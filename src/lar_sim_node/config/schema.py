@@ -415,7 +415,7 @@ LEASH_FORCE = {
 }
 SIMULATION = {
     "duration_s": real(60.0, gt=0.0, le=1e7, unit="s"),
-    "seed": integer(0, ge=0),
+    "seed": integer(0, ge=0, le=2**63 - 1),  # a 64-bit ROS 2 integer parameter
     "dt_s": real(0.001, gt=0.0, le=0.01, unit="s"),
     "gps_sigma_m": real(0.005, ge=0.0, le=10.0, unit="m"),
     "payout_sigma_m": real(0.001, ge=0.0, le=10.0, unit="m"),

@@ -117,8 +117,8 @@ def test_cli_json_keys_and_exit_codes(tmp_path) -> None:
     bad = subprocess.run([sys.executable, "-m", "lar_sim_node.cli", "static", "calm", "--set",
                           "geometry.base_radius_m=120", "--set", "geometry.zenith_deg=60"],
                          capture_output=True, text=True)
-    assert bad.returncode == 1
-    assert "outside the winch circle" in bad.stderr
+    assert bad.returncode == 2  # the scenario's target is outside the workspace: user error
+    assert "configuration error" in bad.stderr and "outside the winch circle" in bad.stderr
     assert "Traceback" not in bad.stderr
     typo = subprocess.run([sys.executable, "-m", "lar_sim_node.cli", "static", "calm", "--set",
                            "wind.sped_mps=3"], capture_output=True, text=True)
