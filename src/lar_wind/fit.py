@@ -98,6 +98,9 @@ def read_record(path: str | Path) -> WindRecord:
     except OSError as exc:
         msg = f"wind record {p}: cannot read ({exc.strerror})"
         raise WindRecordError(msg) from exc
+    except (UnicodeDecodeError, csv.Error) as exc:  # a binary file; its bytes are not shown
+        msg = f"wind record {p}: not a CSV text file ({type(exc).__name__})"
+        raise WindRecordError(msg) from None
     if not rows:
         msg = f"wind record {p}: empty file"
         raise WindRecordError(msg)
@@ -105,15 +108,16 @@ def read_record(path: str | Path) -> WindRecord:
     dir_col = "direction_deg" if "direction_deg" in header else "direction_from_deg"
     for col in ("time_s", "speed_mps", dir_col):
         if col not in header:
-            msg = (f"wind record {p}: missing column {col!r} (have {', '.join(header)}; "
-                   "need time_s, speed_mps and direction_deg or direction_from_deg)")
+            msg = (f"wind record {p}: missing column {col!r} (the header line has "
+                   f"{len(header)} columns; need time_s, speed_mps and direction_deg or "
+                   "direction_from_deg)")
             raise WindRecordError(msg)
     idx = [header.index(c) for c in ("time_s", "speed_mps", dir_col)]
     try:
         data = np.array([[float(r[i]) for i in idx] for r in rows[1:] if r], dtype=float)
     except (ValueError, IndexError) as exc:
-        msg = f"wind record {p}: non-numeric or missing value ({exc})"
-        raise WindRecordError(msg) from exc
+        msg = f"wind record {p}: a non-numeric or missing value ({type(exc).__name__})"
+        raise WindRecordError(msg) from None
     if data.shape[0] == 0:
         msg = f"wind record {p}: no data rows"
         raise WindRecordError(msg)

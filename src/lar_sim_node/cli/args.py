@@ -161,21 +161,18 @@ def float_in(low: float, high: float, *, low_open: bool = True,
              unit: str = "") -> Callable[[str], float]:
     """A type for a finite number in ``(low, high]`` (``[low, high]`` if not ``low_open``).
 
-    Below ``low`` (or ``nan``, ``inf``) it says what :func:`positive_float` or
-    :func:`nonnegative_float` say for ``low`` = 0; above ``high``: ``"must be <= 1000
-    Hz, got 2000"``. ``unit`` is named in the messages.
+    Below ``low``, ``nan`` or ``inf``: ``"must be finite and > 0 Hz, got nan"`` (the words
+    of :func:`positive_float` and :func:`nonnegative_float`); above ``high``: ``"must be
+    <= 1000 Hz, got 2000"``. ``unit`` is named in the messages.
     """
     u = f" {unit}" if unit else ""
 
     def check(text: str) -> float:
         value = _float(text)
-        if not math.isfinite(value):
+        if not (math.isfinite(value) and (value > low or (value == low and not low_open))):
             raise argparse.ArgumentTypeError(f"must be finite and "
                                              f"{'>' if low_open else '>='} {low:g}{u}, "
-                                             f"got {value}")
-        if value < low or (low_open and value == low):
-            raise argparse.ArgumentTypeError(f"must be {'>' if low_open else '>='} "
-                                             f"{low:g}{u}, got {value:g}")
+                                             f"got {value:g}")
         if value > high:
             raise argparse.ArgumentTypeError(f"must be <= {high:g}{u}, got {value:g}")
         return value

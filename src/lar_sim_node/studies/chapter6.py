@@ -43,6 +43,7 @@ from lar_controller.interface import ControllerContext, Measurement
 from lar_controller.laws.full_state import FullStateLqr
 from lar_controller.registry import make_controller
 from lar_sim_node.errors import LarConfigError, LarError
+from lar_sim_node.model.forcing import read_force_series
 
 if TYPE_CHECKING:
     from lar_controller.design.gauss_markov import GaussMarkov
@@ -119,9 +120,10 @@ class ForceRecord:
 def read_force_record(path: str | Path) -> ForceRecord:
     """Read a leash-force record.
 
-    Accepted: CSV with header ``t_s,wx_N,wy_N,wz_N`` (``#`` comment lines allowed);
-    ``.npz`` with ``t`` and ``w`` (the plant's series format, :mod:`lar_sim_node.model.forcing`)
-    or ``t`` and ``leash_force_platform`` (a ``lar simulate --out`` file).
+    Accepted: the series formats of :func:`lar_sim_node.model.forcing.read_force_series`
+    (CSV with header ``t_s,wx_N,wy_N,wz_N``, ``#`` comment lines allowed; ``.npz`` with
+    ``t`` and ``w``), or an ``.npz`` with ``t`` and ``leash_force_platform`` (a ``lar
+    simulate --out`` file). Errors never echo the file's content.
 
     Raises
     ------
@@ -131,28 +133,16 @@ def read_force_record(path: str | Path) -> ForceRecord:
     p = Path(path)
     if not p.exists():
         raise LarConfigError(f"{p}: file not found")
-    try:
-        if p.suffix == ".npz":
-            with np.load(p, allow_pickle=False) as z:
-                key = "w" if "w" in z else "leash_force_platform"
-                if "t" not in z or key not in z:
-                    raise LarConfigError(f"{p}: expected arrays 't' and 'w' (or "
-                                         f"'leash_force_platform'), found {sorted(z.files)}")
-                t, w = np.asarray(z["t"], float), np.asarray(z[key], float)
-        else:
-            data = np.loadtxt(p, delimiter=",", comments="#", skiprows=_header_rows(p),
-                              ndmin=2)
-            if data.shape[1] < 4:
-                raise LarConfigError(f"{p}: expected columns t_s, wx_N, wy_N, wz_N, got "
-                                     f"{data.shape[1]} columns")
-            t, w = data[:, 0], data[:, 1:4]
-    except (OSError, ValueError, KeyError) as exc:
-        if isinstance(exc, LarConfigError):
-            raise
-        raise LarConfigError(f"{p}: cannot read the record ({exc})") from None
-    if w.ndim != 2 or w.shape[1] != 3 or len(t) != len(w) or len(t) < 2:
-        raise LarConfigError(f"{p}: expected (n, 3) forces with n >= 2 times, got "
-                             f"{w.shape} and {t.shape}")
+    if p.suffix.lower() == ".npz" and p.is_file() and _has_simulate_force(p):
+        with np.load(p, allow_pickle=False) as z:
+            t, w = np.asarray(z["t"], float), np.asarray(z["leash_force_platform"], float)
+        if t.ndim != 1 or w.shape != (len(t), 3):
+            raise LarConfigError(f"{p}: expected t of shape (n,) and leash_force_platform of "
+                                 f"shape (n, 3), got {t.shape} and {w.shape}")
+    else:  # the series format, checked as the scenario loader checks a series_file
+        t, w = read_force_series(p)
+    if len(t) < 2:
+        raise LarConfigError(f"{p}: a record needs at least 2 samples, got {len(t)}")
     if not (np.all(np.isfinite(t)) and np.all(np.isfinite(w))):
         raise LarConfigError(f"{p}: non-finite values in the record")
     if np.any(np.diff(t) <= 0):
@@ -173,19 +163,14 @@ def shaping_from_record(path: str | Path, platform_mass: float,
         raise LarConfigError(f"{path}: {exc}") from None
 
 
-def _header_rows(p: Path) -> int:
-    """Raw lines up to and including the header line (0 if the data start at once)."""
-    with p.open() as fh:
-        for i, line in enumerate(fh):
-            s = line.strip()
-            if not s or s.startswith("#"):
-                continue
-            try:
-                float(s.split(",")[0])
-            except ValueError:
-                return i + 1
-            return 0
-    return 0
+def _has_simulate_force(p: Path) -> bool:
+    """True for an ``.npz`` with ``t`` and ``leash_force_platform`` and no ``w`` (a
+    ``lar simulate --out`` file); False for anything else, readable or not."""
+    try:
+        with np.load(p, allow_pickle=False) as z:
+            return {"t", "leash_force_platform"} <= set(z.files) and "w" not in z.files
+    except Exception:  # not an archive: read_force_series says what is wrong
+        return False
 
 
 def write_force_record(path: str | Path, rec: ForceRecord, *, comment: str = "",
