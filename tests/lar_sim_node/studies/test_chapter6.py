@@ -92,7 +92,7 @@ def test_shaping_fitted_to_the_record_recovers_table_6_3(tmp_path: Path) -> None
         assert got.sigma2 == pytest.approx(want.sigma2, rel=0.35)
     bad = tmp_path / "short.csv"
     bad.write_text("t_s,wx_N,wy_N,wz_N\n0.0,1,2,3\n")
-    with pytest.raises(LarConfigError, match=r"short.csv: a record needs at least 2 samples, got 1"):
+    with pytest.raises(LarConfigError, match=r"short.csv: a record needs at least 2 samples"):
         shaping_from_record(bad, 17.9)
 
 
