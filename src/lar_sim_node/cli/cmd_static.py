@@ -64,12 +64,16 @@ def static_report(sol: StaticSolution, sc: object, *, nodes: bool = False) -> di
 
 def run(args: argparse.Namespace) -> int:
     from lar_sim_node.config.loader import scenario_from_args
+    from lar_sim_node.errors import SlackTetherError, UnreachableGeometryError
     from lar_sim_node.model.wind import build_scenario_wind
     from lar_sim_node.statics.equilibrium import solve_static
 
     sc = scenario_from_args(args)
     wind = build_scenario_wind(sc, duration=1.0, steady=True)
-    sol = solve_static(sc, wind=lambda pts: wind.mean_velocity(pts, t=0.0))
+    try:
+        sol = solve_static(sc, wind=lambda pts: wind.mean_velocity(pts, t=0.0))
+    except (UnreachableGeometryError, SlackTetherError) as exc:  # the scenario's doing
+        raise type(exc)(f"{sc.source_path or sc.name}: {exc}") from None
     report = static_report(sol, sc, nodes=args.nodes)
     if args.stability:
         from lar_sim_node.analysis.stability import stability_report

@@ -473,7 +473,7 @@ def build_scenario(raw: Mapping[str, object], parts: Parts, *, source: str | Pat
     leash, leash_sel = _line(leash_ref, parts, SECTIONS["leash"], where.child("leash"))
     aerostat = _aerostat(raw["aerostat"], parts, tether.drag_coefficient, where.child("aerostat"))
     geometry = _geometry(raw["geometry"], where.child("geometry"))
-    return Scenario(
+    scenario = Scenario(
         name=str(raw.get("name", src.stem)), description=str(raw.get("description", "")),
         environment=_environment(parts, raw.get("environment"), where.child("environment")),
         tether=tether, leash=leash,
@@ -490,6 +490,23 @@ def build_scenario(raw: Mapping[str, object], parts: Parts, *, source: str | Pat
         controller=_controller(raw.get("controller"), where.child("controller")),
         source_path=str(src),
     )
+    _check_loop_rates(scenario, where)
+    return scenario
+
+
+def _check_loop_rates(sc: Scenario, where: Where) -> None:
+    """The multi-rate loop's periods must nest (plant step | drive period | control
+    period), the same rule as :func:`lar_sim_node.sim.loop.loop_timing`, checked when
+    the scenario is loaded so that every command refuses such a file at once."""
+    drive, control = sc.winch.rate_hz, float(sc.controller.get("rate_hz", 10.0))  # type: ignore[arg-type]
+    if not _whole(drive / control):
+        raise where.child("controller").child("rate_hz").error(
+            f"drive rate / control rate must be an integer multiple, got {drive:g}/{control:g}"
+            f" = {drive / control:.6g} (winch.rate_hz {drive:g} Hz: e.g. 10, 20, 25, 50 Hz)")
+    if not _whole(1.0 / drive / sc.simulation.dt):
+        raise where.child("winch").child("rate_hz").error(
+            f"drive period / plant step must be an integer multiple, got "
+            f"{1.0 / drive:g} s / {sc.simulation.dt:g} s")
 
 
 def load_scenario(path: str | Path, overrides: Sequence[str] = (), *,

@@ -152,6 +152,11 @@ def _is_number(value: object) -> bool:
     return isinstance(value, int | float) and not isinstance(value, bool)
 
 
+def _g(bound: float) -> str:
+    """A bound for a message: an integer exactly, a float in ``%g``."""
+    return str(bound) if isinstance(bound, int) else f"{bound:g}"
+
+
 def _check_bounds(value: float, spec: Field, where: Where) -> None:
     """Raise unless ``value`` lies in the field's range (``value`` is int or float)."""
     unit = f" {spec.unit}" if spec.unit else ""
@@ -161,14 +166,14 @@ def _check_bounds(value: float, spec: Field, where: Where) -> None:
     hi_ok = (spec.le is None or value <= spec.le) and (spec.lt is None or value < spec.lt)
     if lo_ok and hi_ok:
         return
-    low = f"[{spec.ge:g}" if spec.ge is not None else (f"({spec.gt:g}" if spec.gt is not None
+    low = f"[{_g(spec.ge)}" if spec.ge is not None else (f"({_g(spec.gt)}" if spec.gt is not None
                                                         else "(-inf")
-    high = f"{spec.le:g}]" if spec.le is not None else (f"{spec.lt:g})" if spec.lt is not None
+    high = f"{_g(spec.le)}]" if spec.le is not None else (f"{_g(spec.lt)})" if spec.lt is not None
                                                          else "inf)")
     if spec.gt is not None and spec.le is None and spec.lt is None and spec.ge is None:
-        rule = f"must be > {spec.gt:g}{unit}"
+        rule = f"must be > {_g(spec.gt)}{unit}"
     elif spec.ge is not None and spec.le is None and spec.lt is None:
-        rule = f"must be >= {spec.ge:g}{unit}"
+        rule = f"must be >= {_g(spec.ge)}{unit}"
     else:
         rule = f"must be in {low}, {high}{unit}"
     raise where.error(f"{rule}, got {shown(value)}")

@@ -493,7 +493,7 @@ def test_bad_keys_and_types(override: str, match: str) -> None:
     ("simulation.dt_s=0", r"simulation.dt_s: must be in \(0, 0.01\] s, got 0"),
     ("simulation.dt_s=0.02", r"simulation.dt_s: must be in \(0, 0.01\] s, got 0.02"),
     ("simulation.duration_s=0", r"simulation.duration_s: must be in \(0, 1e\+07\] s"),
-    ("simulation.seed=-1", r"simulation.seed: must be >= 0, got -1"),
+    ("simulation.seed=-1", r"simulation.seed: must be in \[0, 9223372036854775807\], got -1"),
     ("discretization.tether_elements=0", r"discretization.tether_elements: must be in \[1, 200\]"),
     ("controller.kp=-0.3", r"controller.kp: pid: parameter 'kp' must be >= 0 \[1/s\], got -0.3"),
     ("controller.rate_hz=0", r"controller.rate_hz: must be in \(0, 10000\] Hz, got 0"),

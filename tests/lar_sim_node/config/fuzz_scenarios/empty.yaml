@@ -1,0 +1,2 @@
+# an empty file
+# expect: tether: missing required key

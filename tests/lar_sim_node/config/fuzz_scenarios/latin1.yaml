@@ -1,0 +1,2 @@
+# Windstärke
+name: latin1

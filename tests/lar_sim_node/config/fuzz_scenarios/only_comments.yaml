@@ -1,0 +1,4 @@
+# comments only
+# expect: tether: missing required key
+# nothing here
+# at all

@@ -1,0 +1,4 @@
+# a list at the top
+# expect: expected a mapping of keys at the top, got list
+- tether
+- wind
