@@ -308,6 +308,8 @@ def test_tests_mirror_src() -> None:
     for d in sorted(p for p in TESTS.rglob("*") if p.is_dir() and p.name != "__pycache__"
                     and not any(part.startswith(".") for part in p.parts)):
         rel = d.relative_to(TESTS)
+        if not any(d.rglob("*.py")):  # a folder of test data (a fuzz corpus), not tests
+            continue
         if not (SRC / rel / "__init__.py").is_file():
             stray.append(f"tests/{rel}/ has no package src/{rel}/")
     assert not stray, "\n".join(stray)

@@ -16,13 +16,17 @@ __all__ = ["parse_value", "register"]
 
 
 def parse_value(text: str) -> object:
-    """A command-line value as YAML: ``0.5`` → float, ``[0, 0, 175]`` → list, ``pid`` → str."""
+    """A command-line value as YAML: ``0.5`` → float, ``[0, 0, 175]`` → list, ``pid`` → str.
+
+    Read by the configuration's YAML loader (no anchors or aliases, bounded nesting and
+    integers, ``38e9`` a number), so a value cannot expand or hang the command."""
     import yaml
 
+    from lar_sim_node.config.parts import yaml_load
     from lar_sim_node.errors import LarConfigError
 
     try:
-        value = yaml.safe_load(text)
+        value = yaml_load(text)
     except yaml.YAMLError:
         raise LarConfigError(f"VALUE {shown(text)}: not a YAML value (e.g. 0.5, true, [0.0, 0.0, "
                              "175.0], pid)") from None
