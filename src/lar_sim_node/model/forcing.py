@@ -19,6 +19,7 @@ from __future__ import annotations
 import csv
 import io
 import math
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -80,9 +81,19 @@ def read_force_series(path: str | Path) -> tuple[np.ndarray, np.ndarray]:
     if size > MAX_SERIES_BYTES:
         raise LarConfigError(f"{p}: {size} bytes, larger than a series file may be "
                              f"({MAX_SERIES_BYTES} bytes)")
-    t, w = _read_npz(p) if suffix == ".npz" else _read_csv(p)
-    _check_values(p, t, w)
-    return np.ascontiguousarray(t), np.ascontiguousarray(w)
+    stat = p.stat()
+    key = (str(p.resolve()), stat.st_mtime_ns, stat.st_size)
+    if key not in _READ:  # the loader checks the file, the plant reads it again: once
+        t, w = _read_npz(p) if suffix == ".npz" else _read_csv(p)
+        _check_values(p, t, w)
+        _READ.clear()
+        _READ[key] = (np.ascontiguousarray(t), np.ascontiguousarray(w))
+    t, w = _READ[key]
+    return t.copy(), w.copy()
+
+
+#: The last series read and checked, by (path, mtime, size)
+_READ: dict[tuple[str, int, int], tuple[np.ndarray, np.ndarray]] = {}
 
 
 def _read_npz(p: Path) -> tuple[np.ndarray, np.ndarray]:
@@ -121,6 +132,35 @@ def _read_csv(p: Path) -> tuple[np.ndarray, np.ndarray]:
     except UnicodeDecodeError as exc:
         raise LarConfigError(f"{p}: not UTF-8 text (byte {exc.start}), not a CSV file"
                              ) from None
+    data = _fast_rows(text)
+    if data is None:  # something is wrong: find the line and say what, without its text
+        data = _checked_rows(p, text)
+    return data[:, 0], data[:, 1:4]
+
+
+def _fast_rows(text: str) -> np.ndarray | None:
+    """The (n, 4) data of a well-formed series CSV (NumPy's parser), else None."""
+    lines = text.splitlines()
+    for k, line in enumerate(lines):
+        stripped = line.strip()
+        if not stripped or stripped.startswith("#"):
+            continue
+        if tuple(c.strip() for c in stripped.split(",")) not in (SERIES_COLUMNS, _SHORT_COLUMNS):
+            return None
+        try:
+            with warnings.catch_warnings():  # "input contained no data": said below
+                warnings.simplefilter("ignore")
+                data = np.loadtxt(io.StringIO("\n".join(lines[k + 1:])), delimiter=",",
+                                  comments="#", ndmin=2, dtype=float)
+        except ValueError:
+            return None
+        ok = data.ndim == 2 and data.shape[0] >= 1 and data.shape[1] == 4
+        return data if ok and bool(np.all(np.isfinite(data))) else None
+    return None
+
+
+def _checked_rows(p: Path, text: str) -> np.ndarray:
+    """The rows of a series CSV checked one by one; raises naming the first bad line."""
     header_seen = False
     rows: list[list[float]] = []
     for number, fields in _csv_rows(p, text):
@@ -152,8 +192,7 @@ def _read_csv(p: Path) -> tuple[np.ndarray, np.ndarray]:
                              "and at least one row")
     if not rows:
         raise LarConfigError(f"{p}: no data rows after the header")
-    data = np.array(rows, dtype=float)
-    return data[:, 0], data[:, 1:4]
+    return np.array(rows, dtype=float)
 
 
 def _csv_rows(p: Path, text: str) -> list[tuple[int, list[str]]]:
