@@ -97,7 +97,7 @@ class LarArgumentParser(argparse.ArgumentParser):
 
     def error(self, message: str) -> NoReturn:
         """Print ``"<prog>: usage error: <message> (see '<prog> --help')"``, exit 2."""
-        self.exit(2, f"{self.prog}: usage error: {message} (see '{self.prog} --help')\n")
+        self.exit(2, f"{self.prog}: usage error: {_cut(message)} (see '{self.prog} --help')\n")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -136,9 +136,19 @@ def iter_commands(parser: argparse.ArgumentParser, path: tuple[str, ...] = ()
             yield from iter_commands(sub, (*path, name))
 
 
+#: Longest error message printed [characters]: each echoed value is cut to 80 already
+#: (:func:`lar_msgs.errors.shown`); this bounds what is left, e.g. a 100 kB path
+MAX_MESSAGE = 1000
+
+
+def _cut(text: str) -> str:
+    return text if len(text) <= MAX_MESSAGE else text[: MAX_MESSAGE - 3] + "..."
+
+
 def _one_line(exc: BaseException) -> str:
-    """The exception's message on one line (a multi-line message is joined with '; ')."""
-    return "; ".join(line.strip() for line in str(exc).splitlines() if line.strip())
+    """The exception's message on one line (a multi-line message is joined with '; '),
+    at most :data:`MAX_MESSAGE` characters."""
+    return _cut("; ".join(line.strip() for line in str(exc).splitlines() if line.strip()))
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -174,7 +184,7 @@ def _main(argv: Sequence[str] | None) -> int:
     except Exception as exc:  # a bug: say so in one line, full traceback on request
         if os.environ.get("LAR_DEBUG"):
             traceback.print_exc()
-        print(f"lar {args.command}: internal error: {type(exc).__name__}: {exc} "
+        print(f"lar {args.command}: internal error: {type(exc).__name__}: {_cut(str(exc))} "
               "(set LAR_DEBUG=1 for the traceback)", file=sys.stderr)
         return 3
 

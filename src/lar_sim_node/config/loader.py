@@ -313,6 +313,11 @@ def _leash_force(raw: object, model: AerostatModel, source: Path, where: Where) 
     if series is not None:
         path = Path(str(series))
         path = path if path.is_absolute() else (source.parent / path).resolve()
+        try:
+            path.is_file()
+        except OSError as exc:  # e.g. a name longer than the file system takes
+            raise where.child("series_file").error(
+                f"not a usable path ({exc.strerror}): {shown(str(path))}") from None
         if not path.is_file():
             what = "not a regular file" if path.exists() else "file not found"
             raise where.child("series_file").error(f"{what}: {path}")
@@ -572,8 +577,11 @@ def resolve_scenario_path(name_or_path: str | Path,
         not exist.
     """
     p = Path(name_or_path)
-    if p.is_file():
-        return p
+    try:
+        if p.is_file():
+            return p
+    except OSError as exc:  # e.g. a name longer than the file system takes
+        raise LarConfigError(f"{shown(str(p))}: not a usable path ({exc.strerror})") from None
     if p.suffix == "" and len(p.parts) == 1:
         dirs = search_dirs(config_dirs)
         for d in dirs:

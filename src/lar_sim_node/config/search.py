@@ -100,8 +100,13 @@ def search_dirs(config_dirs: Sequence[str | Path] = ()) -> list[SearchDir]:
     for origin, entries in (("--config-dir", list(config_dirs)), (ENV_VAR, env)):
         for entry in entries:
             p = Path(entry).expanduser()
-            if not p.is_dir():
+            try:
+                is_dir = p.is_dir()
+            except OSError as exc:  # e.g. a name longer than the file system takes
+                is_dir, what = False, f"not a usable path ({exc.strerror})"
+            else:
                 what = "not a directory" if p.exists() else "no such directory"
+            if not is_dir:
                 label = f"--config-dir {entry}" if origin == "--config-dir" \
                     else f"{ENV_VAR} entry {shown(entry)}"
                 raise LarConfigError(f"{label}: {what}")

@@ -70,6 +70,10 @@ def read_force_series(path: str | Path) -> tuple[np.ndarray, np.ndarray]:
         numbers, a non-finite value, times that do not increase.
     """
     p = Path(path)
+    try:
+        p.is_file()
+    except OSError as exc:  # e.g. a name longer than the file system takes
+        raise LarConfigError(f"{str(p)[:80]}: not a usable path ({exc.strerror})") from None
     if not p.is_file():
         what = "not a regular file" if p.exists() else "file not found"
         raise LarConfigError(f"{p}: {what}")

@@ -206,3 +206,22 @@ def test_range_types(make: object, good: list[str], bad: dict[str, str]) -> None
         with pytest.raises(argparse.ArgumentTypeError, match=message.replace("(", r"\(")) as err:
             check(text)
         assert len(str(err.value)) < 150
+
+
+@pytest.mark.parametrize("argv", [
+    ["simulate", "x" * 10_000],
+    ["config", "/tmp/" + "x" * 10_000 + ".yaml"],
+    ["simulate", "calm", "--config-dir", "x" * 10_000],
+    ["simulate", "calm", "--set", "leash_force.series_file=" + "x" * 10_000],
+    ["run", "calm", "--clock", "x" * 10_000],
+    ["simulate", "calm", "--set", "wind.speed_mps=" + "x" * 10_000],
+])
+def test_huge_arguments_give_a_short_line(argv: list[str],
+                                          capsys: pytest.CaptureFixture[str]) -> None:
+    """A 10 kB name (longer than the file system takes) is a user error in one short line."""
+    from lar_sim_node.cli import MAX_MESSAGE, main
+
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert len(err.splitlines()) == 1 and "internal error" not in err, err[:300]
+    assert len(err) < MAX_MESSAGE + 100
