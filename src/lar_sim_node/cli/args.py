@@ -162,17 +162,17 @@ def float_in(low: float, high: float, *, low_open: bool = True,
     """A type for a finite number in ``(low, high]`` (``[low, high]`` if not ``low_open``).
 
     Below ``low``, ``nan`` or ``inf``: ``"must be finite and > 0 Hz, got nan"`` (the words
-    of :func:`positive_float` and :func:`nonnegative_float`); above ``high``: ``"must be
-    <= 1000 Hz, got 2000"``. ``unit`` is named in the messages.
+    of :func:`positive_float`, :func:`positive_seconds` and :func:`nonnegative_float`);
+    above ``high``: ``"must be <= 1000 Hz, got 2000"``. ``unit`` is named in the messages.
     """
     u = f" {unit}" if unit else ""
 
     def check(text: str) -> float:
         value = _float(text)
         if not (math.isfinite(value) and (value > low or (value == low and not low_open))):
-            raise argparse.ArgumentTypeError(f"must be finite and "
-                                             f"{'>' if low_open else '>='} {low:g}{u}, "
-                                             f"got {value:g}")
+            op = ">" if low_open else ">="
+            finite = "" if (low_open and unit == "s") else "finite and "  # positive_seconds'
+            raise argparse.ArgumentTypeError(f"must be {finite}{op} {low:g}{u}, got {value}")
         if value > high:
             raise argparse.ArgumentTypeError(f"must be <= {high:g}{u}, got {value:g}")
         return value

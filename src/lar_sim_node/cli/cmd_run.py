@@ -18,6 +18,7 @@ from lar_sim_node.cli.args import (
     domain_id,
     int_in,
     nonnegative_float,
+    nonnegative_int,
     run_controller,
     run_seed,
     seconds_in,
@@ -57,7 +58,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
                    help="do not force LOCALHOST discovery (a real network setup)")
     p.add_argument("--grace", type=nonnegative_float, default=3.0,
                    help="wall seconds the graph keeps running after a node died (3)")
-    p.add_argument("--rt-priority", type=int_in(0, 99), default=None, metavar="N",
+    p.add_argument("--rt-priority", type=nonnegative_int, default=None, metavar="N",
                    help="realtime: SCHED_FIFO priority N (1-99) of plant and drives, the plant "
                         "pinned to one CPU; default 20 where permitted (a one-line notice "
                         "where not); 0 = the default scheduler")

@@ -33,8 +33,9 @@ DATA = REPO / "src" / "lar_sim_node" / "resources" / "data"
 PLACES = {"{record}": str(DATA / "flights" / "flight_2004_03_11_synthetic.csv"),
           "{series}": str(DATA / "chapter6_may27_synthetic.csv"), "{repo}": str(REPO)}
 
-#: Longest a case may take [s] (the first scenario load imports NumPy and SciPy)
-MAX_SECONDS = 5.0
+#: Longest a case may take [s]: a guard against a hang (the first case of a command imports
+#: NumPy, SciPy or the loop, seconds on a loaded machine; most take milliseconds)
+MAX_SECONDS = 30.0
 
 
 def _cases() -> list[tuple[str, str]]:

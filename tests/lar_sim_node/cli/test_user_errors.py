@@ -31,7 +31,7 @@ CASES = [
      r"--controller names an unknown controller 'pidd'; available: .*\bpid\b"),
     (["simulate", "calm", "--seed", "-1"], "configuration error", r"--seed must be >= 0, got -1$"),
     (["simulate", "calm", "--duration", "nan"], "configuration error",
-     r"--duration must be finite and > 0 s, got nan$"),
+     r"--duration must be > 0 s, got nan$"),
     (["simulate", "calme"], "configuration error",
      r"calme: no such scenario file or name \(did you mean 'calm'"),
     (["simulate", "calm", "--set", "wind.sped_mps=3"], "configuration error", UNKNOWN_KEY),
@@ -42,7 +42,7 @@ CASES = [
      r"--controller names an unknown controller 'pidd'"),
     (["run", "calm", "--seed", "-7"], "configuration error", r"--seed must be >= 0, got -7$"),
     (["run", "calm", "--duration", "-2"], "configuration error",
-     r"--duration must be finite and > 0 s, got -2$"),
+     r"--duration must be > 0 s, got -2.0$"),
     (["run", "nowhere.yaml"], "configuration error", r"nowhere.yaml: file not found$"),
     (["run", "calm", "--set", "wind"], "configuration error", BAD_SET),
     # replay: the record is valid, the options are not

@@ -39,8 +39,9 @@ NOT_TEXT = {
 #: Longest error line a case may print [characters]
 MAX_LINE = 600
 
-#: Longest a case may take [s] (the static solves of the two geometry cases included)
-MAX_SECONDS = 5.0
+#: Longest a case may take [s]: a guard against a hang (the static solves of the two
+#: geometry cases and the first imports take seconds on a loaded machine)
+MAX_SECONDS = 30.0
 
 FILES = sorted(CORPUS.glob("*.yaml"))
 
