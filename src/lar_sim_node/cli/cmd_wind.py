@@ -77,7 +77,8 @@ def _wind_errors(fn: Callable[[argparse.Namespace], int]) -> Callable[[argparse.
     return run
 
 
-#: Most samples per height of ``lar wind generate`` (--duration / --dt)
+#: Most samples of ``lar wind generate`` (--duration / --dt, times the heights; 3
+#: components of 8 bytes each: 240 MB)
 MAX_SAMPLES = 10_000_000
 #: Most heights, and the highest one [m], of ``lar wind generate --heights``
 MAX_HEIGHTS, MAX_HEIGHT_M = 100, 10000.0
@@ -115,11 +116,13 @@ def _generate(args: argparse.Namespace) -> int:
 
     sc = scenario_from_args(args)
     seed = sc.simulation.seed if args.seed is None else args.seed
-    if args.dt > args.duration or args.duration / args.dt > MAX_SAMPLES:
-        raise LarConfigError(f"--dt {args.dt:g} s must be <= --duration {args.duration:g} s "
-                             f"and give at most {MAX_SAMPLES} samples")
     w = sc.wind
     heights = _heights(args.heights, w.reference_height)
+    samples = (args.duration / args.dt + 1.0) * heights.size
+    if args.dt > args.duration or samples > MAX_SAMPLES:
+        raise LarConfigError(f"--dt {args.dt:g} s must be <= --duration {args.duration:g} s "
+                             f"and give at most {MAX_SAMPLES} samples over the "
+                             f"{heights.size} heights, got {samples:.3g}")
     out = output_file(args.out if args.out else f"wind_{sc.name}_seed{seed}.npz")
     field = build_scenario_wind(sc, duration=args.duration, seed=seed)
     xy = sc.geometry.platform_target()[:2]
