@@ -81,3 +81,40 @@ def test_bad_command_line_is_one_line_exit_2(argv: str, expect: str, tmp_path: P
     assert out == "", out
     assert list(tmp_path.iterdir()) == [], "a refused command wrote something"
     assert elapsed < MAX_SECONDS, (argv, elapsed)
+
+
+#: Options bounded above by a later check, not by their type: ``simulate --skip`` (by the
+#: run's duration, before anything runs), ``run --rt-priority`` (1-99 by the launch plan,
+#: before any node), ``run --grace`` (a wall-clock grace period)
+LATER = {("simulate", "--skip"), ("run", "--rt-priority"), ("run", "--grace")}
+
+
+def _numeric_options() -> list[tuple[tuple[str, ...], str]]:
+    from lar_sim_node.cli import build_parser, iter_commands
+
+    out = []
+    for path, parser in iter_commands(build_parser()):
+        for action in parser._actions:
+            name = getattr(action.type, "__name__", "")
+            if (action.option_strings and action.type not in (None, Path)
+                    and "controller" not in name and (path[0], action.option_strings[0])
+                    not in LATER):
+                out.append((path, action.option_strings[0]))
+    return out
+
+
+NUMERIC = _numeric_options()
+
+
+@pytest.mark.parametrize(("path", "option"), NUMERIC,
+                         ids=[f"{' '.join(p)} {o}" for p, o in NUMERIC])
+def test_every_numeric_option_refuses_inf_and_huge(path: tuple[str, ...], option: str,
+                                                  capsys: pytest.CaptureFixture[str]) -> None:
+    """Beyond nan and -1 (``test_every_command.py``): infinity, 1e30 and a 31-digit whole
+    number are refused by the option's own type, naming it."""
+    assert len(NUMERIC) > 50
+    for bad in ("inf", "1e30", str(10**30)):
+        assert main([*path, option, bad]) == 2, (path, option, bad)
+        err = capsys.readouterr().err
+        assert len(err.splitlines()) == 1, err
+        assert re.search(rf"configuration error: {re.escape(option)} must be ", err), err
