@@ -17,6 +17,7 @@ never the file's content (the path may point at any file of the machine).
 from __future__ import annotations
 
 import csv
+import hashlib
 import io
 import math
 import warnings
@@ -85,8 +86,12 @@ def read_force_series(path: str | Path) -> tuple[np.ndarray, np.ndarray]:
     if size > MAX_SERIES_BYTES:
         raise LarConfigError(f"{p}: {size} bytes, larger than a series file may be "
                              f"({MAX_SERIES_BYTES} bytes)")
-    stat = p.stat()
-    key = (str(p.resolve()), stat.st_mtime_ns, stat.st_size)
+    try:
+        digest = hashlib.blake2b(p.read_bytes(), digest_size=16).hexdigest()
+    except OSError as exc:
+        raise LarConfigError(f"{p}: cannot read ({exc.strerror or type(exc).__name__})"
+                             ) from None
+    key = (str(p.resolve()), digest)  # by content: a file rewritten at once is read anew
     if key not in _READ:  # the loader checks the file, the plant reads it again: once
         t, w = _read_npz(p) if suffix == ".npz" else _read_csv(p)
         _check_values(p, t, w)
@@ -96,8 +101,8 @@ def read_force_series(path: str | Path) -> tuple[np.ndarray, np.ndarray]:
     return t.copy(), w.copy()
 
 
-#: The last series read and checked, by (path, mtime, size)
-_READ: dict[tuple[str, int, int], tuple[np.ndarray, np.ndarray]] = {}
+#: The last series read and checked, by (path, content digest)
+_READ: dict[tuple[str, str], tuple[np.ndarray, np.ndarray]] = {}
 
 
 def _read_npz(p: Path) -> tuple[np.ndarray, np.ndarray]:

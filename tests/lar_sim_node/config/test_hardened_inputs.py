@@ -225,3 +225,11 @@ def test_huge_arguments_give_a_short_line(argv: list[str],
     err = capsys.readouterr().err
     assert len(err.splitlines()) == 1 and "internal error" not in err, err[:300]
     assert len(err) < MAX_MESSAGE + 100
+
+
+def test_a_rewritten_series_is_read_anew(tmp_path: Path) -> None:
+    """Same name, same size, written twice at once (as ``lar replay`` does): new values."""
+    path = _series(tmp_path, "w.csv", "t_s,wx_N,wy_N,wz_N\n0,0,0,1\n")
+    assert read_force_series(path)[1][0, 2] == 1.0
+    path.write_text("t_s,wx_N,wy_N,wz_N\n0,0,0,2\n")
+    assert read_force_series(path)[1][0, 2] == 2.0
