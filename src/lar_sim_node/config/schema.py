@@ -18,7 +18,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from enum import Enum
 
-from lar_msgs.errors import shown
+from lar_msgs.errors import SHOWN_CHARS, shown
 from lar_sim_node.errors import LarConfigError
 from lar_sim_node.model.scenario import AerostatModel, LeashForceMode
 
@@ -143,7 +143,8 @@ class Where:
 
     def error(self, message: str) -> LarConfigError:
         """A one-line error ``"<file>: <a.b.c>: <message>"``."""
-        where = ".".join(self.path)
+        where = ".".join(k if len(k) <= SHOWN_CHARS else k[: SHOWN_CHARS - 3] + "..."
+                         for k in self.path)  # a key of a file is a user value too
         prefix = f"{self.file}: {where}" if where else self.file
         return LarConfigError(f"{prefix}: {message}")
 
