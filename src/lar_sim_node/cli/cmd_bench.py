@@ -5,8 +5,8 @@ from __future__ import annotations
 
 import argparse
 
-from lar_msgs.errors import UserError
-from lar_sim_node.cli.args import positive_float, positive_int, positive_seconds
+from lar_msgs.errors import UserError, shown
+from lar_sim_node.cli.args import MAX_WAIT_S, float_in, int_in, seconds_in
 from lar_sim_node.cli.common import emit
 
 __all__ = ["register"]
@@ -25,15 +25,16 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
                                    "run of --minutes (start, end, peak, growth per hour).")
     p.add_argument("what", nargs="?", default="core",
                    choices=["core", "graph", "design", "record", "studies", "cli", "soak"])
-    p.add_argument("--seconds", type=positive_seconds, default=None,
+    p.add_argument("--seconds", type=seconds_in(MAX_WAIT_S), default=None,
                    help="simulated seconds to time (default 20; studies: 240 per case)")
     p.add_argument("--compare", action="store_true",
                    help="core: also run MoorDyn (pip moordyn, dev extra) on the same three "
                         "tethers and end motions at its stable step, and print our/its "
                         "real-time factor")
-    p.add_argument("--runs", type=positive_int, default=10,
+    p.add_argument("--runs", type=int_in(1, 10_000), default=10,
                    help="cli: processes per command line (10)")
-    p.add_argument("--minutes", type=positive_float, default=None, metavar="N",
+    p.add_argument("--minutes", type=float_in(0.0, 24 * 60.0, unit="min"), default=None,
+                   metavar="N",
                    help="soak: wall (= sim) minutes of the realtime run (60)")
     p.add_argument("--record", action="store_true",
                    help="soak: also record every topic (the recorder's RSS too)")
@@ -48,9 +49,9 @@ def run(args: argparse.Namespace) -> int:
     seconds = args.seconds if args.seconds is not None else (240.0 if args.what == "studies"
                                                              else 20.0)
     if args.compare and args.what != "core":
-        raise UserError(f"--compare goes with 'lar bench core', not {args.what!r}")
+        raise UserError(f"--compare goes with 'lar bench core', not {shown(args.what)}")
     if (args.minutes is not None or args.record) and args.what != "soak":
-        raise UserError(f"--minutes and --record go with 'lar bench soak', not {args.what!r}")
+        raise UserError(f"--minutes and --record go with 'lar bench soak', not {shown(args.what)}")
     if args.what == "core":
         from lar_sim_node.bench.core import bench_core
 

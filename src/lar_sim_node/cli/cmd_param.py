@@ -8,22 +8,27 @@ from __future__ import annotations
 import argparse
 import json
 
-from lar_sim_node.cli.args import check_domain, positive_seconds
+from lar_msgs.errors import shown
+from lar_sim_node.cli.args import MAX_WAIT_S, check_domain, seconds_in
 from lar_sim_node.cli.cmd_topic import add_domain_arguments
 
 __all__ = ["parse_value", "register"]
 
 
 def parse_value(text: str) -> object:
-    """A command-line value as YAML: ``0.5`` → float, ``[0, 0, 175]`` → list, ``pid`` → str."""
+    """A command-line value as YAML: ``0.5`` → float, ``[0, 0, 175]`` → list, ``pid`` → str.
+
+    Read by the configuration's YAML loader (no anchors or aliases, bounded nesting and
+    integers, ``38e9`` a number), so a value cannot expand or hang the command."""
     import yaml
 
+    from lar_sim_node.config.parts import yaml_load
     from lar_sim_node.errors import LarConfigError
 
     try:
-        value = yaml.safe_load(text)
+        value = yaml_load(text)
     except yaml.YAMLError:
-        raise LarConfigError(f"VALUE {text!r}: not a YAML value (e.g. 0.5, true, [0.0, 0.0, "
+        raise LarConfigError(f"VALUE {shown(text)}: not a YAML value (e.g. 0.5, true, [0.0, 0.0, "
                              "175.0], pid)") from None
     if isinstance(value, list) and value and all(isinstance(v, int | float) for v in value):
         return [float(v) for v in value]
@@ -51,7 +56,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     s.add_argument("name")
     s.add_argument("value", help="YAML value: 0.5, true, [0.0, 0.0, 175.0], pid")
     for q in (ls, d, du, g, s):
-        q.add_argument("--timeout", type=positive_seconds, default=30.0,
+        q.add_argument("--timeout", type=seconds_in(MAX_WAIT_S), default=30.0,
                        help="seconds to wait for the node and its parameter services")
         add_domain_arguments(q)
     p.set_defaults(func=run)

@@ -38,6 +38,7 @@ from typing import TYPE_CHECKING
 
 import yaml
 
+from lar_msgs.errors import SHOWN_CHARS, shown
 from lar_sim_node.config.parts import (
     PART_FILES,
     Parts,
@@ -75,6 +76,7 @@ from lar_sim_node.config.schema import (
 from lar_sim_node.config.search import scenario_files, search_dirs, where_looked
 from lar_sim_node.errors import LarConfigError
 from lar_sim_node.model.environment import Environment
+from lar_sim_node.model.forcing import read_force_series
 from lar_sim_node.model.scenario import (
     AerostatModel,
     AerostatParams,
@@ -141,11 +143,15 @@ def parse_override(text_: str) -> tuple[tuple[str, ...], object]:
     key, sep, value = text_.partition("=")
     path = tuple(part.strip() for part in key.strip().split("."))
     if not sep or not key.strip() or any(not part for part in path):
-        raise LarConfigError(f"--set {text_!r}: expected KEY.PATH=VALUE, e.g. wind.speed_mps=3.2")
+        raise LarConfigError(f"--set {shown(text_)}: expected KEY.PATH=VALUE, "
+                             "e.g. wind.speed_mps=3.2")
     try:
         parsed = yaml_load(value) if value.strip() else None
-    except yaml.YAMLError:
-        raise LarConfigError(f"--set {text_!r}: value {value!r} is not valid YAML") from None
+    except yaml.YAMLError as exc:
+        problem = str(getattr(exc, "problem", None) or "")
+        why = f" ({problem[:2 * SHOWN_CHARS]})" if problem else ""
+        raise LarConfigError(f"--set {shown(text_)}: value {shown(value)} is not valid "
+                             f"YAML{why}") from None
     return path, parsed
 
 
@@ -175,8 +181,8 @@ def apply_overrides(raw: Mapping[str, object], overrides: Sequence[str]) -> dict
                 child = node[key] = {"name": child}
             if not isinstance(child, dict):
                 where = ".".join(path[: depth + 1])
-                raise LarConfigError(f"--set {item!r}: {where!r} is a value ({child!r}), "
-                                     "not a section")
+                raise LarConfigError(f"--set {shown(item)}: {shown(where)} is a value "
+                                     f"({shown(child)}), not a section")
             node = child
         node[path[-1]] = value
     return out
@@ -191,7 +197,7 @@ def _part_ref(raw: object, where: Where) -> dict[str, object]:
         if "name" not in raw:
             raise where.child("name").error("missing required key")
         return dict(raw)
-    raise where.error(f"expected a part name or a mapping with 'name', got {raw!r}")
+    raise where.error(f"expected a part name or a mapping with 'name', got {shown(raw)}")
 
 
 def _line(ref: Mapping[str, object], parts: Parts, schema: Mapping[str, Field],
@@ -241,8 +247,8 @@ def _aerostat(raw: object, parts: Parts, cable_cd: float, where: Where) -> Aeros
         body["model"] = flown  # its keys must be there, and it sets the drag area
     for key in AEROSTAT_REQUIRED[str(body["model"])]:
         if body.get(key) is None:
-            raise where.child(key).error(f"missing or null for model {body['model']!r} "
-                                         f"(aerostat {name!r})")
+            raise where.child(key).error(f"missing or null for model {shown(body['model'])} "
+                                         f"(aerostat {shown(name)})")
     extra: dict[str, float] = {"accessory_drag_coefficient": cable_cd}
     for key, value in body.items():
         if key in ("net_lift_N", "total_mass_kg") or not isinstance(value, float):
@@ -302,13 +308,23 @@ def _leash_force(raw: object, model: AerostatModel, source: Path, where: Where) 
     if mode is LeashForceMode.PLATFORM and model is not AerostatModel.PRESCRIBED:
         raise where.child("mode").error(
             f"'platform' needs aerostat.model 'prescribed' (no leash is modelled), "
-            f"got {model.value!r}")
+            f"got {shown(model.value)}")
     series = lf["series_file"]
     if series is not None:
         path = Path(str(series))
         path = path if path.is_absolute() else (source.parent / path).resolve()
+        try:
+            path.is_file()
+        except OSError as exc:  # e.g. a name longer than the file system takes
+            raise where.child("series_file").error(
+                f"not a usable path ({exc.strerror}): {shown(str(path))}") from None
         if not path.is_file():
-            raise where.child("series_file").error(f"file not found: {path}")
+            what = "not a regular file" if path.exists() else "file not found"
+            raise where.child("series_file").error(f"{what}: {path}")
+        try:
+            read_force_series(path)  # the whole file checked now, before anything runs
+        except LarConfigError as exc:
+            raise where.child("series_file").error(str(exc)) from None
         series = str(path)
     return LeashForceSpec(mode=mode, steady=lf.vec("steady_N"),
                           series_file=None if series is None else str(series))
@@ -324,8 +340,8 @@ def _simulation(raw: object, where: Where) -> SimulationParams:
     dt, step = s.num("dt_s"), s.num("integrator_step_s")
     if s["integrator"] == "ros2" and not (_whole(step / dt) and _whole(0.01 / step)):
         raise where.child("integrator_step_s").error(
-            f"must be a whole number of dt_s ({dt!r} s) that divides the 10 ms truth period, "
-            f"got {step!r}")
+            f"must be a whole number of dt_s ({shown(dt)} s) that divides the 10 ms truth period, "
+            f"got {shown(step)}")
     return SimulationParams(duration=s.num("duration_s"), seed=s.whole("seed"), dt=dt,
                             gps_sigma=s.num("gps_sigma_m"), payout_sigma=s.num("payout_sigma_m"),
                             integrator=str(s["integrator"]), integrator_step=step)
@@ -377,7 +393,7 @@ def _controller(raw: object, where: Where) -> dict[str, object]:
     if raw is None:
         raw = {}
     if not isinstance(raw, Mapping):
-        raise where.error(f"expected a mapping of keys, got {raw!r}")
+        raise where.error(f"expected a mapping of keys, got {shown(raw)}")
     loop = check_section({k: v for k, v in raw.items() if k in CONTROLLER}, CONTROLLER, where)
     name = str(loop["name"])
     schema = controller_schema(name, where.child("name"))
@@ -390,7 +406,7 @@ def _controller(raw: object, where: Where) -> dict[str, object]:
             continue  # switching a tuned scenario off (--set controller.name=none) keeps its gains
         if key not in schema:
             valid = [*CONTROLLER, *schema]
-            raise w.error(unknown_key_message(str(key), valid) + f" for controller {name!r}")
+            raise w.error(unknown_key_message(str(key), valid) + f" for controller {shown(name)}")
         try:
             out[str(key)] = schema[key].coerce(value, owner=name)  # type: ignore[attr-defined]
         except ControllerConfigError as exc:
@@ -462,7 +478,7 @@ def build_scenario(raw: Mapping[str, object], parts: Parts, *, source: str | Pat
     leash, leash_sel = _line(leash_ref, parts, SECTIONS["leash"], where.child("leash"))
     aerostat = _aerostat(raw["aerostat"], parts, tether.drag_coefficient, where.child("aerostat"))
     geometry = _geometry(raw["geometry"], where.child("geometry"))
-    return Scenario(
+    scenario = Scenario(
         name=str(raw.get("name", src.stem)), description=str(raw.get("description", "")),
         environment=_environment(parts, raw.get("environment"), where.child("environment")),
         tether=tether, leash=leash,
@@ -479,6 +495,23 @@ def build_scenario(raw: Mapping[str, object], parts: Parts, *, source: str | Pat
         controller=_controller(raw.get("controller"), where.child("controller")),
         source_path=str(src),
     )
+    _check_loop_rates(scenario, where)
+    return scenario
+
+
+def _check_loop_rates(sc: Scenario, where: Where) -> None:
+    """The multi-rate loop's periods must nest (plant step | drive period | control
+    period), the same rule as :func:`lar_sim_node.sim.loop.loop_timing`, checked when
+    the scenario is loaded so that every command refuses such a file at once."""
+    drive, control = sc.winch.rate_hz, float(sc.controller.get("rate_hz", 10.0))  # type: ignore[arg-type]
+    if not _whole(drive / control):
+        raise where.child("controller").child("rate_hz").error(
+            f"drive rate / control rate must be an integer multiple, got {drive:g}/{control:g}"
+            f" = {drive / control:.6g} (winch.rate_hz {drive:g} Hz: e.g. 10, 20, 25, 50 Hz)")
+    if not _whole(1.0 / drive / sc.simulation.dt):
+        raise where.child("winch").child("rate_hz").error(
+            f"drive period / plant step must be an integer multiple, got "
+            f"{1.0 / drive:g} s / {sc.simulation.dt:g} s")
 
 
 def load_scenario(path: str | Path, overrides: Sequence[str] = (), *,
@@ -544,8 +577,11 @@ def resolve_scenario_path(name_or_path: str | Path,
         not exist.
     """
     p = Path(name_or_path)
-    if p.is_file():
-        return p
+    try:
+        if p.is_file():
+            return p
+    except OSError as exc:  # e.g. a name longer than the file system takes
+        raise LarConfigError(f"{shown(str(p))}: not a usable path ({exc.strerror})") from None
     if p.suffix == "" and len(p.parts) == 1:
         dirs = search_dirs(config_dirs)
         for d in dirs:
@@ -554,7 +590,7 @@ def resolve_scenario_path(name_or_path: str | Path,
                 return found
         names = sorted({n for d in dirs for n in scenario_files(d.path)})
         close = difflib.get_close_matches(p.name, names, n=1, cutoff=0.6)
-        hint = f"did you mean {close[0]!r}? " if close else ""
+        hint = f"did you mean {shown(close[0])}? " if close else ""
         raise LarConfigError(f"{p}: no such scenario file or name ({hint}available: "
                              f"{', '.join(names) or 'none'}; {where_looked(dirs)})")
     raise LarConfigError(f"{p}: file not found")
