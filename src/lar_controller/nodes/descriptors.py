@@ -38,12 +38,13 @@ NODE_PARAMS: dict[str, tuple[str, str]] = {
     "run_dir": ("-", "run folder; controller.npz is written there at the end"),
     "graph_roles": ("-", "roles present in the graph (readiness handshake)"),
     "autostart": ("-", "start without a launcher once every role is ready"),
+    "graph_id": ("-", "id of the run's graph: handshakes of other graph ids are ignored"),
 }
 
 #: Fixed for a run: the node refuses to change them once it started.
 READ_ONLY = ("rate_hz", "drive_rate_hz", "winch_positions", "max_speed", "max_accel",
              "clock", "noise_seed", "noise_stream", "payout_sigma_m", "gps_lag_s", "run_dir",
-             "graph_roles", "autostart")
+             "graph_roles", "autostart", "graph_id")
 
 
 def schema_descriptor(spec: ParamSpec) -> ParameterDescriptor:

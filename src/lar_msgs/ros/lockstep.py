@@ -2,8 +2,9 @@
 
 :func:`announce_ready` is the readiness handshake: once each of your publishers sees the
 subscribers the topic table expects (from the ``graph_roles`` parameter) and each of
-your subscriptions sees its publisher, publish your role on ``/lar/graph/ready``
-(latched); ``lar run`` starts the graph when every role has announced. It also
+your subscriptions sees its publisher, publish ``"controller@<graph id>"`` on
+``/lar/graph/ready`` (latched; the graph id is the ``graph_id`` parameter of
+``params.yaml``); ``lar run`` starts the graph when every role has announced. It also
 subscribes (raw, ignored) to the topics of your role that you do not use, since the
 other nodes wait to see a subscriber of your role on each.
 
@@ -41,6 +42,7 @@ from rclpy.publisher import Publisher
 from rclpy.subscription import Subscription
 
 from lar_msgs import convert as cv
+from lar_msgs import handshake as hs
 from lar_msgs import topics as tp
 from lar_msgs.inbox import Inbox, stamp_key
 from lar_msgs.ros.qos import to_rclpy
@@ -139,13 +141,19 @@ def announce_ready(node: Node, publishers: Iterable[Publisher],
     or the first messages are lost. So ``role`` must subscribe to every topic the table
     lists it under (:func:`lar_msgs.topics.subscribed_by`); the ones not among
     ``subscriptions`` are created here (raw, ignored: nothing is deserialised) and
-    returned. ``graph_roles`` is the node's parameter (declared here if it has not; ``lar
-    run`` passes it in ``params.yaml``). Checked every ``period_s`` of wall time: each
-    publisher must see its topic's subscriber roles (at least one), each subscription a
-    publisher; the announcement is made once and logged.
+    returned. ``graph_roles`` and ``graph_id`` are the node's parameters (declared here if
+    they have not been; ``lar run`` passes them in ``params.yaml``): the announcement is
+    ``"<role>@<graph_id>"``, so that the launcher of this graph, and no other on the
+    domain, counts it. Checked every ``period_s`` of wall time: each publisher must see
+    its topic's subscriber roles, each subscription its publisher, counted by node name
+    (``lar_<role>``, :func:`lar_msgs.handshake.peers_matched`: endpoints of other nodes
+    do not count); the announcement is made once and logged.
     """
     if not node.has_parameter("graph_roles"):
         node.declare_parameter("graph_roles", ["plant", "gps", "winch", role])
+    if not node.has_parameter("graph_id"):
+        node.declare_parameter("graph_id", "")
+    graph_id = str(node.get_parameter("graph_id").value or "")
     roles = set(node.get_parameter("graph_roles").value) - {role}
     subs = list(subscriptions)
     mine = {s.topic_name for s in subs}
@@ -154,17 +162,36 @@ def announce_ready(node: Node, publishers: Iterable[Publisher],
              for t in tp.subscribed_by(role)
              if t.name not in mine and t.name != tp.GRAPH_START and t.publisher in roles]
     subs += extra
-    pubs = [(p, max(1, sum(r in roles for r in tp.TOPIC_BY_NAME[p.topic_name].subscribers))
-             if p.topic_name in tp.TOPIC_BY_NAME else 1) for p in publishers]
+    def peers(topic: str, side: str) -> list[str]:
+        row = tp.TOPIC_BY_NAME.get(topic)
+        if row is None:
+            return []
+        return [r for r in (row.subscribers if side == "sub" else (row.publisher,))
+                if r in roles]
+
+    pubs = [(p, peers(p.topic_name, "sub")) for p in publishers]
+    subs_want = [(s, peers(s.topic_name, "pub")) for s in subs]
     row = tp.TOPIC_BY_NAME[tp.GRAPH_READY]
     ready_pub = node.create_publisher(cv.msg_class(row.msg_type), tp.GRAPH_READY,
                                       to_rclpy(row.qos))
 
+    def matched() -> bool:
+        for p, want in pubs:
+            if p.get_subscription_count() < max(1, len(want)) or not hs.peers_matched(
+                    (i.node_name for i in node.get_subscriptions_info_by_topic(p.topic_name)),
+                    want):
+                return False
+        for s, want in subs_want:
+            if s.get_publisher_count() < 1 or not hs.peers_matched(
+                    (i.node_name for i in node.get_publishers_info_by_topic(s.topic_name)),
+                    want):
+                return False
+        return True
+
     def check() -> None:
-        if all(p.get_subscription_count() >= k for p, k in pubs) and \
-                all(s.get_publisher_count() >= 1 for s in subs):
+        if matched():
             timer.cancel()
-            ready_pub.publish(cv.string_to_msg(role))
+            ready_pub.publish(cv.string_to_msg(hs.ready_text(role, graph_id)))
             node.get_logger().info(f"ready: announced {role!r} on {tp.GRAPH_READY}")
 
     # wall time: with use_sim_time (params.yaml) the node's clock is /clock, which does

@@ -10,9 +10,11 @@ publish and subscribe each topic and, from its ``graph_roles`` parameter, which 
 are present. It publishes its role on ``/lar/graph/ready`` (latched) only once each of
 its publishers sees all expected subscribers and each of its subscriptions sees its
 publisher. The launcher waits for every role's "ready", then publishes
-``/lar/graph/start``. :class:`GraphNode` is that announcement and the list of peers
-ready, for nodes outside the topic table (recorder, player); :class:`LarNode` adds the
-table's endpoints, the start signal and ``/diagnostics``.
+``/lar/graph/start``. Both carry the run's graph id (parameter ``graph_id``): a node
+ignores the handshake of any other graph on the domain and counts only its own graph's
+nodes as peers (:mod:`lar_msgs.handshake`). :class:`GraphNode` is that announcement and
+the list of peers ready, for nodes outside the topic table (recorder, player);
+:class:`LarNode` adds the table's endpoints, the start signal and ``/diagnostics``.
 
 Shutdown: on SIGINT/SIGTERM rclpy raises ``ExternalShutdownException`` (or
 ``KeyboardInterrupt``) from spin; :func:`run_node` ends quietly, calls the node's
@@ -34,6 +36,7 @@ from rclpy.subscription import Subscription
 from rclpy.timer import Timer
 
 from lar_msgs import convert as cv
+from lar_msgs import handshake as hs
 from lar_msgs.inbox import ClockMode
 from lar_msgs.ros.qos import to_rclpy
 from lar_msgs.topics import DIAGNOSTICS, GRAPH_READY, GRAPH_START, HEARTBEAT_CHECK, TOPIC_BY_NAME
@@ -72,6 +75,8 @@ class GraphNode(Node):
         self.role = role
         self._ready = False
         self.peers_ready: set[str] = set()
+        #: This graph's id (parameter ``graph_id``; "" outside a launched graph)
+        self.graph_id = str(self.declare_parameter("graph_id", "").value or "")
         ready = TOPIC_BY_NAME[GRAPH_READY]
         self._ready_pub = self.create_publisher(cv.msg_class(ready.msg_type), GRAPH_READY,
                                                 to_rclpy(ready.qos))
@@ -88,11 +93,13 @@ class GraphNode(Node):
         if self._ready:
             return
         self._ready = True
-        self._ready_pub.publish(cv.string_to_msg(self.role))
+        self._ready_pub.publish(cv.string_to_msg(hs.ready_text(self.role, self.graph_id)))
         self.get_logger().info(f"ready: {what}")
 
     def _on_ready(self, msg: Any) -> None:
-        self.peers_ready.add(cv.string_from_msg(msg))
+        role, gid = hs.parse_ready(cv.string_from_msg(msg))
+        if hs.accepts(self.graph_id, gid):
+            self.peers_ready.add(role)
 
     def declare_parameter(self, name: str, value: Any = None, descriptor: Any = None,
                           ignore_override: bool = False) -> Any:
@@ -167,18 +174,33 @@ class LarNode(GraphNode):
                   [("started", str(self.started)), ("sim_time_s", f"{t:.3f}")])
 
     # ------------------------------------------------------------ handshake
-    def _expected(self) -> tuple[dict[str, int], dict[str, int]]:
+    def _expected(self) -> tuple[dict[str, list[str]], dict[str, list[str]]]:
+        """Peer roles per topic: subscriber roles of each publisher, the publisher role
+        of each subscription (roles present in ``graph_roles`` only)."""
         roles = set(self.graph_roles)
-        pubs = {n: sum(1 for r in TOPIC_BY_NAME[n].subscribers if r in roles and r != self.role)
+        pubs = {n: [r for r in TOPIC_BY_NAME[n].subscribers if r in roles and r != self.role]
                 for n in self._pubs}
-        subs = {n: (1 if TOPIC_BY_NAME[n].publisher in roles else 0) for n in self._subs}
+        subs = {n: [r for r in (TOPIC_BY_NAME[n].publisher,) if r in roles]
+                for n in self._subs}
         return pubs, subs
 
     def matched(self) -> bool:
-        """True when every endpoint sees its expected peers."""
+        """True when every endpoint has matched as many peers as it expects and each
+        expected peer role is there as an endpoint of its graph node (by node name,
+        :func:`lar_msgs.handshake.peers_matched`: foreign endpoints do not count), and no
+        node name of the graph is on the domain twice (another graph's node)."""
+        if hs.duplicate_nodes(self.get_node_names(), self.graph_roles):
+            return False
         pubs, subs = self._expected()
-        return all(self._pubs[n].get_subscription_count() >= k for n, k in pubs.items()) and \
-            all(self._subs[n].get_publisher_count() >= k for n, k in subs.items())
+        for n, want in pubs.items():
+            if self._pubs[n].get_subscription_count() < len(want) or not hs.peers_matched(
+                    (i.node_name for i in self.get_subscriptions_info_by_topic(n)), want):
+                return False
+        for n, want in subs.items():
+            if self._subs[n].get_publisher_count() < len(want) or not hs.peers_matched(
+                    (i.node_name for i in self.get_publishers_info_by_topic(n)), want):
+                return False
+        return True
 
     def _check_ready(self) -> None:
         if self._ready or not self.matched():
@@ -198,7 +220,9 @@ class LarNode(GraphNode):
             self._start()
 
     def _on_start(self, msg: Any) -> None:
-        self._start()
+        """The launcher's go (data = graph id); another graph's go is ignored."""
+        if hs.accepts(self.graph_id, cv.string_from_msg(msg)):
+            self._start()
 
     def _start(self) -> None:
         if self.started:

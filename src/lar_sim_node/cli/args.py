@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import sys
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
@@ -53,12 +54,12 @@ REPLAY_CHOICES = ("as-flown", "opposite")
 #: (spelled here so the parser needs no NumPy; a test keeps the two equal)
 DESIGN_CHOICES = ("lqr", "lqg", "ff_lqg", "ff_pid")
 
-#: Domain ids whose DDS ports (7400 + 250·id + offsets, RTPS port mapping) stay outside
-#: Linux' default ephemeral port range 32768–60999 and below 65536: 0–101 and 215–232
-#: (the "About Domain ID" page of the ROS 2 documentation). An id in 102–214 shares its
-#: ports with the ones the kernel hands out to any program, so a graph on it may fail
-#: to start at random; ``lar`` refuses it unless ``--network`` (the user's own setup).
-LOCALHOST_DOMAINS = ((0, 101), (215, 232))
+#: Domain ids whose DDS ports (7400 + 250·id + offsets, RTPS port mapping) stay below
+#: the operating system's ephemeral port range (Linux: 32768–60999, so 0–101; macOS and
+#: Windows: from 49152, so 0–166; the "About Domain ID" page of the ROS 2 documentation).
+#: An id above shares its ports with the ones the kernel hands out to any program, so a
+#: graph on it may fail to start at random; ``--domain-id`` refuses it when parsed.
+LOCALHOST_DOMAINS = ((0, 101),) if sys.platform.startswith("linux") else ((0, 166),)
 
 
 def _float(text: str) -> float:
@@ -121,16 +122,19 @@ def run_seed(text: str) -> int:
 
 
 def domain_id(text: str) -> int:
-    """A ROS_DOMAIN_ID: a whole number in 0..232 (the DDS range for UDP ports; see
-    :func:`check_domain` for the ids usable on loopback)."""
+    """A ROS_DOMAIN_ID: a whole number in :data:`LOCALHOST_DOMAINS` (0..101 on Linux)."""
     value = nonnegative_int(text)
-    if value > 232:
-        raise argparse.ArgumentTypeError(f"must be in 0..232, got {value}")
+    lo, hi = LOCALHOST_DOMAINS[0]
+    if not lo <= value <= hi:
+        raise argparse.ArgumentTypeError(
+            f"must be in {lo}..{hi} (the ROS domain ids whose DDS ports stay clear of the "
+            f"system's ephemeral ports), got {value}")
     return value
 
 
 def check_domain(value: int | None, network: bool = False) -> None:
-    """Refuse a ``--domain-id`` in 102..214 unless ``--network`` (:data:`LOCALHOST_DOMAINS`).
+    """Refuse a ``--domain-id`` outside :data:`LOCALHOST_DOMAINS` unless ``--network``
+    (for ids that did not come through :func:`domain_id`).
 
     Raises
     ------
@@ -141,8 +145,9 @@ def check_domain(value: int | None, network: bool = False) -> None:
         return
     from lar_sim_node.errors import LarConfigError
 
+    lo, hi = LOCALHOST_DOMAINS[0]
     raise LarConfigError(f"--domain-id {value}: its DDS ports ({7400 + 250 * value}..) overlap "
-                         "Linux' ephemeral ports 32768-60999; use 0..101 or 215..232")
+                         f"the ephemeral port range; use {lo}..{hi}")
 
 
 def add_config_dir_argument(parser: argparse.ArgumentParser) -> None:

@@ -22,7 +22,16 @@ from lar_sim_node.cli.args import (
 )
 from lar_sim_node.cli.common import Progress, emit, new_folder, output_folder
 
-__all__ = ["register", "run"]
+__all__ = ["register", "run", "stall_seconds"]
+
+
+def stall_seconds(text: str) -> float:
+    """``--stall-timeout``: wall seconds in 1..86400 (below 1 s a busy machine's pause
+    would end a healthy run)."""
+    value = positive_seconds(text)
+    if not 1.0 <= value <= 86400.0:
+        raise argparse.ArgumentTypeError(f"must be in 1..86400 s, got {value:g}")
+    return value
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -49,9 +58,15 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("--record", type=Path, default=None, metavar="OUT",
                    help="also record every /lar topic into the bag folder OUT")
     p.add_argument("--domain-id", type=domain_id, default=None,
-                   help="ROS_DOMAIN_ID (default: a fresh one; DDS stays on loopback)")
+                   help="ROS_DOMAIN_ID, 0-101 (default: a free one; DDS stays on loopback); "
+                        "the graph claims it alone: exit 2 when another graph or a foreign "
+                        "ROS node is on it")
     p.add_argument("--network", action="store_true",
                    help="do not force LOCALHOST discovery (a real network setup)")
+    p.add_argument("--stall-timeout", type=stall_seconds, default=60.0, metavar="S",
+                   help="end the run as stalled (exit 1, naming the nodes that look stuck) "
+                        "when the sim time has not advanced for S wall seconds after the "
+                        "start (60; 1-86400)")
     p.add_argument("--grace", type=nonnegative_float, default=3.0,
                    help="wall seconds the graph keeps running after a node died (3)")
     p.add_argument("--rt-priority", type=nonnegative_int, default=None, metavar="N",
@@ -93,6 +108,7 @@ def run(args: argparse.Namespace) -> int:
         network=args.network, grace_s=args.grace, rt_priority=args.rt_priority,
         respawn=args.respawn, gps_latency=args.gps_latency, by_hand=args.dry_run,
         progress=progress, controller_timeout_s=args.controller_timeout,
+        stall_timeout_s=args.stall_timeout,
         foxglove=(args.foxglove_host, args.foxglove_port) if args.foxglove else None)
     if args.dry_run:
         plan = prepare(opts)

@@ -5,6 +5,11 @@ Every node publishes its role on ``/lar/graph/ready`` once its endpoints have ma
 ``/lar/graph/start`` and, during the run, records ``/diagnostics`` as
 :class:`~lar_sim_node.sim.summary.Event` records and follows ``/clock``. It runs in a
 context of its own (Ctrl-C stays with the launcher).
+
+Isolation: the launcher counts only announcements of its own graph id and its go carries
+that id (:mod:`lar_msgs.handshake`); other graphs' announcements are kept apart in
+:attr:`LauncherNode.foreign` (for the error messages). Before any node starts,
+:meth:`LauncherNode.foreign_nodes` probes the domain for ROS nodes that are not ours.
 """
 
 from __future__ import annotations
@@ -13,6 +18,7 @@ import time
 from collections.abc import Callable, Mapping
 from typing import Any
 
+from lar_msgs import handshake as hs
 from lar_msgs.topics import HEARTBEAT_CHECK
 from lar_sim_node.sim.summary import Event, EventLevel
 
@@ -26,10 +32,12 @@ class LauncherNode:
     ----------
     env : mapping  The graph's environment (its ``ROS_DOMAIN_ID``).
     on_clock : callable, optional  ``on_clock(t)`` on every ``/clock`` [s].
+    graph_id : str  This graph's id (:func:`lar_msgs.handshake.new_graph_id`).
     """
 
     def __init__(self, env: Mapping[str, str],
-                 on_clock: Callable[[float], None] | None = None) -> None:
+                 on_clock: Callable[[float], None] | None = None,
+                 graph_id: str = "") -> None:
         import rclpy
         from rclpy.node import Node
         from rclpy.signals import SignalHandlerOptions
@@ -48,22 +56,35 @@ class LauncherNode:
         self.node = Node("lar_launcher", context=self.ctx, start_parameter_services=False)
         self.executor = make_executor(context=self.ctx)
         self.executor.add_node(self.node)
+        self.graph_id = graph_id
         self.ready: set[str] = set()
+        #: announcements of other graph ids seen: ``"<role>@<graph id>"``
+        self.foreign: set[str] = set()
         self.diagnostics: list[Event] = []
         self.heartbeats: dict[str, tuple[float, str]] = {}  # role → (monotonic s, state)
         self.sim_t = 0.0
+        #: monotonic time [s] at which /clock last advanced (None before the first one)
+        self.clock_moved: float | None = None
 
         def sub(name: str, cb: Callable[[Any], None]) -> None:
             row = tp.TOPIC_BY_NAME[name]
             self.node.create_subscription(cv.msg_class(row.msg_type), name, cb,
                                           to_rclpy(row.qos))
 
-        sub(tp.GRAPH_READY, lambda m: self.ready.add(cv.string_from_msg(m)))
+        sub(tp.GRAPH_READY, self._on_ready)
         sub(tp.DIAGNOSTICS, self._on_diag)
         sub(tp.CLOCK, self._on_clock)
         start = tp.TOPIC_BY_NAME[tp.GRAPH_START]
         self.start_pub = self.node.create_publisher(cv.msg_class(start.msg_type),
                                                     tp.GRAPH_START, to_rclpy(start.qos))
+
+    def _on_ready(self, msg: Any) -> None:
+        text = self.cv.string_from_msg(msg)
+        role, gid = hs.parse_ready(text)
+        if gid == self.graph_id:
+            self.ready.add(role)
+        else:
+            self.foreign.add(text)
 
     def _on_diag(self, msg: Any) -> None:
         """Events into :attr:`diagnostics`; the nodes' 1 Hz OK heartbeats
@@ -76,7 +97,10 @@ class LauncherNode:
                 self.diagnostics.append(Event(t, EventLevel(int(s.level)), s.name, s.message))
 
     def _on_clock(self, msg: Any) -> None:
-        self.sim_t = self.cv.clock_from_msg(msg)
+        t = self.cv.clock_from_msg(msg)
+        if self.clock_moved is None or t > self.sim_t:
+            self.clock_moved = time.monotonic()
+        self.sim_t = t
         if self._on_clock_cb is not None:
             self._on_clock_cb(self.sim_t)
 
@@ -98,9 +122,30 @@ class LauncherNode:
         """Node names of every subscription to ``topic``."""
         return [i.node_name for i in self.node.get_subscriptions_info_by_topic(topic)]
 
-    def start(self, run_id: str) -> None:
-        """Publish the go (``/lar/graph/start``, data = run id)."""
-        self.start_pub.publish(self.cv.string_to_msg(run_id))
+    def node_names(self) -> list[str]:
+        """Names of every ROS node on the domain but this one (one entry per node)."""
+        me = self.node.get_name()
+        return [n for n, _ns in self.node.get_node_names_and_namespaces() if n != me]
+
+    def foreign_nodes(self, probe_s: float) -> list[str]:
+        """Spin ``probe_s`` of wall time, then the ROS nodes seen on the domain (sorted).
+
+        Called before any node of the graph starts: every node seen then is foreign.
+        Hidden nodes (names starting with ``_``, e.g. the ``ros2`` CLI daemon, which
+        only watches) are left out.
+        """
+        end = time.perf_counter() + probe_s
+        found: list[str] = []
+        while time.perf_counter() < end:
+            self.spin(min(0.1, max(0.0, end - time.perf_counter())))
+            found = [n for n in self.node_names() if not n.startswith("_")]
+            if found:
+                break
+        return sorted(set(found))
+
+    def start(self) -> None:
+        """Publish the go (``/lar/graph/start``, data = this graph's id)."""
+        self.start_pub.publish(self.cv.string_to_msg(self.graph_id))
 
     def close(self) -> None:
         """Leave the graph."""

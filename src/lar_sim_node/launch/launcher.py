@@ -6,18 +6,26 @@ What ``lar run`` does, in order:
    and its parameters before any process starts and writes ``params.yaml``.
 2. :func:`launch` starts every node as its own process
    (:class:`~lar_sim_node.launch.processes.Children`) with
-   ``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST`` and a fresh ``ROS_DOMAIN_ID`` (unless a
-   network setup is asked for), one log per node in the run folder; waits until every
+   ``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST`` and a ``ROS_DOMAIN_ID`` of its own (unless
+   a network setup is asked for), one log per node in the run folder; waits until every
    node has published its role on ``/lar/graph/ready``; publishes ``/lar/graph/start``
    (:class:`~lar_sim_node.launch.handshake.LauncherNode`); watches ``/diagnostics`` and
    the children. With ``--controller external`` no controller process is started: the
    handshake waits (``controller_timeout_s``) for a node of the user's that announces the
    ``controller`` role (docs/controller_contract.md); on timeout
    :class:`ExternalControllerTimeoutError` (exit 2) names what is missing.
+   The domain is the graph's alone (:func:`_claim_domain`): the launcher holds its lock
+   (:mod:`lar_sim_node.ros.domain_lock`) and, before any node starts, listens
+   ``probe_s`` for ROS nodes already there. A taken ``--domain-id`` is refused
+   (:class:`~lar_sim_node.ros.domain_lock.DomainTakenError`, exit 2, naming the holder);
+   without one, another free domain is picked. The handshake carries the run's graph id
+   (:mod:`lar_msgs.handshake`); a second node of one of our names on the domain (another
+   graph, whoever started it) ends the handshake or the run with an error naming it.
 3. The run ends when the plant exits (it stops at the duration), or when a node dies
    (after ``grace_s`` of wall time, so that the consequences, e.g. a tripped winch
-   watchdog, are reported), or on Ctrl-C. Children are stopped like ``ros2 launch``
-   does: SIGINT, wait, SIGTERM, wait, SIGKILL.
+   watchdog, are reported), when the sim time has not advanced for ``stall_timeout_s`` of
+   wall time (the error names the nodes that look stuck), or on Ctrl-C. Children are
+   stopped like ``ros2 launch`` does: SIGINT, wait, SIGTERM, wait, SIGKILL.
 4. The run folder becomes a :class:`~lar_sim_node.sim.loop.RunResult` and the summary
    (:mod:`lar_sim_node.launch.results`).
 """
@@ -30,17 +38,22 @@ import signal
 import time
 from dataclasses import dataclass
 
+from lar_msgs import handshake as hs
 from lar_msgs.errors import UserError
 from lar_sim_node.errors import LarError
 from lar_sim_node.launch.handshake import LauncherNode
 from lar_sim_node.launch.plan import LaunchOptions, Plan, prepare
 from lar_sim_node.launch.processes import Children, node_commands
 from lar_sim_node.launch.results import collect, graph_summary
-from lar_sim_node.ros.env import graph_env
+from lar_sim_node.ros.domain_lock import DomainLock, DomainTakenError, claim_domain, try_claim
+from lar_sim_node.ros.env import fresh_domain_id, graph_env
 from lar_sim_node.sim.loop import RunResult
 from lar_sim_node.sim.summary import Event, EventLevel
 
 __all__ = ["ExternalControllerTimeoutError", "GraphRun", "NodeDiedError", "launch", "run_graph"]
+
+#: Domains tried for a graph without ``--domain-id`` before giving up.
+DOMAIN_TRIES = 8
 
 log = logging.getLogger(__name__)
 
@@ -97,6 +110,11 @@ def _external_missing(graph: LauncherNode) -> str:
 
     pubs = graph.publishers(tp.COMMANDS)
     want = tp.TOPIC_BY_NAME[tp.COMMANDS].msg_type
+    other = sorted(t for t in graph.foreign if hs.parse_ready(t)[0] == "controller")
+    if other:
+        return (f"a node announced {other[0]!r} on {tp.GRAPH_READY}, but this graph's id is "
+                f"{graph.graph_id!r} (announce 'controller@<graph_id>', the graph_id "
+                "parameter of params.yaml)")
     if not pubs:
         return (f"no node publishes {tp.COMMANDS} and none announced 'controller' on "
                 f"{tp.GRAPH_READY}")
@@ -126,8 +144,12 @@ def _wait_ready(plan: Plan, graph: LauncherNode, children: Children) -> None:
                  "'--ros-args --params-file %s'", timeout, CONTRACT,
                  os.environ.get("ROS_DOMAIN_ID", "0"), plan.run_dir / "params.yaml")
     t_end = time.perf_counter() + timeout
+    next_check = 0.0
     while not wanted <= graph.ready:
         graph.spin(0.05)
+        if time.perf_counter() > next_check:
+            next_check = time.perf_counter() + 0.5
+            _refuse_intruders(graph, wanted, "before the graph was ready")
         if gone := children.dead():
             role, rc = gone[0]
             raise NodeDiedError(f"node {role!r} exited with status {rc} before the graph "
@@ -142,19 +164,59 @@ def _wait_ready(plan: Plan, graph: LauncherNode, children: Children) -> None:
                                 f"waiting for {missing}")
 
 
+def _refuse_intruders(graph: LauncherNode, roles: set[str] | list[str], when: str) -> None:
+    """Raise :class:`DomainTakenError` when a second node of one of our names is on the
+    domain (another graph's: its endpoints would count and its data mix)."""
+    if dup := hs.duplicate_nodes(graph.node_names(), roles):
+        raise DomainTakenError(
+            f"another graph's node {', '.join(map(repr, dup))} joined ROS domain "
+            f"{os.environ.get('ROS_DOMAIN_ID', '0')} {when}: refused, nothing mixed")
+
+
+def _stalled(plan: Plan, graph: LauncherNode, wanted: set[str], idle_s: float) -> str:
+    """The stall error: sim time, and per node its last heartbeat."""
+    now = time.monotonic()
+    stuck, seen = [], []
+    for role in sorted(wanted):
+        beat = graph.heartbeats.get(role)
+        if beat is None:
+            stuck.append(f"{role} (never heard)")
+        elif now - beat[0] > 3.0:
+            stuck.append(f"{role} (no heartbeat for {now - beat[0]:.1f} s, last {beat[1]!r})")
+        else:
+            seen.append(f"{role} {beat[1]!r} {now - beat[0]:.1f} s ago")
+    return (f"stalled: no progress for {idle_s:.0f} s of wall time (--stall-timeout "
+            f"{plan.options.stall_timeout_s:g}): sim time stuck at {graph.sim_t:.3f} s of "
+            f"{plan.duration:g} s; looks stuck: "
+            f"{', '.join(stuck) or 'no node (all heartbeats fresh)'}; "
+            f"last seen: {', '.join(seen) or 'nothing'}")
+
+
 def _watch(plan: Plan, graph: LauncherNode, children: Children,
-           dead: list[tuple[str, int | None]], respawns: dict[str, int]) -> None:
+           dead: list[tuple[str, int | None]], respawns: dict[str, int]) -> str | None:
     """Run until the plant exits, or ``grace_s`` after another node died (respawning
-    dead nodes other than the plant while ``respawn`` allows)."""
+    dead nodes other than the plant while ``respawn`` allows), or ``stall_timeout_s``
+    without progress of the sim time (returns the stall error), or another graph's node
+    joins (raises :class:`DomainTakenError`)."""
     opts = plan.options
     died_at: float | None = None
+    started = time.monotonic()
+    wanted = set(children.procs) | set(plan.external)
+    next_check = 0.0
     while True:
         graph.spin(0.05)
         plant = children.poll("plant")
         if plant is not None:
             if plant != 0 and not dead:
                 dead.append(("plant", plant))
-            return
+            return None
+        now = time.monotonic()
+        idle = now - max(started, graph.clock_moved or started)
+        if idle > opts.stall_timeout_s:
+            return _stalled(plan, graph, wanted, idle)
+        if now > next_check:  # a respawned node's old self may linger in discovery
+            next_check = now + 1.0
+            _refuse_intruders(graph, wanted - set(respawns), "during the run")
         gone = [(r, rc) for r, rc in children.dead() if (r, rc) not in dead]
         for role, rc in list(gone):
             if opts.respawn and role != "plant" and respawns.get(role, 0) < opts.respawn:
@@ -169,38 +231,95 @@ def _watch(plan: Plan, graph: LauncherNode, children: Children,
             died_at = time.perf_counter()
         dead += gone
         if died_at is not None and time.perf_counter() - died_at > opts.grace_s:
-            return
+            return None
 
 
-def _launch(plan: Plan) -> GraphRun:
+def _open_graph(plan: Plan, domain: int | None) -> tuple[dict[str, str], LauncherNode]:
+    """The graph's environment on ``domain`` and the launcher node on it."""
     opts = plan.options
-    env = graph_env(opts.domain_id, network=opts.network)
+    env = graph_env(domain, network=opts.network)
     for key in ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE", "RMW_IMPLEMENTATION"):
         if key in env:
             os.environ[key] = env[key]
     progress = opts.progress
     graph = LauncherNode(env, None if progress is None
-                         else (lambda t: progress(t, plan.duration)))
-    children = Children(node_commands(plan), env, plan.run_dir)
+                         else (lambda t: progress(t, plan.duration)), graph_id=plan.graph_id)
+    return env, graph
+
+
+def _claim_domain(plan: Plan) -> tuple[dict[str, str], LauncherNode, DomainLock]:
+    """Claim a ROS domain for the graph: its lock, then a probe for foreign ROS nodes.
+
+    ``--domain-id`` (or, with ``--network``, the environment's ``ROS_DOMAIN_ID``) taken
+    by a lock or by nodes already on it: :class:`DomainTakenError`. No domain asked for:
+    up to :data:`DOMAIN_TRIES` random free ones are tried. ``--network`` skips the probe
+    (nodes of a real setup may be there on purpose); the lock still holds.
+    """
+    opts = plan.options
+    asked = opts.domain_id
+    if asked is None and opts.network:
+        asked = int(os.environ.get("ROS_DOMAIN_ID") or 0)
+    tries = 1 if asked is not None else DOMAIN_TRIES
+    seen: list[str] = []
+    for _ in range(tries):
+        if asked is not None:
+            lock = claim_domain(asked)
+        else:
+            maybe = try_claim(fresh_domain_id())
+            if maybe is None:
+                continue
+            lock = maybe
+        try:
+            env, graph = _open_graph(plan, lock.domain)
+        except BaseException:
+            lock.release()
+            raise
+        foreign = [] if opts.network or opts.probe_s <= 0 else graph.foreign_nodes(opts.probe_s)
+        if not foreign:
+            return env, graph, lock
+        graph.close()
+        lock.release()
+        seen.append(f"domain {lock.domain}: {', '.join(foreign[:4])}")
+        log.info("lar run: ROS domain %d has foreign nodes (%s); trying another",
+                 lock.domain, ", ".join(foreign[:4]))
+        if asked is not None:
+            raise DomainTakenError(
+                f"ROS domain {asked} has ROS nodes that are not this graph's "
+                f"({', '.join(foreign[:4])}{', ...' if len(foreign) > 4 else ''}): refused; "
+                "pick another --domain-id or leave it out for a free one")
+    raise DomainTakenError(f"no free ROS domain after {tries} tries "
+                           f"({'; '.join(seen) or 'all locked by other graphs'})")
+
+
+def _launch(plan: Plan) -> GraphRun:
+    env, graph, lock = _claim_domain(plan)
+    try:
+        children = Children(node_commands(plan), env, plan.run_dir)
+    except BaseException:
+        graph.close()
+        lock.release()
+        raise
     respawns: dict[str, int] = {}
     dead: list[tuple[str, int | None]] = []
     message: str | None = None
     try:
         _wait_ready(plan, graph, children)
-        graph.start(plan.run_dir.name)
-        _watch(plan, graph, children, dead, respawns)
+        graph.start()
+        message = _watch(plan, graph, children, dead, respawns)
         graph.spin(0.5)  # last diagnostics; the GPS fix of T reaches the recorder
     except KeyboardInterrupt:
         message = "interrupted"
     finally:
         codes = children.stop_all()
         graph.close()
+        lock.release()
     if dead and message is None:
         names = ", ".join(f"{r!r} (exit {rc})" for r, rc in dead)
         message = f"node {names} died during the run (logs in {plan.run_dir})"
     result = collect(plan, graph.diagnostics)
     summary = graph_summary(plan, result, graph.diagnostics, codes, dead, env)
     summary["respawns"] = respawns
+    summary["graph_id"] = plan.graph_id
     return GraphRun(plan, result, summary, codes, dead, graph.diagnostics, message)
 
 

@@ -20,6 +20,7 @@ import yaml
 
 from lar_controller.errors import ControllerConfigError
 from lar_controller.registry import make_controller
+from lar_msgs.handshake import new_graph_id
 from lar_msgs.inbox import ClockMode
 from lar_sim_node.config.loader import load_scenario
 from lar_sim_node.devices.gps import fix_lag
@@ -81,6 +82,10 @@ class LaunchOptions:
     gps_latency : float  GPS latency [s] (a multiple of the 10 ms truth period).
     by_hand : bool  Prepare parameters for nodes started by hand (no launcher role: the
         nodes start by themselves once all are ready).
+    stall_timeout_s : float  Wall time after the start without any advance of the sim
+        time (``/clock``) after which the run ends as stalled [s].
+    probe_s : float  Wall time the launcher listens for foreign ROS nodes on the domain
+        before it starts any node [s] (0: no probe).
     progress : Callable | None  ``progress(t, T)`` on every ``/clock``.
     foxglove : tuple[str, int] | None  ``(host, port)``: also start the Foxglove bridge
         node (:mod:`lar_sim_node.nodes.foxglove_node`; docs/foxglove.md).
@@ -105,6 +110,8 @@ class LaunchOptions:
     respawn: int = 0
     gps_latency: float = 0.0
     by_hand: bool = False
+    stall_timeout_s: float = 60.0
+    probe_s: float = 1.0
     progress: Callable[[float, float], None] | None = None
     foxglove: tuple[str, int] | None = None
 
@@ -123,6 +130,8 @@ class Plan:
     run_dir: Path
     external: tuple[str, ...] = ()
     """Roles of the handshake that the launcher does not start (``("controller",)``)."""
+    graph_id: str = ""
+    """This run's graph id (parameter ``graph_id`` of every node; :mod:`lar_msgs.handshake`)."""
 
 
 def _float_list(a: np.ndarray) -> list[float]:
@@ -190,20 +199,24 @@ def prepare(opts: LaunchOptions) -> Plan:
         + (["recorder"] if opts.record else []) + (["foxglove"] if opts.foxglove else [])
     run_dir = opts.run_dir or Path("runs") / f"{sc.name}-{time.strftime('%Y%m%d-%H%M%S')}"
     run_dir = run_dir.resolve()
+    graph_id = new_graph_id()
     common: dict[str, object] = {
         "scenario": str(Path(sc.source_path).resolve()) if sc.source_path else opts.scenario,
         "overrides": list(opts.overrides) or [""], "seed": seed, "clock": opts.clock.value,
-        "run_dir": str(run_dir), "graph_roles": graph_roles,
+        "run_dir": str(run_dir), "graph_roles": graph_roles, "graph_id": graph_id,
     }
     params: dict[str, dict[str, object]] = {
         "plant": {**common, "duration": float(T), "realtime_priority": prio},
-        "gps": {k: common[k] for k in ("scenario", "overrides", "seed", "graph_roles")}
+        "gps": {k: common[k] for k in ("scenario", "overrides", "seed", "graph_roles",
+                                        "graph_id")}
         | {"latency_s": float(opts.gps_latency)},
-        "winch": {k: common[k] for k in ("scenario", "overrides", "clock", "graph_roles")}
+        "winch": {k: common[k] for k in ("scenario", "overrides", "clock", "graph_roles",
+                                          "graph_id")}
         | {"command_timeout_s": float(opts.command_timeout_s),
            "realtime_priority": prio},
         "controller": {
-            "graph_roles": graph_roles, "clock": opts.clock.value, "run_dir": str(run_dir),
+            "graph_roles": graph_roles, "graph_id": graph_id, "clock": opts.clock.value,
+            "run_dir": str(run_dir),
             **({} if external else {"controller": name}),
             "rate_hz": float(tm.control_rate_hz),
             "drive_rate_hz": float(sc.winch.rate_hz),
@@ -217,7 +230,8 @@ def prepare(opts: LaunchOptions) -> Plan:
         },
     }
     if opts.foxglove is not None:
-        params["foxglove"] = {"graph_roles": graph_roles, "host": opts.foxglove[0],
+        params["foxglove"] = {"graph_roles": graph_roles, "graph_id": graph_id,
+                              "host": opts.foxglove[0],
                               "port": int(opts.foxglove[1]),
                               "winch_positions": _float_list(ctx.winch_positions),
                               "truth_period_s": float(tm.truth_every * tm.dt)}
@@ -226,7 +240,7 @@ def prepare(opts: LaunchOptions) -> Plan:
     run_dir.mkdir(parents=True, exist_ok=True)
     doc = {f"lar_{role}": {"ros__parameters": p} for role, p in params.items()}
     (run_dir / "params.yaml").write_text(yaml.dump(doc, Dumper=_NoAliasDumper, sort_keys=True))
-    return Plan(opts, sc, name, seed, T, roles, params, run_dir, external)
+    return Plan(opts, sc, name, seed, T, roles, params, run_dir, external, graph_id)
 
 
 def node_command(role: str, params_file: Path) -> list[str]:

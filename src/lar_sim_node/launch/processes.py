@@ -7,6 +7,7 @@ stop sequence is ``ros2 launch``'s: SIGINT, wait, SIGTERM, wait, SIGKILL.
 
 from __future__ import annotations
 
+import contextlib
 import signal
 import subprocess
 import time
@@ -34,6 +35,9 @@ def node_commands(plan: Plan) -> dict[str, list[str]]:
                                             metadata_file=write_provenance(plan),
                                             winch_positions=plan.params["controller"][
                                                 "winch_positions"])  # type: ignore[arg-type]
+        if "--ros-args" not in cmds["recorder"]:
+            cmds["recorder"].append("--ros-args")
+        cmds["recorder"] += ["-p", f"graph_id:={plan.graph_id}"]  # its handshake's graph
     if plan.options.foxglove is not None:
         cmds["foxglove"] = node_command("foxglove", params_file)
     return cmds
@@ -58,7 +62,13 @@ def write_provenance(plan: Plan) -> Path:
 
 def stop_process(proc: subprocess.Popen[bytes], *, sigint_s: float = 5.0,
                  sigterm_s: float = 3.0) -> int | None:
-    """Stop a child like ``ros2 launch``: SIGINT, wait, SIGTERM, wait, SIGKILL."""
+    """Stop a child like ``ros2 launch``: SIGINT, wait, SIGTERM, wait, SIGKILL.
+
+    A stopped child (SIGSTOP, a debugger) is continued first, so that it can end
+    cleanly and write what it holds."""
+    if proc.poll() is None:
+        with contextlib.suppress(ProcessLookupError):
+            proc.send_signal(signal.SIGCONT)
     for sig, wait in ((signal.SIGINT, sigint_s), (signal.SIGTERM, sigterm_s),
                       (signal.SIGKILL, 2.0)):
         if proc.poll() is not None:

@@ -17,10 +17,24 @@ DOMAIN_RANGE = (1, 101)
 
 
 def fresh_domain_id(rng: random.Random | None = None) -> int:
-    """A random ROS domain id in :data:`DOMAIN_RANGE` (collisions are unlikely and
-    harmless on LOCALHOST discovery: the readiness handshake counts endpoints)."""
+    """A random ROS domain id in :data:`DOMAIN_RANGE`, one that no graph of this user
+    holds (:mod:`lar_sim_node.ros.domain_lock`) when there is one.
+
+    Only a pick: the launcher claims the domain (and probes it for foreign nodes) when
+    its graph starts, and picks again if that fails.
+    """
+    from lar_sim_node.ros.domain_lock import holder
+
     r = rng or random.SystemRandom()
-    return r.randint(*DOMAIN_RANGE)
+    ids = list(range(DOMAIN_RANGE[0], DOMAIN_RANGE[1] + 1))
+    r.shuffle(ids)
+    for d in ids:
+        try:
+            if holder(d) is None:
+                return d
+        except Exception:  # an unusable lock folder: the launcher reports it
+            return d
+    return ids[0]
 
 
 def graph_env(domain_id: int | None = None, *, network: bool = False,
