@@ -152,24 +152,30 @@ def _domain_cases() -> list[tuple[str, ...]]:
 def test_domain_id_outside_the_usable_ranges(path: tuple[str, ...],
                                              capsys: pytest.CaptureFixture[str]) -> None:
     _fails_in_one_line([*path, "--domain-id", "-1"], capsys, r"--domain-id must be >= 0, got -1$")
-    _fails_in_one_line([*path, "--domain-id", "233"], capsys, r"must be in 0..232, got 233$")
+    for bad in ("102", "232", "233"):
+        _fails_in_one_line([*path, "--domain-id", bad], capsys,
+                           rf"--domain-id must be in 0..101 \(.*\), got {bad}$")
 
 
 def test_check_domain_ranges() -> None:
-    """0–101 and 215–232 pass; 102–214 (ports in Linux' ephemeral range) only with
-    --network. The ports: 7400 + 250·d (multicast) and 7410 + 250·d + 2·participant."""
+    """0–101 pass on Linux (parsed by ``domain_id``; ``check_domain`` for ids from
+    elsewhere, --network exempt). The ports: 7400 + 250·d (multicast) and 7410 + 250·d +
+    2·participant."""
     from lar_sim_node.errors import LarConfigError
 
-    for ok in (0, 47, 101, 215, 232, None):
+    for ok in ("0", "47", "101"):
+        assert cli_args.domain_id(ok) == int(ok)
+    for ok in (0, 47, 101, None):
         cli_args.check_domain(ok)
-    for bad in (102, 150, 214):
+    for bad in (102, 150, 232):
+        with pytest.raises(argparse.ArgumentTypeError, match=r"must be in 0..101"):
+            cli_args.domain_id(str(bad))
         with pytest.raises(LarConfigError, match=rf"--domain-id {bad}: its DDS ports "
                                                  rf"\({7400 + 250 * bad}\.\.\) overlap"):
             cli_args.check_domain(bad)
         cli_args.check_domain(bad, network=True)
-    # the range edges are where the port block leaves the ephemeral range 32768-60999
+    # the range edge is where the port block enters the ephemeral range 32768-60999
     assert 7400 + 250 * 101 + 10 + 2 * 50 < 32768 <= 7400 + 250 * 102
-    assert 7400 + 250 * 214 <= 60999 < 7400 + 250 * 215
     assert 7400 + 250 * 232 + 11 <= 65535 < 7400 + 250 * 233
 
 
@@ -193,7 +199,10 @@ SPECIFIC = [
      r"--out /proc/h.npz: folder /proc is not writable$"),
     (["simulate", "calm", "--set", "controller.rate_hz=7"],
      r"drive rate / control rate must be an integer multiple"),
-    (["run", "calm", "--domain-id", "150"], r"--domain-id 150: its DDS ports"),
+    (["run", "calm", "--domain-id", "150"], r"--domain-id must be in 0..101 \(.*\), got 150$"),
+    (["run", "calm", "--domain-id", "232"], r"--domain-id must be in 0..101 \(.*\), got 232$"),
+    (["run", "calm", "--stall-timeout", "0.5"], r"--stall-timeout must be in 1..86400 s, got 0.5$"),
+    (["run", "calm", "--stall-timeout", "nan"], r"--stall-timeout must be > 0 s, got nan$"),
     (["run", "calm", "--respawn", "-1"], r"--respawn must be >= 0, got -1$"),
     (["run", "calm", "--grace", "nan"], r"--grace must be finite and >= 0, got nan$"),
     (["run", "calm", "--duration", "1e-9"], r"--duration must be at least one control period"),
@@ -209,7 +218,8 @@ SPECIFIC = [
     (["replay", RECORD, "--scenario", "flight_2004_03_11", "--out", "/proc/r"],
      r"--out /proc/r: folder /proc is not writable$"),
     (["record", str(REPO)], r"OUT .*: exists already"),
-    (["param", "get", "controller", "kp", "--domain-id", "120"], r"--domain-id 120: its DDS"),
+    (["param", "get", "controller", "kp", "--domain-id", "120"],
+     r"--domain-id must be in 0..101 \(.*\), got 120$"),
     (["param", "set", "controller", "kp", "[0.3", "--domain-id", "47"],
      r"VALUE '\[0.3': not a YAML value"),
 ]
