@@ -61,6 +61,7 @@ class LauncherNode:
         #: announcements of other graph ids seen: ``"<role>@<graph id>"``
         self.foreign: set[str] = set()
         self.diagnostics: list[Event] = []
+        self.bad_diagnostics = 0
         self.heartbeats: dict[str, tuple[float, str]] = {}  # role → (monotonic s, state)
         self.sim_t = 0.0
         #: monotonic time [s] at which /clock last advanced (None before the first one)
@@ -88,13 +89,21 @@ class LauncherNode:
 
     def _on_diag(self, msg: Any) -> None:
         """Events into :attr:`diagnostics`; the nodes' 1 Hz OK heartbeats
-        (``"<role>: status"``) only into :attr:`heartbeats` (newest per node)."""
-        t, statuses = self.cv.diagnostics_from_msg(msg)
-        for s in statuses:
-            if s.level == 0 and s.name.endswith(f": {HEARTBEAT_CHECK}"):
-                self.heartbeats[s.name.split(":", 1)[0]] = (time.monotonic(), s.message)
-            else:
-                self.diagnostics.append(Event(t, EventLevel(int(s.level)), s.name, s.message))
+        (``"<role>: status"``) only into :attr:`heartbeats` (newest per node). A message
+        that does not convert (e.g. an unknown level, from a foreign publisher) is
+        dropped and counted in :attr:`bad_diagnostics`, never fatal."""
+        try:
+            t, statuses = self.cv.diagnostics_from_msg(msg)
+            events = []
+            for s in statuses:
+                if s.level == 0 and s.name.endswith(f": {HEARTBEAT_CHECK}"):
+                    self.heartbeats[s.name.split(":", 1)[0]] = (time.monotonic(), s.message)
+                else:
+                    events.append(Event(t, EventLevel(int(s.level)), s.name, s.message))
+        except (ValueError, TypeError, AttributeError, IndexError):
+            self.bad_diagnostics += 1
+            return
+        self.diagnostics += events
 
     def _on_clock(self, msg: Any) -> None:
         t = self.cv.clock_from_msg(msg)

@@ -279,14 +279,14 @@ def _claim_domain(plan: Plan) -> tuple[dict[str, str], LauncherNode, DomainLock]
             return env, graph, lock
         graph.close()
         lock.release()
-        seen.append(f"domain {lock.domain}: {', '.join(foreign[:4])}")
-        log.info("lar run: ROS domain %d has foreign nodes (%s); trying another",
-                 lock.domain, ", ".join(foreign[:4]))
         if asked is not None:
             raise DomainTakenError(
                 f"ROS domain {asked} has ROS nodes that are not this graph's "
                 f"({', '.join(foreign[:4])}{', ...' if len(foreign) > 4 else ''}): refused; "
                 "pick another --domain-id or leave it out for a free one")
+        seen.append(f"domain {lock.domain}: {', '.join(foreign[:4])}")
+        log.info("lar run: ROS domain %d has foreign nodes (%s); trying another",
+                 lock.domain, ", ".join(foreign[:4]))
     raise DomainTakenError(f"no free ROS domain after {tries} tries "
                            f"({'; '.join(seen) or 'all locked by other graphs'})")
 
@@ -320,6 +320,7 @@ def _launch(plan: Plan) -> GraphRun:
     summary = graph_summary(plan, result, graph.diagnostics, codes, dead, env)
     summary["respawns"] = respawns
     summary["graph_id"] = plan.graph_id
+    summary["foreign_handshakes"] = sorted(graph.foreign)  # seen, not counted
     return GraphRun(plan, result, summary, codes, dead, graph.diagnostics, message)
 
 

@@ -19,7 +19,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from lar_msgs.inbox import ClockMode
+from lar_sim_node.launch import LaunchOptions, run_graph
 from lar_sim_node.ros import introspect as ri
+from lar_sim_node.ros.domain_lock import holder
 from lar_sim_node.ros.env import fresh_domain_id, graph_env
 
 pytestmark = pytest.mark.ros
@@ -44,14 +47,17 @@ for role in ("plant", "gps", "winch", "controller", "launcher"):
 start.publish(String(data="gforeign"))
 start.publish(String(data=""))
 print("published", flush=True)
-while True:
-    rclpy.spin_once(node, timeout_sec=0.1)
+try:
+    while True:
+        rclpy.spin_once(node, timeout_sec=0.1)
+except KeyboardInterrupt:
+    pass
 """
 
 
 def _lar(tmp: Path, domain: int, *args: str) -> subprocess.Popen[str]:
     return subprocess.Popen([*LAR, *RUN, "--domain-id", str(domain), *args],
-                            env=graph_env(domain), cwd=tmp, stdout=subprocess.PIPE,
+                            env=graph_env(domain), stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True)
 
 
@@ -102,9 +108,13 @@ def test_second_graph_on_a_taken_domain_is_refused(tmp_path: Path, alone: np.nda
     domain = fresh_domain_id()
     first = _lar(tmp_path, domain, "--seed", "1", "--run-dir", str(tmp_path / "a"))
     try:
+        end = time.perf_counter() + 120  # the CLI validates the scenario, then claims
+        while holder(domain) != first.pid:
+            assert first.poll() is None and time.perf_counter() < end, first.communicate()[1]
+            time.sleep(0.05)
         time.sleep(1.0)
         code, _out, err = _finish(_lar(tmp_path, domain, "--seed", "2",
-                                       "--run-dir", str(tmp_path / "b")), 60.0)
+                                       "--run-dir", str(tmp_path / "b")), 120.0)
         assert code == 2, err
         lines = err.strip().splitlines()
         assert len(lines) == 1, err
@@ -120,23 +130,22 @@ def test_second_graph_on_a_taken_domain_is_refused(tmp_path: Path, alone: np.nda
 
 def test_foreign_latched_handshake_neither_starts_nor_changes_a_graph(
         tmp_path: Path, alone: np.ndarray) -> None:
+    """Another graph's latched announcements and go are on the domain before any node of
+    ours (the probe is switched off to let them in): every node still starts only after
+    its own endpoints matched, on this graph's go, and the run equals the run alone."""
     domain = fresh_domain_id()
-    run = _lar(tmp_path, domain, "--seed", "1", "--run-dir", str(tmp_path / "run"))
-    intruder = None
+    intruder = _intruder(domain)
     try:
-        # the launcher's probe is over once it starts the nodes (their logs appear)
-        end = time.perf_counter() + 60
-        while not (tmp_path / "run" / "plant.log").exists():
-            assert run.poll() is None and time.perf_counter() < end, run.communicate()[1]
-            time.sleep(0.05)
-        intruder = _intruder(domain)
-        code, out, err = _finish(run)
+        out = run_graph(LaunchOptions("symmetric", clock=ClockMode.LOCKSTEP, duration=10.0,
+                                      seed=1, domain_id=domain, probe_s=0.0,
+                                      run_dir=tmp_path / "run"))
     finally:
-        _stop(run)
-        if intruder is not None:
-            _stop(intruder)
-    assert code == 0, err
-    assert json.loads(out)["dead_nodes"] == []
+        _stop(intruder)
+    assert out.ok, out.message
+    assert "plant@gforeign" in out.summary["foreign_handshakes"]
+    assert "controller" in out.summary["foreign_handshakes"]  # the bare word: no id
+    for role in ("plant", "gps", "winch", "controller"):  # not started by the foreign go
+        assert "ready: all endpoints matched" in (tmp_path / "run" / f"{role}.log").read_text()
     np.testing.assert_array_equal(_platform(tmp_path / "run"), alone)
 
 
