@@ -15,7 +15,7 @@ that id (:mod:`lar_msgs.handshake`); other graphs' announcements are kept apart 
 from __future__ import annotations
 
 import time
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterable, Mapping
 from typing import Any
 
 from lar_msgs import handshake as hs
@@ -136,21 +136,38 @@ class LauncherNode:
         me = self.node.get_name()
         return [n for n, _ns in self.node.get_node_names_and_namespaces() if n != me]
 
-    def foreign_nodes(self, probe_s: float) -> list[str]:
-        """Spin ``probe_s`` of wall time, then the ROS nodes seen on the domain (sorted).
+    def foreign_nodes(self, probe_s: float, roles: Iterable[str]) -> list[str]:
+        """Spin ``probe_s`` of wall time, then the foreign ROS nodes on the domain (sorted).
 
-        Called before any node of the graph starts: every node seen then is foreign.
-        Hidden nodes (names starting with ``_``, e.g. the ``ros2`` CLI daemon, which
-        only watches) are left out.
+        Called before any node of the graph starts. Foreign is a node that carries the
+        name of one of the graph's ``roles`` (``lar_<role>``: another graph's), or that
+        publishes a topic of the graph (the topic table's, ``/clock`` and the handshake
+        included). Observers, which only subscribe (``lar topic echo``, ``ros2 topic
+        echo``, a plotting tool) or only serve parameters, cannot change the run and are
+        left alone, as are hidden nodes (names starting with ``_``, e.g. the ``ros2``
+        CLI daemon).
         """
+        from lar_msgs import topics as tp
+
+        ours = {hs.node_name(r) for r in roles}
         end = time.perf_counter() + probe_s
-        found: list[str] = []
-        while time.perf_counter() < end:
-            self.spin(min(0.1, max(0.0, end - time.perf_counter())))
-            found = [n for n in self.node_names() if not n.startswith("_")]
-            if found:
-                break
-        return sorted(set(found))
+        while (left := end - time.perf_counter()) > 0:
+            self.spin(min(0.1, left))
+        found: set[str] = set()
+        me = self.node.get_name()
+        for name, ns in self.node.get_node_names_and_namespaces():
+            if name == me or name.startswith("_"):
+                continue
+            if name in ours:
+                found.add(name)
+                continue
+            try:
+                pubs = self.node.get_publisher_names_and_types_by_node(name, ns)
+            except Exception:  # the node left meanwhile
+                continue
+            if any(topic in tp.TOPIC_BY_NAME for topic, _types in pubs):
+                found.add(name)
+        return sorted(found)
 
     def start(self) -> None:
         """Publish the go (``/lar/graph/start``, data = this graph's id)."""

@@ -274,7 +274,9 @@ def _claim_domain(plan: Plan) -> tuple[dict[str, str], LauncherNode, DomainLock]
         except BaseException:
             lock.release()
             raise
-        foreign = [] if opts.network or opts.probe_s <= 0 else graph.foreign_nodes(opts.probe_s)
+        roles = [*plan.roles, *plan.external, "launcher", "recorder", "foxglove"]
+        foreign = [] if opts.network or opts.probe_s <= 0 \
+            else graph.foreign_nodes(opts.probe_s, roles)
         if not foreign:
             return env, graph, lock
         graph.close()
