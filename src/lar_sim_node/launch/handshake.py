@@ -136,25 +136,23 @@ class LauncherNode:
         me = self.node.get_name()
         return [n for n, _ns in self.node.get_node_names_and_namespaces() if n != me]
 
-    def foreign_nodes(self, probe_s: float, roles: Iterable[str]) -> list[str]:
-        """Spin ``probe_s`` of wall time, then the foreign ROS nodes on the domain (sorted).
+    def foreign_now(self, roles: Iterable[str]) -> tuple[list[str], bool]:
+        """The foreign ROS nodes on the domain as discovery knows them now (sorted), and
+        whether a node is there whose endpoints are not known yet.
 
-        Called before any node of the graph starts. Foreign is a node that carries the
-        name of one of the graph's ``roles`` (``lar_<role>``: another graph's), or that
-        publishes a topic of the graph (the topic table's, ``/clock`` and the handshake
-        included). Observers, which only subscribe (``lar topic echo``, ``ros2 topic
-        echo``, a plotting tool) or only serve parameters, cannot change the run and are
-        left alone, as are hidden nodes (names starting with ``_``, e.g. the ``ros2``
-        CLI daemon).
+        Foreign is a node that carries the name of one of ``roles`` (``lar_<role>``)
+        while none of the graph's nodes runs, or, of any other name, publishes a topic of
+        the graph (the topic table's, ``/clock`` and the handshake included). Observers,
+        which only subscribe (``lar topic echo``, ``ros2 topic echo``, a plotting tool)
+        or only serve parameters, cannot change the run and are left alone, as are
+        hidden nodes (names starting with ``_``, e.g. the ``ros2`` CLI daemon).
         """
         from lar_msgs import topics as tp
 
         ours = {hs.node_name(r) for r in roles}
-        end = time.perf_counter() + probe_s
-        while (left := end - time.perf_counter()) > 0:
-            self.spin(min(0.1, left))
-        found: set[str] = set()
         me = self.node.get_name()
+        found: set[str] = set()
+        pending = False
         for name, ns in self.node.get_node_names_and_namespaces():
             if name == me or name.startswith("_"):
                 continue
@@ -165,9 +163,28 @@ class LauncherNode:
                 pubs = self.node.get_publisher_names_and_types_by_node(name, ns)
             except Exception:  # the node left meanwhile
                 continue
+            pending = pending or not pubs  # every rclpy node publishes /rosout
             if any(topic in tp.TOPIC_BY_NAME for topic, _types in pubs):
                 found.add(name)
-        return sorted(found)
+        return sorted(found), pending
+
+    def foreign_nodes(self, probe_s: float, roles: Iterable[str]) -> list[str]:
+        """Spin ``probe_s`` of wall time (longer, up to 4 ``probe_s``, while a node's
+        endpoints are still unknown), then the foreign nodes (:meth:`foreign_now`).
+
+        Called before any node of the graph starts, so every ``lar_<role>`` is foreign.
+        Discovery on a loaded machine can take longer than the probe; the launcher
+        keeps watching through the handshake (``lar_sim_node.launch.launcher``).
+        """
+        roles = list(roles)
+        end, last = time.perf_counter() + probe_s, time.perf_counter() + 4.0 * probe_s
+        while True:
+            self.spin(max(0.05, min(0.1, end - time.perf_counter())))
+            if time.perf_counter() < end:
+                continue
+            found, pending = self.foreign_now(roles)
+            if found or not pending or time.perf_counter() > last:
+                return found
 
     def start(self) -> None:
         """Publish the go (``/lar/graph/start``, data = this graph's id)."""

@@ -149,7 +149,8 @@ def _wait_ready(plan: Plan, graph: LauncherNode, children: Children) -> None:
         graph.spin(0.05)
         if time.perf_counter() > next_check:
             next_check = time.perf_counter() + 0.5
-            _refuse_intruders(graph, wanted, "before the graph was ready")
+            _refuse_intruders(plan, graph, wanted, "before the graph was ready",
+                              publishers=True)
         if gone := children.dead():
             role, rc = gone[0]
             raise NodeDiedError(f"node {role!r} exited with status {rc} before the graph "
@@ -164,13 +165,30 @@ def _wait_ready(plan: Plan, graph: LauncherNode, children: Children) -> None:
                                 f"waiting for {missing}")
 
 
-def _refuse_intruders(graph: LauncherNode, roles: set[str] | list[str], when: str) -> None:
+def _refuse_intruders(plan: Plan, graph: LauncherNode, roles: set[str] | list[str],
+                      when: str, publishers: bool = False) -> None:
     """Raise :class:`DomainTakenError` when a second node of one of our names is on the
-    domain (another graph's: its endpoints would count and its data mix)."""
+    domain (another graph's: its endpoints would count and its data mix), or, with
+    ``publishers`` (during the handshake, which the pre-start probe may not have covered
+    on a slow machine), a node of another name that publishes a topic of the graph.
+    Nothing has run yet then: the refusal mixes nothing. Not with an external controller
+    (the user's node may be misnamed: the handshake timeout diagnoses it), nor with
+    ``--network``, nor with the probe off (``probe_s`` 0)."""
+    domain = os.environ.get("ROS_DOMAIN_ID", "0")
     if dup := hs.duplicate_nodes(graph.node_names(), roles):
         raise DomainTakenError(
             f"another graph's node {', '.join(map(repr, dup))} joined ROS domain "
-            f"{os.environ.get('ROS_DOMAIN_ID', '0')} {when}: refused, nothing mixed")
+            f"{domain} {when}: refused, nothing mixed")
+    if publishers and not plan.external and not plan.options.network and \
+            plan.options.probe_s > 0:
+        ours = {*roles, "launcher", "recorder", "foxglove"}
+        foreign = [n for n in graph.foreign_now([])[0]
+                   if n not in {hs.node_name(r) for r in ours}]
+        if foreign:
+            raise DomainTakenError(
+                f"ROS domain {domain} has ROS nodes that are not this graph's "
+                f"({', '.join(foreign[:4])}) {when}: refused, nothing mixed; pick another "
+                "--domain-id or leave it out for a free one")
 
 
 def _stalled(plan: Plan, graph: LauncherNode, wanted: set[str], idle_s: float) -> str:
@@ -216,7 +234,7 @@ def _watch(plan: Plan, graph: LauncherNode, children: Children,
             return _stalled(plan, graph, wanted, idle)
         if now > next_check:  # a respawned node's old self may linger in discovery
             next_check = now + 1.0
-            _refuse_intruders(graph, wanted - set(respawns), "during the run")
+            _refuse_intruders(plan, graph, wanted - set(respawns), "during the run")
         gone = [(r, rc) for r, rc in children.dead() if (r, rc) not in dead]
         for role, rc in list(gone):
             if opts.respawn and role != "plant" and respawns.get(role, 0) < opts.respawn:

@@ -85,7 +85,9 @@ class LaunchOptions:
     stall_timeout_s : float  Wall time after the start without any advance of the sim
         time (``/clock``) after which the run ends as stalled [s].
     probe_s : float  Wall time the launcher listens for foreign ROS nodes on the domain
-        before it starts any node [s] (0: no probe).
+        before it starts any node [s]; it keeps watching through the handshake (0: no
+        probe and no watch for foreign publishers; the lock and the check for a second
+        node of one of the graph's names stay).
     progress : Callable | None  ``progress(t, T)`` on every ``/clock``.
     foxglove : tuple[str, int] | None  ``(host, port)``: also start the Foxglove bridge
         node (:mod:`lar_sim_node.nodes.foxglove_node`; docs/foxglove.md).
@@ -111,7 +113,7 @@ class LaunchOptions:
     gps_latency: float = 0.0
     by_hand: bool = False
     stall_timeout_s: float = 60.0
-    probe_s: float = 1.0
+    probe_s: float = 2.0
     progress: Callable[[float, float], None] | None = None
     foxglove: tuple[str, int] | None = None
 
