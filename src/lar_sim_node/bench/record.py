@@ -79,13 +79,17 @@ def bench_record(
         its capacity when nothing was dropped).
     """
     import os
-    import random
     import signal
     import subprocess
 
+    from lar_sim_node.ros.domain_lock import claim_domain
+    from lar_sim_node.ros.env import fresh_domain_id
+
+    # the domain is ours for the bench, like a graph's (lar_sim_node.ros.domain_lock)
+    lock = claim_domain(domain_id if domain_id is not None else fresh_domain_id())
     env = dict(os.environ)
     env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
-    env["ROS_DOMAIN_ID"] = str(domain_id if domain_id is not None else random.randint(1, 100))
+    env["ROS_DOMAIN_ID"] = str(lock.domain)
     topic = f"/lar/bench_{os.getpid()}"
     tmp = Path(tempfile.mkdtemp(prefix="lar_bench_record_"))
     bag = tmp / "bag"
@@ -129,6 +133,7 @@ def bench_record(
                 p.kill()
                 p.wait()
         shutil.rmtree(tmp, ignore_errors=True)
+        lock.release()
 
 
 def bench_record_graph(
