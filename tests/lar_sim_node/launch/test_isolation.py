@@ -65,7 +65,7 @@ def _finish(proc: subprocess.Popen[str], timeout_s: float = 300.0) -> tuple[int,
     try:
         out, err = proc.communicate(timeout=timeout_s)
     except subprocess.TimeoutExpired:
-        proc.kill()
+        _stop(proc)  # SIGINT first: the launcher stops its nodes (a SIGKILL orphans them)
         out, err = proc.communicate()
         raise AssertionError(f"lar run did not end within {timeout_s} s: {err[-2000:]}") from None
     return proc.returncode, out, err
@@ -83,7 +83,7 @@ def _stop(proc: subprocess.Popen[str]) -> None:
         proc.send_signal(signal.SIGCONT)
         proc.send_signal(signal.SIGINT)
         try:
-            proc.wait(timeout=20)
+            proc.wait(timeout=40)
         except subprocess.TimeoutExpired:
             proc.kill()
             proc.wait()
