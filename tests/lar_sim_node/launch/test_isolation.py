@@ -215,3 +215,34 @@ def test_stalled_run_ends_with_a_named_error(tmp_path: Path) -> None:
     summary = json.loads(out)
     assert summary["samples"] > 0  # the plant's histories were kept
     assert len(_platform(run_dir)) == summary["samples"]
+
+
+def test_default_domain_skips_a_locked_and_a_busy_domain(tmp_path: Path,
+                                                          monkeypatch: pytest.MonkeyPatch) -> None:
+    """Without --domain-id the launcher passes over a domain another graph holds and one
+    with a foreign publisher on it, and claims the next free one."""
+    from lar_sim_node.launch import launcher, prepare
+    from lar_sim_node.ros.domain_lock import claim_domain
+
+    monkeypatch.setenv("ROS_DOMAIN_ID", os.environ.get("ROS_DOMAIN_ID", "0"))  # restored
+    held = claim_domain(fresh_domain_id())
+    busy = fresh_domain_id()
+    free = fresh_domain_id()
+    while free == busy:
+        free = fresh_domain_id()
+    intruder = _intruder(busy)
+    picks = iter([held.domain, busy, free])
+    monkeypatch.setattr(launcher, "fresh_domain_id", lambda: next(picks))
+    plan = prepare(LaunchOptions("symmetric", duration=1.0, probe_s=5.0,
+                                 run_dir=tmp_path / "run"))
+    try:
+        env, graph, lock = launcher._claim_domain(plan)
+        try:
+            assert lock.domain == free and env["ROS_DOMAIN_ID"] == str(free)
+            assert holder(free) == os.getpid()
+        finally:
+            graph.close()
+            lock.release()
+    finally:
+        held.release()
+        _stop(intruder)
