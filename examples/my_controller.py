@@ -6,6 +6,10 @@
 Per winch i: u̇_i = K_P (e_i − e_i(first tick)), e_i = |r_d − r_Wi| − |r − r_Wi| (eq. 3.23,
 u̇ > 0 pays out), clipped to ±max_speed and max_accel·dt per tick. Holding the first
 error makes the start bumpless, as the built-in PID's (K_I = K_D = 0: same trajectory).
+
+The node is named ``lar_controller`` (its block of params.yaml, and the name the other
+nodes count as the controller); ``announce_ready`` announces ``controller@<graph_id>``
+with the run's ``graph_id`` parameter from params.yaml.
 """
 
 import sys
