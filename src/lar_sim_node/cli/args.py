@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import sys
 from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING, TypeVar
@@ -69,12 +70,12 @@ REPLAY_CHOICES = ("as-flown", "opposite")
 #: (spelled here so the parser needs no NumPy; a test keeps the two equal)
 DESIGN_CHOICES = ("lqr", "lqg", "ff_lqg", "ff_pid")
 
-#: Domain ids whose DDS ports (7400 + 250·id + offsets, RTPS port mapping) stay outside
-#: Linux' default ephemeral port range 32768–60999 and below 65536: 0–101 and 215–232
-#: (the "About Domain ID" page of the ROS 2 documentation). An id in 102–214 shares its
-#: ports with the ones the kernel hands out to any program, so a graph on it may fail
-#: to start at random; ``lar`` refuses it unless ``--network`` (the user's own setup).
-LOCALHOST_DOMAINS = ((0, 101), (215, 232))
+#: Domain ids whose DDS ports (7400 + 250·id + offsets, RTPS port mapping) stay below
+#: the operating system's ephemeral port range (Linux: 32768–60999, so 0–101; macOS and
+#: Windows: from 49152, so 0–166; the "About Domain ID" page of the ROS 2 documentation).
+#: An id above shares its ports with the ones the kernel hands out to any program, so a
+#: graph on it may fail to start at random; ``--domain-id`` refuses it when parsed.
+LOCALHOST_DOMAINS = ((0, 101),) if sys.platform.startswith("linux") else ((0, 166),)
 
 
 #: Longest simulated time [s] a command accepts (``simulation.duration_s`` of a scenario
@@ -204,16 +205,19 @@ def int_in(low: int, high: int) -> Callable[[str], int]:
 
 
 def domain_id(text: str) -> int:
-    """A ROS_DOMAIN_ID: a whole number in 0..232 (the DDS range for UDP ports; see
-    :func:`check_domain` for the ids usable on loopback)."""
+    """A ROS_DOMAIN_ID: a whole number in :data:`LOCALHOST_DOMAINS` (0..101 on Linux)."""
     value = nonnegative_int(text)
-    if value > 232:
-        raise argparse.ArgumentTypeError(f"must be in 0..232, got {value}")
+    lo, hi = LOCALHOST_DOMAINS[0]
+    if not lo <= value <= hi:
+        raise argparse.ArgumentTypeError(
+            f"must be in {lo}..{hi} (the ROS domain ids whose DDS ports stay clear of the "
+            f"system's ephemeral ports), got {value}")
     return value
 
 
 def check_domain(value: int | None, network: bool = False) -> None:
-    """Refuse a ``--domain-id`` in 102..214 unless ``--network`` (:data:`LOCALHOST_DOMAINS`).
+    """Refuse a ``--domain-id`` outside :data:`LOCALHOST_DOMAINS` unless ``--network``
+    (for ids that did not come through :func:`domain_id`).
 
     Raises
     ------
@@ -224,8 +228,9 @@ def check_domain(value: int | None, network: bool = False) -> None:
         return
     from lar_sim_node.errors import LarConfigError
 
+    lo, hi = LOCALHOST_DOMAINS[0]
     raise LarConfigError(f"--domain-id {value}: its DDS ports ({7400 + 250 * value}..) overlap "
-                         "Linux' ephemeral ports 32768-60999; use 0..101 or 215..232")
+                         f"the ephemeral port range; use {lo}..{hi}")
 
 
 def add_config_dir_argument(parser: argparse.ArgumentParser) -> None:

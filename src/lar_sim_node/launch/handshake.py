@@ -7,15 +7,21 @@ Every node publishes its role on ``/lar/graph/ready`` once its endpoints have ma
 context of its own (Ctrl-C stays with the launcher). Its inputs pass the same checks as
 the nodes' (:mod:`lar_msgs.validate`); what the nodes report as dropped input
 (``"<role>: input"``, heartbeat counts) becomes :attr:`LauncherNode.dropped`.
+
+Isolation: the launcher counts only announcements of its own graph id and its go carries
+that id (:mod:`lar_msgs.handshake`); other graphs' announcements are kept apart in
+:attr:`LauncherNode.foreign` (for the error messages). Before any node starts,
+:meth:`LauncherNode.foreign_nodes` probes the domain for ROS nodes that are not ours.
 """
 
 from __future__ import annotations
 
 import logging
 import time
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterable, Mapping
 from typing import Any
 
+from lar_msgs import handshake as hs
 from lar_msgs.topics import HEARTBEAT_CHECK, INPUT_CHECK
 from lar_msgs.validate import Door
 from lar_sim_node.sim.summary import Event, EventLevel
@@ -32,10 +38,12 @@ class LauncherNode:
     ----------
     env : mapping  The graph's environment (its ``ROS_DOMAIN_ID``).
     on_clock : callable, optional  ``on_clock(t)`` on every ``/clock`` [s].
+    graph_id : str  This graph's id (:func:`lar_msgs.handshake.new_graph_id`).
     """
 
     def __init__(self, env: Mapping[str, str],
-                 on_clock: Callable[[float], None] | None = None) -> None:
+                 on_clock: Callable[[float], None] | None = None,
+                 graph_id: str = "") -> None:
         import rclpy
         from rclpy.node import Node
         from rclpy.signals import SignalHandlerOptions
@@ -54,7 +62,10 @@ class LauncherNode:
         self.node = Node("lar_launcher", context=self.ctx, start_parameter_services=False)
         self.executor = make_executor(context=self.ctx)
         self.executor.add_node(self.node)
+        self.graph_id = graph_id
         self.ready: set[str] = set()
+        #: announcements of other graph ids seen: ``"<role>@<graph id>"``
+        self.foreign: set[str] = set()
         self.diagnostics: list[Event] = []
         self.heartbeats: dict[str, tuple[float, str]] = {}  # role → (monotonic s, state)
         #: malformed messages dropped, per role and topic (the nodes' reports; the
@@ -62,6 +73,8 @@ class LauncherNode:
         self.dropped: dict[str, dict[str, int]] = {}
         self._input_events: set[tuple[str, str]] = set()  # (role, topic) in diagnostics
         self.sim_t = 0.0
+        #: monotonic time [s] at which /clock last advanced (None before the first one)
+        self.clock_moved: float | None = None
         self.door = Door(now=lambda: self.sim_t, on_drop=self._on_drop)
 
         def sub(name: str, cb: Callable[[Any], None]) -> None:
@@ -69,12 +82,20 @@ class LauncherNode:
             self.node.create_subscription(cv.msg_class(row.msg_type), name,
                                           self.door.wrap(name, cb), to_rclpy(row.qos))
 
-        sub(tp.GRAPH_READY, lambda m: self.ready.add(cv.string_from_msg(m)))
+        sub(tp.GRAPH_READY, self._on_ready)
         sub(tp.DIAGNOSTICS, self._on_diag)
         sub(tp.CLOCK, self._on_clock)
         start = tp.TOPIC_BY_NAME[tp.GRAPH_START]
         self.start_pub = self.node.create_publisher(cv.msg_class(start.msg_type),
                                                     tp.GRAPH_START, to_rclpy(start.qos))
+
+    def _on_ready(self, msg: Any) -> None:
+        text = self.cv.string_from_msg(msg)
+        role, gid = hs.parse_ready(text)
+        if gid == self.graph_id:
+            self.ready.add(role)
+        else:
+            self.foreign.add(text)
 
     def _on_drop(self, topic: str) -> None:
         """One of the launcher's own inputs was malformed: counted; the first per topic
@@ -120,7 +141,10 @@ class LauncherNode:
                 self.diagnostics.append(Event(t, EventLevel(int(s.level)), s.name, s.message))
 
     def _on_clock(self, msg: Any) -> None:
-        self.sim_t = self.cv.clock_from_msg(msg)
+        t = self.cv.clock_from_msg(msg)
+        if self.clock_moved is None or t > self.sim_t:
+            self.clock_moved = time.monotonic()
+        self.sim_t = t
         if self._on_clock_cb is not None:
             self._on_clock_cb(self.sim_t)
 
@@ -142,9 +166,64 @@ class LauncherNode:
         """Node names of every subscription to ``topic``."""
         return [i.node_name for i in self.node.get_subscriptions_info_by_topic(topic)]
 
-    def start(self, run_id: str) -> None:
-        """Publish the go (``/lar/graph/start``, data = run id)."""
-        self.start_pub.publish(self.cv.string_to_msg(run_id))
+    def node_names(self) -> list[str]:
+        """Names of every ROS node on the domain but this one (one entry per node)."""
+        me = self.node.get_name()
+        return [n for n, _ns in self.node.get_node_names_and_namespaces() if n != me]
+
+    def foreign_now(self, roles: Iterable[str]) -> tuple[list[str], bool]:
+        """The foreign ROS nodes on the domain as discovery knows them now (sorted), and
+        whether a node is there whose endpoints are not known yet.
+
+        Foreign is a node that carries the name of one of ``roles`` (``lar_<role>``)
+        while none of the graph's nodes runs, or, of any other name, publishes a topic of
+        the graph (the topic table's, ``/clock`` and the handshake included). Observers,
+        which only subscribe (``lar topic echo``, ``ros2 topic echo``, a plotting tool)
+        or only serve parameters, cannot change the run and are left alone, as are
+        hidden nodes (names starting with ``_``, e.g. the ``ros2`` CLI daemon).
+        """
+        from lar_msgs import topics as tp
+
+        ours = {hs.node_name(r) for r in roles}
+        me = self.node.get_name()
+        found: set[str] = set()
+        pending = False
+        for name, ns in self.node.get_node_names_and_namespaces():
+            if name == me or name.startswith("_"):
+                continue
+            if name in ours:
+                found.add(name)
+                continue
+            try:
+                pubs = self.node.get_publisher_names_and_types_by_node(name, ns)
+            except Exception:  # the node left meanwhile
+                continue
+            pending = pending or not pubs  # every rclpy node publishes /rosout
+            if any(topic in tp.TOPIC_BY_NAME for topic, _types in pubs):
+                found.add(name)
+        return sorted(found), pending
+
+    def foreign_nodes(self, probe_s: float, roles: Iterable[str]) -> list[str]:
+        """Spin ``probe_s`` of wall time (longer, up to 4 ``probe_s``, while a node's
+        endpoints are still unknown), then the foreign nodes (:meth:`foreign_now`).
+
+        Called before any node of the graph starts, so every ``lar_<role>`` is foreign.
+        Discovery on a loaded machine can take longer than the probe; the launcher
+        keeps watching through the handshake (``lar_sim_node.launch.launcher``).
+        """
+        roles = list(roles)
+        end, last = time.perf_counter() + probe_s, time.perf_counter() + 4.0 * probe_s
+        while True:
+            self.spin(max(0.05, min(0.1, end - time.perf_counter())))
+            if time.perf_counter() < end:
+                continue
+            found, pending = self.foreign_now(roles)
+            if found or not pending or time.perf_counter() > last:
+                return found
+
+    def start(self) -> None:
+        """Publish the go (``/lar/graph/start``, data = this graph's id)."""
+        self.start_pub.publish(self.cv.string_to_msg(self.graph_id))
 
     def close(self) -> None:
         """Leave the graph."""

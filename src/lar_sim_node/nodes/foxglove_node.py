@@ -95,7 +95,7 @@ class FoxgloveNode(GraphNode):
                                truth_period=float(p("truth_period_s", 0.01).value),
                                max_rate_hz=float(p("max_rate_hz", 100.0).value))
         # on a node no executor waits on: messages queue in DDS until the next poll
-        self.inbox = Node("lar_foxglove_inbox", context=self.context)
+        self.inbox = Node("_lar_foxglove_inbox", context=self.context)
         self.subs = {name: self.inbox.create_subscription(
             cv.msg_class(msgtype), name, lambda _d: None,
             to_rclpy(TOPIC_BY_NAME[name].qos), raw=True)
