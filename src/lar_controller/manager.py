@@ -353,12 +353,19 @@ class TickInputs:
         """Ticks whose inputs are complete, in order: ``(t_m, args)``.
 
         ``args`` are the arguments of :meth:`ControllerManager.tick` after ``t``, or None
-        for a holding tick. A plant that ran on without this node (restarted late) is
-        joined at its newest load-cell stamp.
+        for a holding tick. A plant that ran on without this node (restarted late, or
+        stalled long enough for the drives to run on) is joined at its newest load-cell
+        stamp: the plant publishes the load cells of ``t_{m+1}`` only after the drives
+        sent period m, so once they are in, tick m can no longer be answered in time
+        (and the ticks up to the newest are skipped even when their inputs are complete).
         """
         box = self.inbox
         while True:
             m = box.window
+            newest = box.newest("cells")
+            if newest is not None and newest > stamp_key(m / self.rate):
+                box.skip_to(round(key_time(newest) * self.rate))  # tick m is past
+                continue
             if box.ready():
                 got = box.take()
                 if self.holding(m):
@@ -368,10 +375,7 @@ class TickInputs:
                 u, ud = got["drive"]
                 yield m / self.rate, (got["fix_p"], got["fix_a"], u, ud, T, TL, got["leash"])
                 continue
-            newest = box.newest("cells")
-            if newest is None or newest <= stamp_key(m / self.rate):
-                return
-            box.skip_to(round(key_time(newest) * self.rate))
+            return
 
     def latest(self) -> tuple[Any, ...] | None:
         """Realtime: the newest value of each input (None until fixes, cells and drives

@@ -34,11 +34,13 @@ from std_msgs.msg import Float64MultiArray, MultiArrayDimension, String
 from lar_msgs.topics import WORLD_FRAME
 
 __all__ = [
+    "TICK_LABEL",
     "DiagLevel",
     "DiagStatus",
     "WinchBatch",
     "clock_from_msg",
     "clock_to_msg",
+    "command_tick",
     "commands_from_msg",
     "commands_to_msg",
     "diagnostics_from_msg",
@@ -340,11 +342,24 @@ def winch_state_from_msg(msg: JointState) -> WinchBatch:
     return WinchBatch(time_from_msg(msg.header.stamp), pos.reshape(k, n), vel.reshape(k, n))
 
 
-def commands_to_msg(commands: np.ndarray) -> Float64MultiArray:
-    """Payout-velocity commands ``(n,)`` [m/s] → ``std_msgs/Float64MultiArray``."""
+#: Label prefix of the layout dimension that names the control tick a command answers.
+TICK_LABEL = "tick="
+
+
+def commands_to_msg(commands: np.ndarray, tick: int | None = None) -> Float64MultiArray:
+    """Payout-velocity commands ``(n,)`` [m/s] → ``std_msgs/Float64MultiArray``.
+
+    ``tick`` (lockstep): the control tick ``m`` the command answers (``t_m = m /
+    rate_hz``). It travels as a second layout dimension of size 1 labelled ``tick=m``
+    (shape ``(n, 1)``, strides ``n, 1``: still a valid layout of the same ``n`` values),
+    so the drives can pair it by tick instead of by arrival order.
+    """
     c = np.asarray(commands, dtype=float).ravel()
     msg = Float64MultiArray()
     msg.layout.dim = [MultiArrayDimension(label="winch", size=c.size, stride=c.size)]
+    if tick is not None:
+        msg.layout.dim.append(MultiArrayDimension(label=f"{TICK_LABEL}{int(tick)}", size=1,
+                                                  stride=1))
     msg.data = c.tolist()
     return msg
 
@@ -352,6 +367,16 @@ def commands_to_msg(commands: np.ndarray) -> Float64MultiArray:
 def commands_from_msg(msg: Float64MultiArray) -> np.ndarray:
     """``Float64MultiArray`` → commands ``(n,)`` [m/s]."""
     return np.asarray(msg.data, dtype=float).copy()
+
+
+def command_tick(msg: Float64MultiArray) -> int | None:
+    """The control tick a command answers (:func:`commands_to_msg`), None when unstamped
+    (or when the label is not a non-negative integer)."""
+    for d in msg.layout.dim[1:]:
+        label = str(d.label)
+        if label.startswith(TICK_LABEL) and label[len(TICK_LABEL):].isdigit():
+            return int(label[len(TICK_LABEL):])
+    return None
 
 
 # ---------------------------------------------------------------- diagnostics, strings

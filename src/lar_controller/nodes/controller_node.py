@@ -4,7 +4,8 @@ Thin shell over :class:`~lar_controller.manager.ControllerManager` (activation, 
 switching, measurement assembly, control log) and its lockstep inbox
 :class:`~lar_controller.manager.TickInputs`. ``clock`` = ``lockstep``: tick m runs when
 every input stamped for it has arrived (reproduces
-:func:`lar_sim_node.sim.loop.run_in_process`); ``realtime``: a wall timer at ``rate_hz``
+:func:`lar_sim_node.sim.loop.run_in_process`), its command is stamped with m;
+``realtime``: a wall timer at ``rate_hz``
 uses the newest inputs. Encoder noise: ``payout_sigma_m`` · N(0, 1) from
 ``SeedSequence(noise_seed, spawn_key=(noise_stream,))`` (the run's ``payout`` stream).
 
@@ -126,7 +127,7 @@ class ControllerNode(LarNode):
         for t_m, args in self.inputs.due():
             cmd = np.zeros(self.manager.context.n_tethers) if args is None \
                 else self.manager.tick(t_m, *args)  # None: no fix yet, the drives hold
-            self._pubs[tp.COMMANDS].publish(cv.commands_to_msg(cmd))
+            self._pubs[tp.COMMANDS].publish(cv.commands_to_msg(cmd, round(t_m * self.inputs.rate)))
 
     def _on_timer(self) -> None:
         args = self.inputs.latest() if self.started else None

@@ -13,7 +13,9 @@ inputs you asked for, stamped for it, have arrived (GPS fixes measured ``t_m −
 gps_lag_s``, load cells and leash force at ``t_m``, the drive sample at ``t_m``). Ticks
 before the first fix (``t_m − gps_lag_s < 1/rate_hz``) are *holding* ticks: their value
 is None, answer them with zeros. Answer every due tick with exactly one command, in
-order: the drives pair the k-th command with tick k. Arrival order between topics is not
+order; :meth:`LockstepTicks.command` stamps it with its tick, so that the drives pair it
+by tick (an unstamped command is paired by order: the k-th with tick k, which holds as
+long as nothing stalls). Arrival order between topics is not
 guaranteed (they come from different processes), which is why the pairing is by stamp.
 The same rule as :class:`lar_controller.manager.TickInputs`, without the controller
 package.
@@ -27,7 +29,7 @@ In a node (``node`` an ``rclpy.node.Node``; see ``examples/my_controller.py``)::
         ticks.put(topic, msg)
         for t, got in ticks.due():
             u = zeros if got is None else law(got["/lar/gps/platform"])
-            pub.publish(Float64MultiArray(data=list(u)))
+            pub.publish(ticks.command(t, u))
 """
 
 from __future__ import annotations
@@ -35,6 +37,7 @@ from __future__ import annotations
 from collections.abc import Iterable, Iterator, Sequence
 from typing import Any
 
+import numpy as np
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.publisher import Publisher
@@ -112,20 +115,29 @@ class LockstepTicks:
     def due(self) -> Iterator[tuple[float, dict[str, Any] | None]]:
         """Ticks now complete, in order: ``(t_m [s], {topic: value})``, None when holding.
 
-        A node that starts (or restarts) after the plant ran on joins at the newest
-        load-cell stamp; from then on the run is not deterministic any more.
+        A node that starts (or restarts, or stalled while the drives ran on) after the
+        plant ran on joins at the newest load-cell stamp (ticks before it are skipped,
+        even complete ones: the drives sent them already); from then on the run is not
+        deterministic any more.
         """
         box = self.inbox
         while True:
             m = box.window
+            newest = box.newest(tp.LOAD_CELLS)
+            if newest is not None and newest > stamp_key(m / self.rate):
+                box.skip_to(round(newest * 1e-9 * self.rate))  # the plant is past tick m
+                continue
             if box.ready():
                 got = box.take()
                 yield m / self.rate, (None if self.holding(m) else got)
                 continue
-            newest = box.newest(tp.LOAD_CELLS)
-            if newest is None or newest <= stamp_key(m / self.rate):
-                return
-            box.skip_to(round(newest * 1e-9 * self.rate))
+            return
+
+    def command(self, t: float, u: Sequence[float] | np.ndarray) -> Any:
+        """The ``Float64MultiArray`` answering the tick at ``t`` [s] with commands ``u``
+        [m/s], stamped with its tick index (the drives pair it by tick, and drop it when
+        that tick is past; :func:`lar_msgs.convert.commands_to_msg`)."""
+        return cv.commands_to_msg(np.asarray(u, dtype=float), round(t * self.rate))
 
 
 def announce_ready(node: Node, publishers: Iterable[Publisher],

@@ -119,6 +119,9 @@ class LarNode(GraphNode):
     started by hand with ``autostart``, once the node is ready).
     """
 
+    #: True for a node with :meth:`sub_info` subscriptions (see there).
+    message_info = False
+
     def __init__(self, role: str, **kwargs: Any) -> None:
         super().__init__(role, **kwargs)
         self.graph_roles: tuple[str, ...] = tuple(
@@ -146,6 +149,17 @@ class LarNode(GraphNode):
 
     def sub(self, name: str, callback: Callable[[Any], None]) -> Subscription:
         """Subscription to table topic ``name`` with its QoS."""
+        row = TOPIC_BY_NAME[name]
+        s = self.create_subscription(cv.msg_class(row.msg_type), name, callback,
+                                     to_rclpy(row.qos))
+        self._subs[name] = s
+        return s
+
+    def sub_info(self, name: str, callback: Callable[[Any, Any], None]) -> Subscription:
+        """:meth:`sub` whose callback also gets the rclpy message info (``publisher_gid``:
+        who sent it). A node that uses it sets :attr:`message_info` (rclpy's events
+        executor delivers no message info: :func:`run_node` spins it with the
+        ``SingleThreadedExecutor``)."""
         row = TOPIC_BY_NAME[name]
         s = self.create_subscription(cv.msg_class(row.msg_type), name, callback,
                                      to_rclpy(row.qos))
@@ -261,7 +275,7 @@ def run_node(factory: Callable[[], Node], args: Sequence[str] | None = None) -> 
                 # the rig's nodes: the events executor; the recorder and player keep the
                 # Python one (their drain loops and futures are written against it)
                 executor = make_executor() if isinstance(node, LarNode) \
-                    else SingleThreadedExecutor()
+                    and not node.message_info else SingleThreadedExecutor()
                 executor.add_node(node)
                 spin = getattr(node, "spin", None)
                 if callable(spin):

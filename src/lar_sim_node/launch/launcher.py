@@ -16,8 +16,9 @@ What ``lar run`` does, in order:
    :class:`ExternalControllerTimeoutError` (exit 2) names what is missing.
 3. The run ends when the plant exits (it stops at the duration), or when a node dies
    (after ``grace_s`` of wall time, so that the consequences, e.g. a tripped winch
-   watchdog, are reported), or on Ctrl-C. Children are stopped like ``ros2 launch``
-   does: SIGINT, wait, SIGTERM, wait, SIGKILL.
+   watchdog, are reported), or on Ctrl-C, or — lockstep — once the drives report
+   commands from a publisher other than the registered controller (an error naming it).
+   Children are stopped like ``ros2 launch`` does: SIGINT, wait, SIGTERM, wait, SIGKILL.
 4. The run folder becomes a :class:`~lar_sim_node.sim.loop.RunResult` and the summary
    (:mod:`lar_sim_node.launch.results`).
 """
@@ -37,10 +38,12 @@ from lar_sim_node.launch.plan import LaunchOptions, Plan, prepare
 from lar_sim_node.launch.processes import Children, node_commands
 from lar_sim_node.launch.results import collect, graph_summary
 from lar_sim_node.ros.env import graph_env
+from lar_sim_node.sim.authority import AUTHORITY_CHECK
 from lar_sim_node.sim.loop import RunResult
 from lar_sim_node.sim.summary import Event, EventLevel
 
-__all__ = ["ExternalControllerTimeoutError", "GraphRun", "NodeDiedError", "launch", "run_graph"]
+__all__ = ["ExternalControllerTimeoutError", "ForeignCommandError", "GraphRun", "NodeDiedError",
+           "launch", "run_graph"]
 
 log = logging.getLogger(__name__)
 
@@ -142,14 +145,28 @@ def _wait_ready(plan: Plan, graph: LauncherNode, children: Children) -> None:
                                 f"waiting for {missing}")
 
 
+class ForeignCommandError(LarError, RuntimeError):
+    """Lockstep: the drives received commands from a publisher other than the
+    registered controller (``winch: authority`` error on ``/diagnostics``)."""
+
+
+def _foreign_command(graph: LauncherNode) -> Event | None:
+    """The drives' first command-authority error, if any."""
+    return next((e for e in graph.diagnostics if e.level is EventLevel.ERROR
+                 and e.name == f"winch: {AUTHORITY_CHECK}"), None)
+
+
 def _watch(plan: Plan, graph: LauncherNode, children: Children,
            dead: list[tuple[str, int | None]], respawns: dict[str, int]) -> None:
     """Run until the plant exits, or ``grace_s`` after another node died (respawning
-    dead nodes other than the plant while ``respawn`` allows)."""
+    dead nodes other than the plant while ``respawn`` allows); raise
+    :class:`ForeignCommandError` once the drives report a foreign command."""
     opts = plan.options
     died_at: float | None = None
     while True:
         graph.spin(0.05)
+        if (e := _foreign_command(graph)) is not None:
+            raise ForeignCommandError(f"foreign commands at t = {e.t:.3f} s: {e.message}")
         plant = children.poll("plant")
         if plant is not None:
             if plant != 0 and not dead:
@@ -192,6 +209,8 @@ def _launch(plan: Plan) -> GraphRun:
         graph.spin(0.5)  # last diagnostics; the GPS fix of T reaches the recorder
     except KeyboardInterrupt:
         message = "interrupted"
+    except ForeignCommandError as exc:
+        message = str(exc)
     finally:
         codes = children.stop_all()
         graph.close()

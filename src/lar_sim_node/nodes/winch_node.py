@@ -7,10 +7,15 @@ wall time without it, the drives run on without commands; ``expect_controller`` 
 freewheel until the first command). ``realtime``: a wall timer (``realtime_batch_s``,
 10 ms) steps the bank up to the current sim time; commands apply from the next tick;
 ``SCHED_FIFO`` ``realtime_priority`` (default 20, 0 = off) where permitted.
+
+Command authority (:mod:`lar_sim_node.sim.authority`): only the registered controller's
+commands are obeyed (publisher gid of the message info); any other publisher's are
+dropped and reported on ``/diagnostics`` (``winch: authority``; an error in lockstep).
 """
 
 from __future__ import annotations
 
+import time
 from typing import Any
 
 from lar_msgs import convert as cv
@@ -18,6 +23,7 @@ from lar_msgs import topics as tp
 from lar_msgs.inbox import ClockMode
 from lar_msgs.ros.node import LarNode, run_node
 from lar_sim_node.config.loader import load_scenario
+from lar_sim_node.sim.authority import AUTHORITY_CHECK, CommandAuthority, Endpoint, Verdict
 from lar_sim_node.sim.drive_stepper import DriveBatch, DriveStepper
 from lar_sim_node.sim.realtime import DEFAULT_PRIORITY, setup_realtime
 
@@ -26,6 +32,8 @@ __all__ = ["WinchNode", "main"]
 
 class WinchNode(LarNode):
     """The drive bank process."""
+
+    message_info = True  # the commands' publisher identity (command authority)
 
     def __init__(self) -> None:
         super().__init__("winch")
@@ -43,7 +51,8 @@ class WinchNode(LarNode):
         self.pub(tp.JOINT_STATES)
         self.drive_rate = float(sc.winch.rate_hz)
         self.js_rate = float(tp.TOPIC_BY_NAME[tp.JOINT_STATES].rate_hz or 100.0)
-        self.sub(tp.COMMANDS, self._on_command)
+        self.authority = CommandAuthority()
+        self.sub_info(tp.COMMANDS, self._on_command)
         self.sub(tp.CLOCK, self._on_clock)
         self.wall_timer(0.05 if self.clock is ClockMode.LOCKSTEP else batch_s, self._on_timer)
 
@@ -51,13 +60,46 @@ class WinchNode(LarNode):
         self.get_logger().info(f"started ({self.clock.value})")
         self._step()
 
-    def _on_command(self, msg: Any) -> None:
+    def _on_ready(self, msg: Any) -> None:
+        super()._on_ready(msg)
+        if cv.string_from_msg(msg) == "controller":  # a controller (re)took its role
+            self.authority.announce()
+
+    def _on_command(self, msg: Any, info: Any) -> None:
+        gid = (info or {}).get("publisher_gid") or {}
+        verdict = self.authority.decide(bytes(gid["data"]) if "data" in gid else None,
+                                        self._command_publishers)
+        if not verdict.accepted:
+            self._foreign(verdict)
+            return
+        if verdict.registered:
+            self.get_logger().info(f"commands from {verdict.node} (registered controller)")
         c = cv.commands_from_msg(msg)
         if self.clock is ClockMode.REALTIME:
             self.core.bank.set_command(c)
-        elif self.core.on_command(c):
+        elif self.core.on_command(c, cv.command_tick(msg)):
             self.get_logger().info("commands again: back in lockstep with the controller")
         self._step()
+
+    def _command_publishers(self) -> list[Endpoint]:
+        """The commands topic's publishers in the graph (waits up to 0.2 s for a
+        publisher whose first message came before its discovery reached the graph)."""
+        for _ in range(20):
+            eps = [Endpoint(f"{i.node_namespace.rstrip('/')}/{i.node_name}",
+                            bytes(i.endpoint_gid))
+                   for i in self.get_publishers_info_by_topic(tp.COMMANDS)]
+            if len(eps) >= self._subs[tp.COMMANDS].get_publisher_count():
+                return eps
+            time.sleep(0.01)
+        return eps
+
+    def _foreign(self, v: Verdict) -> None:
+        """Report a dropped command's publisher once (lockstep, another node: error)."""
+        if v.first:
+            fatal = v.fatal and self.clock is ClockMode.LOCKSTEP
+            self.diag(self.core.bank.t, cv.DiagLevel.ERROR if fatal else cv.DiagLevel.WARN,
+                      AUTHORITY_CHECK, self.authority.message(v),
+                      [("publisher", v.node), ("dropped", str(self.authority.dropped))])
 
     def _on_clock(self, msg: Any) -> None:
         self.core.on_clock(cv.clock_from_msg(msg))

@@ -8,11 +8,14 @@ integrated at once):
 ``lockstep``
     Batch 0 (the freewheel before the controller's first tick) is due at t = 0; batch
     m ≥ 1 once the plant reached ``t_m`` and the command of tick m is in (commands are
-    filed in order in an :class:`~lar_msgs.inbox.Inbox`). If no command arrives within
-    ``timeout_s`` of wall time after the plant reached ``t_m`` (the controller died or
-    never started), the drives run on without commands — the watchdog trips after 0.5 s
-    of sim time — until a command arrives again. With ``expect_controller`` false they
-    freewheel until the first command.
+    filed in an :class:`~lar_msgs.inbox.Inbox` under the tick they answer, or in arrival
+    order when unstamped). If no command arrives within ``timeout_s`` of wall time after
+    the plant reached ``t_m`` (the controller died, stalled or never started), the drives
+    report it and run on without commands — the watchdog trips after 0.5 s of sim time —
+    until the controller answers again: its first command (even one for a tick already
+    sent, which is dropped) ends the spell, the drives wait for it again from the tick
+    then due, and report the spell. With ``expect_controller`` false they freewheel until
+    the first command.
 ``realtime``
     :meth:`DriveStepper.realtime` steps the bank up to the current sim time; a command
     applies from the next tick after it arrives.
@@ -73,20 +76,51 @@ class DriveStepper:
         self.clock_wall = 0.0  # wall time it arrived [s]
         self.wait_since: float | None = None  # wall time the plant reached t_m
         self.controller_lost = not expect_controller
+        self.stale = 0  # stamped commands dropped: their tick was already sent
+        self.lost_since: float | None = None  # sim time the drives last lost the controller
+        self.lost_tick = 0  # the tick they lost it at
+        self.stalls = 0  # lost-controller spells that ended with the controller back
+        self._events: list[Event] = []  # to report with the next batch
 
     def on_clock(self, t: float, wall: float | None = None) -> None:
         """The plant reached ``t`` [s] (at wall time ``wall``, default now)."""
         self.clock_t, self.clock_wall = t, time.perf_counter() if wall is None else wall
 
-    def on_command(self, command: np.ndarray) -> bool:
-        """File the command of the next tick; True if it ends a lost-controller spell
-        (stale commands are dropped: they would be paired with the wrong tick)."""
+    def on_command(self, command: np.ndarray, tick: int | None = None) -> bool:
+        """File a command; True if it ends a lost-controller spell.
+
+        ``tick`` (lockstep): the control tick it answers — filed under it; a command for
+        a tick already sent is stale and dropped (:attr:`stale`). Unstamped (None):
+        filed for the next tick in arrival order. Any command after a spell ends it: the
+        drives wait for the controller again from the tick now due (stale unstamped
+        commands held are dropped: they would be paired with the wrong tick).
+        """
         back = self.controller_lost
         if back:
             self.controller_lost = False
             self.inbox.clear("command")
-        self.inbox.append("command", command)
+            if self.lost_since is not None:  # not the freewheel before a first command
+                self._events.append(self._back_event())
+        if tick is None:
+            self.inbox.append("command", command)
+        elif tick < self.inbox.window:
+            self.stale += 1
+        else:
+            self.inbox.put("command", int(tick), command)
         return back
+
+    def _back_event(self) -> Event:
+        lost = float(self.lost_since or 0.0)
+        self.lost_since, self.stalls = None, self.stalls + 1
+        n = self.inbox.window - self.lost_tick
+        return Event(self.bank.t, EventLevel.WARN, "controller",
+                     f"commands again after a stall: the drives ran {n} ticks without "
+                     f"commands (t = {lost:.3f} … {self.bank.t:.3f} s) and wait for the "
+                     f"controller again from tick {self.inbox.window}; the run is not "
+                     "deterministic any more",
+                     (("lost_at_s", f"{lost:.3f}"), ("back_at_s", f"{self.bank.t:.3f}"),
+                      ("ticks_without_commands", str(n)),
+                      ("resume_tick", str(self.inbox.window))))
 
     def _plant_at(self, m: int) -> bool:
         return self.clock_t >= m / self.tm.control_rate_hz - 1e-9
@@ -95,7 +129,7 @@ class DriveStepper:
         """Every batch now due (``now``: wall time [s], default the current one)."""
         box = self.inbox
         while self._plant_at(m := box.window):
-            events: list[Event] = []
+            events, self._events = self._events, []
             if box.ready():
                 cmd = box.take().get("command")
                 self.wait_since = None
@@ -107,12 +141,15 @@ class DriveStepper:
                 if self.wait_since is None:
                     self.wait_since = now
                 if now - self.wait_since < self.timeout:
+                    self._events = events
                     return
                 self.controller_lost, self.wait_since = True, None
-                events.append(Event(self.bank.t, EventLevel.ERROR, "controller",
+                self.lost_since, self.lost_tick = self.bank.t, m
+                events.append(Event(self.bank.t, EventLevel.WARN, "controller",
                                     f"no command for tick t = {self.bank.t:.3f} s within "
                                     f"{self.timeout} s of wall time: running on without "
-                                    "commands"))
+                                    "commands until the controller answers again",
+                                    (("tick", str(m)),)))
                 cmd = None
                 box.skip_to(m + 1)
             yield self.step(cmd, self.tm.ticks_per_period, events)
