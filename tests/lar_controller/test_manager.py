@@ -175,6 +175,16 @@ def test_tick_before_the_first_fix_holds_and_late_join() -> None:
     assert list(inp.due()) == [] and inp.inbox.window == 50
 
 
+def test_a_stalled_controller_skips_the_ticks_the_plant_is_past() -> None:
+    inp = TickInputs(10.0, 500.0, 0.0)
+    inp.drive(0.002, np.zeros((150, 3)), np.zeros((150, 3)))  # samples up to 0.3 s
+    for t in (0.1, 0.2, 0.3):  # its backlog: complete inputs of ticks 1, 2 and 3
+        _file_tick(inp, t)
+    (t, args), = list(inp.due())  # ticks 1 and 2 were sent without it: answer tick 3
+    assert t == pytest.approx(0.3) and args is not None and args[0][0] == 0.3
+    assert inp.inbox.window == 4
+
+
 def test_realtime_takes_the_newest_inputs() -> None:
     inp = TickInputs(10.0, 500.0, 0.0)
     assert inp.latest() is None

@@ -34,9 +34,11 @@ def test_ticks_pair_by_stamp_not_by_arrival() -> None:
 def test_holding_ticks_before_the_first_released_fix() -> None:
     # with GPS latency a tick uses a fix 0.2 s old: none exists yet for t = 0.1 and 0.2 s
     ticks = LockstepTicks(10.0, fix_lag_s=0.2)
-    for t in (0.1, 0.2, 0.3):
+    due = []
+    for t in (0.1, 0.2, 0.3):  # the plant reaches t_{m+1} only once tick m is answered
         ticks.put(tp.LOAD_CELLS, _cells(t))
-    assert [(round(t, 3), got) for t, got in ticks.due()] == [(0.1, None), (0.2, None)]
+        due += [(round(t, 3), got) for t, got in ticks.due()]
+    assert due == [(0.1, None), (0.2, None)]
     ticks.put(tp.GPS_PLATFORM, cv.point_to_msg(0.1, np.zeros(3)))
     (t, got), = ticks.due()
     assert t == pytest.approx(0.3) and got is not None
@@ -48,6 +50,25 @@ def test_a_late_node_joins_at_the_newest_tick() -> None:
     ticks.put(tp.GPS_PLATFORM, cv.point_to_msg(4.2, np.ones(3)))
     (t, got), = ticks.due()
     assert t == pytest.approx(4.2) and got is not None
+
+
+def test_ticks_the_plant_is_past_are_skipped_even_when_complete() -> None:
+    # the controller stalled while the drives ran on: its backlog holds the complete
+    # inputs of tick 1, but the load cells of 0.3 s say the plant is past ticks 1 and 2
+    ticks = LockstepTicks(10.0)
+    for t in (0.1, 0.2, 0.3):
+        ticks.put(tp.GPS_PLATFORM, cv.point_to_msg(t, np.full(3, t)))
+        ticks.put(tp.LOAD_CELLS, _cells(t))
+    (t, got), = ticks.due()
+    assert t == pytest.approx(0.3) and got is not None and got[tp.GPS_PLATFORM][0] == 0.3
+
+
+def test_command_is_stamped_with_its_tick() -> None:
+    ticks = LockstepTicks(10.0)
+    msg = ticks.command(0.3, [0.1, -0.1, 0.0])
+    assert cv.command_tick(msg) == 3 and cv.commands_from_msg(msg).tolist() == [0.1, -0.1, 0.0]
+    assert [d.label for d in msg.layout.dim] == ["winch", "tick=3"]
+    assert cv.command_tick(cv.commands_to_msg(np.zeros(3))) is None  # unstamped
 
 
 def test_unknown_input_is_refused() -> None:

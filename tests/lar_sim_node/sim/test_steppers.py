@@ -77,7 +77,7 @@ def test_drives_wait_for_the_command_then_run_on_without(scenario) -> None:  # t
     assert list(d.lockstep(now=1.0)) == []  # waits (1 s < 2 s) for command 1
     assert list(d.lockstep(now=2.5)) == []  # 2 s are counted from the first wait (1 s)
     (b1,) = d.lockstep(now=3.5)  # gave up: running on without commands
-    assert [(e.level, e.name) for e in b1.events] == [(EventLevel.ERROR, "controller")]
+    assert [(e.level, e.name) for e in b1.events] == [(EventLevel.WARN, "controller")]
     assert "no command for tick t = 0.100 s within 2.0 s" in b1.events[0].message
     d.on_clock(0.6, wall=0.0)
     later = list(d.lockstep(now=4.0))  # lost: no more waiting, the watchdog trips
@@ -87,6 +87,60 @@ def test_drives_wait_for_the_command_then_run_on_without(scenario) -> None:  # t
     assert trips[0].values == (("tripped_at_s", f"{trips[0].t:.3f}"),)
     assert d.on_command(np.full(3, 0.01)) is True  # back: this command is for the next tick
     assert d.inbox.keys("command") == [d.inbox.window]
+
+
+def _lost_at_tick_1(d: DriveStepper) -> None:
+    """Batch 0, then tick 1 times out: the drives run on without the controller."""
+    d.on_clock(0.0, wall=0.0)
+    assert len(list(d.lockstep(now=0.0))) == 1
+    d.on_clock(0.1, wall=0.0)
+    assert list(d.lockstep(now=0.0)) == []
+    (b1,) = d.lockstep(now=5.0)
+    assert "running on without commands" in b1.events[0].message
+
+
+def test_stamped_commands_pair_by_tick_and_stale_ones_are_dropped(scenario) -> None:  # type: ignore[no-untyped-def]
+    d = DriveStepper(scenario, timeout_s=2.0)
+    d.on_clock(0.2, wall=0.0)
+    assert len(list(d.lockstep(now=0.0))) == 1  # batch 0; tick 1 waits
+    d.on_command(np.full(3, 0.02), tick=2)  # out of order: filed under its tick
+    assert list(d.lockstep(now=0.0)) == []  # tick 1 is still missing
+    d.on_command(np.full(3, 0.01), tick=1)
+    b1, b2 = d.lockstep(now=0.0)
+    assert b1.payout_rate[-1] == pytest.approx(np.full(3, 0.01), abs=1e-4)
+    assert b2.payout_rate[-1] == pytest.approx(np.full(3, 0.02), abs=1e-4)
+    d.on_command(np.full(3, 0.05), tick=1)  # a second answer to a tick already sent
+    assert d.stale == 1 and d.inbox.keys("command") == []
+
+
+def test_after_a_stall_the_first_answer_resynchronises_within_a_period(scenario) -> None:  # type: ignore[no-untyped-def]
+    d = DriveStepper(scenario, timeout_s=2.0)
+    _lost_at_tick_1(d)
+    d.on_clock(3.0, wall=0.0)  # the plant ran on to t = 3 s while the controller stalled
+    assert len(list(d.lockstep(now=5.0))) == 29  # ticks 2..30 without commands
+    assert d.inbox.window == 31
+    assert d.on_command(np.zeros(3), tick=2) is True  # back, with a stale answer: dropped
+    assert d.stale == 1 and not d.controller_lost
+    d.on_clock(3.1, wall=0.0)
+    assert list(d.lockstep(now=5.0)) == []  # tick 31 waits for the controller again
+    d.on_command(np.full(3, 0.01), tick=31)
+    (b,) = d.lockstep(now=5.0)
+    (ev,) = [e for e in b.events if e.name == "controller"]  # the spell, reported
+    assert ev.level is EventLevel.WARN and "ran 30 ticks without commands" in ev.message
+    assert dict(ev.values)["resume_tick"] == "31" and d.stalls == 1
+    assert any(e.name == "watchdog" and "cleared" in e.message for e in b.events)
+    assert b.payout_rate[-1] == pytest.approx(np.full(3, 0.01), abs=1e-4)
+
+
+def test_unstamped_commands_still_pair_by_order(scenario) -> None:  # type: ignore[no-untyped-def]
+    d = DriveStepper(scenario, timeout_s=2.0)
+    d.on_clock(0.2, wall=0.0)
+    assert len(list(d.lockstep(now=0.0))) == 1  # batch 0
+    d.on_command(np.full(3, 0.01))
+    d.on_command(np.full(3, 0.02))
+    b1, b2 = d.lockstep(now=0.0)
+    assert b2.payout_rate[-1] == pytest.approx(np.full(3, 0.02), abs=1e-4)
+    assert b1.payout_rate[-1] == pytest.approx(np.full(3, 0.01), abs=1e-4)
 
 
 def test_realtime_drives_step_up_to_sim_time(scenario) -> None:  # type: ignore[no-untyped-def]
