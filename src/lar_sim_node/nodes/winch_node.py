@@ -42,7 +42,9 @@ class WinchNode(LarNode):
                            [o for o in p("overrides", [""]).value if o])
         self.clock = self.declare_clock()
         self.core = DriveStepper(sc, expect_controller=bool(p("expect_controller", True).value),
-                                 timeout_s=float(p("command_timeout_s", 2.0).value))
+                                 timeout_s=float(p("command_timeout_s", 2.0).value),
+                                 resume_timeout_s=float(p("command_resume_timeout_s",
+                                                          10.0).value))
         batch_s = float(p("realtime_batch_s", 0.01).value)
         if self.clock is ClockMode.REALTIME:  # SCHED_FIFO where permitted, not pinned
             rt = setup_realtime(int(p("realtime_priority", DEFAULT_PRIORITY).value))

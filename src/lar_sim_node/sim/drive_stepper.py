@@ -12,9 +12,12 @@ integrated at once):
     order when unstamped). If no command arrives within ``timeout_s`` of wall time after
     the plant reached ``t_m`` (the controller died, stalled or never started), the drives
     report it and run on without commands — the watchdog trips after 0.5 s of sim time —
-    until the controller answers again: its first command (even one for a tick already
+    paced at real time (``lost_pace``: a controller away for 3 s of wall time misses
+    about 3 s of ticks, as on the rig, not what the plant computes in 3 s) until the
+    controller answers again: its first command (even one for a tick already
     sent, which is dropped) ends the spell, the drives wait for it again from the tick
-    then due, and report the spell. With ``expect_controller`` false they freewheel until
+    then due (up to ``resume_timeout_s`` for that first tick: the controller skips the
+    ticks it missed but still reads its backlog of inputs), and report the spell. With ``expect_controller`` false they freewheel until
     the first command.
 ``realtime``
     :meth:`DriveStepper.realtime` steps the bank up to the current sim time; a command
@@ -64,13 +67,20 @@ class DriveStepper:
     scenario : Scenario
     expect_controller : bool  Wait for commands (False: freewheel until the first).
     timeout_s : float  Lockstep: wall time a batch waits for its command [s].
+    resume_timeout_s : float  Lockstep: the same for the first tick after a lost spell
+        ended [s] (the controller is back but works through the inputs it missed).
+    lost_pace : float  Lockstep, controller lost: sim seconds per wall second the drives
+        let the plant run (1: real time; 0: as fast as it goes).
     """
 
     def __init__(self, scenario: Scenario, *, expect_controller: bool = True,
-                 timeout_s: float = 2.0) -> None:
+                 timeout_s: float = 2.0, resume_timeout_s: float = 10.0,
+                 lost_pace: float = 1.0) -> None:
         self.tm = loop_timing(scenario)
         self.bank = WinchBank(scenario.geometry.n_tethers, scenario.winch)
         self.timeout = float(timeout_s)
+        self.resume_timeout = max(float(resume_timeout_s), self.timeout)
+        self.resuming = False  # a spell ended; the controller has not answered a tick yet
         self.inbox = Inbox(lambda m: {} if m == 0 else {"command": m})
         self.clock_t = -1.0  # newest plant time [s] (-1: none yet)
         self.clock_wall = 0.0  # wall time it arrived [s]
@@ -79,6 +89,8 @@ class DriveStepper:
         self.stale = 0  # stamped commands dropped: their tick was already sent
         self.lost_since: float | None = None  # sim time the drives last lost the controller
         self.lost_tick = 0  # the tick they lost it at
+        self.lost_wall = 0.0  # the wall time they lost it at [s]
+        self.lost_pace = float(lost_pace)
         self.stalls = 0  # lost-controller spells that ended with the controller back
         self._events: list[Event] = []  # to report with the next batch
 
@@ -101,6 +113,7 @@ class DriveStepper:
             self.inbox.clear("command")
             if self.lost_since is not None:  # not the freewheel before a first command
                 self._events.append(self._back_event())
+                self.resuming = True
         if tick is None:
             self.inbox.append("command", command)
         elif tick < self.inbox.window:
@@ -127,24 +140,30 @@ class DriveStepper:
 
     def lockstep(self, now: float | None = None) -> Iterator[DriveBatch]:
         """Every batch now due (``now``: wall time [s], default the current one)."""
-        box = self.inbox
+        box, rate = self.inbox, self.tm.control_rate_hz
         while self._plant_at(m := box.window):
             events, self._events = self._events, []
             if box.ready():
                 cmd = box.take().get("command")
-                self.wait_since = None
+                self.wait_since, self.resuming = None, False
             elif self.controller_lost:
+                now = time.perf_counter() if now is None else now
+                if self.lost_since is not None and self.lost_pace > 0.0 and \
+                        m - self.lost_tick > (now - self.lost_wall) * self.lost_pace * rate:
+                    self._events = events  # paced: not yet on the wall clock
+                    return
                 cmd = None
                 box.skip_to(m + 1)
             else:
                 now = time.perf_counter() if now is None else now
                 if self.wait_since is None:
                     self.wait_since = now
-                if now - self.wait_since < self.timeout:
+                if now - self.wait_since < (self.resume_timeout if self.resuming
+                                            else self.timeout):
                     self._events = events
                     return
-                self.controller_lost, self.wait_since = True, None
-                self.lost_since, self.lost_tick = self.bank.t, m
+                self.controller_lost, self.wait_since, self.resuming = True, None, False
+                self.lost_since, self.lost_tick, self.lost_wall = self.bank.t, m, now
                 events.append(Event(self.bank.t, EventLevel.WARN, "controller",
                                     f"no command for tick t = {self.bank.t:.3f} s within "
                                     f"{self.timeout} s of wall time: running on without "

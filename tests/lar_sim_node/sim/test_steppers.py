@@ -117,12 +117,14 @@ def test_after_a_stall_the_first_answer_resynchronises_within_a_period(scenario)
     d = DriveStepper(scenario, timeout_s=2.0)
     _lost_at_tick_1(d)
     d.on_clock(3.0, wall=0.0)  # the plant ran on to t = 3 s while the controller stalled
-    assert len(list(d.lockstep(now=5.0))) == 29  # ticks 2..30 without commands
+    assert len(list(d.lockstep(now=6.0))) == 10  # paced at real time: 1 s, 10 ticks
+    assert len(list(d.lockstep(now=8.0))) == 19  # ticks 12..30 without commands
     assert d.inbox.window == 31
     assert d.on_command(np.zeros(3), tick=2) is True  # back, with a stale answer: dropped
     assert d.stale == 1 and not d.controller_lost
     d.on_clock(3.1, wall=0.0)
-    assert list(d.lockstep(now=5.0)) == []  # tick 31 waits for the controller again
+    assert list(d.lockstep(now=5.0)) == []  # tick 31 waits for the controller again,
+    assert list(d.lockstep(now=14.0)) == []  # longer than 2 s: it reads its backlog
     d.on_command(np.full(3, 0.01), tick=31)
     (b,) = d.lockstep(now=5.0)
     (ev,) = [e for e in b.events if e.name == "controller"]  # the spell, reported

@@ -1,0 +1,188 @@
+"""A stalled controller and a rogue commander in real graphs over Fast DDS on loopback.
+
+The stall: SIGSTOP of the controller process for 3 s, longer than the drives wait for a
+command (1 s under the launcher); after SIGCONT the run must be back in lockstep within
+one control period and report the stall. The rogue: a process of its own publishing
+``Float64MultiArray`` commands of 100 m/s on ``/lar/winch/commands``; the drives must
+ignore and report it (a lockstep run ends with an error naming it).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from lar_sim_node.config.loader import load_scenario
+from lar_sim_node.ros import introspect as ri
+from lar_sim_node.ros.env import fresh_domain_id, graph_env
+from lar_sim_node.sim.loop import run_in_process
+
+pytestmark = pytest.mark.ros
+
+LAR = [sys.executable, "-m", "lar_sim_node.cli"]
+TURB = ("wind.speed_mps=6.0", "wind.turbulence_intensity=0.2")
+
+ROGUE = """
+import time
+import rclpy
+from rclpy.qos import QoSProfile
+from std_msgs.msg import Float64MultiArray
+
+rclpy.init()
+node = rclpy.create_node("rogue_commander")
+pub = node.create_publisher(Float64MultiArray, "/lar/winch/commands", QoSProfile(depth=1000))
+while rclpy.ok():
+    pub.publish(Float64MultiArray(data=[100.0, 100.0, 100.0]))  # 100 m/s
+    time.sleep(0.01)
+"""
+
+
+def _run(tmp_path: Path, domain: int, *args: str) -> subprocess.Popen[str]:
+    return subprocess.Popen(
+        [*LAR, "run", "calm", *(a for o in TURB for a in ("--set", o)), "--controller", "pid",
+         "--seed", "4", "--json", "--no-plot", "--domain-id", str(domain),
+         "--run-dir", str(tmp_path / "run"), *args],
+        env=graph_env(domain), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+
+def _child_pid(parent: int, module: str) -> int:
+    for _ in range(300):
+        for pid in Path(f"/proc/{parent}/task/{parent}/children").read_text().split():
+            cmdline = Path(f"/proc/{pid}/cmdline").read_bytes().replace(b"\0", b" ").decode()
+            if module in cmdline:
+                return int(pid)
+        time.sleep(0.1)
+    raise AssertionError(f"no child running {module}")
+
+
+def _wait_sim_time(domain: int, t: float, proc: subprocess.Popen[str]) -> float:
+    """Wait until ``/clock`` reaches ``t`` [s]; fail with the run's stderr if it ended."""
+    end = time.perf_counter() + 180.0
+    with ri.session(domain) as node:
+        while time.perf_counter() < end:
+            if proc.poll() is not None:
+                raise AssertionError(f"the run ended (exit {proc.returncode}) before sim "
+                                     f"time {t} s:\n{proc.communicate()[1][-2000:]}")
+            try:
+                msg = ri.echo(node, "/clock", count=1, timeout_s=5.0)[0]
+            except ri.IntrospectionError:
+                continue
+            now = float(msg.clock.sec + msg.clock.nanosec * 1e-9)
+            if now >= t:
+                return now
+    raise AssertionError(f"sim time did not reach {t} s")
+
+
+def test_lockstep_recovers_within_a_period_after_a_controller_stall(tmp_path: Path) -> None:
+    domain = fresh_domain_id()
+    proc = _run(tmp_path, domain, "--duration", "60")
+    try:
+        _wait_sim_time(domain, 2.0, proc)
+        pid = _child_pid(proc.pid, "lar_controller.nodes.controller_node")
+        os.kill(pid, signal.SIGSTOP)
+        time.sleep(3.0)
+        os.kill(pid, signal.SIGCONT)
+        stdout, stderr = proc.communicate(timeout=600)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert proc.returncode == 0, stderr  # a stall is a warning (docs/graph.md)
+    summary = json.loads(stdout)
+    warnings = summary["warnings"]
+    lost = [w for w in warnings if "winch: controller: no command for tick" in w]
+    back = [w for w in warnings if "winch: controller: commands again after a stall" in w]
+    assert len(lost) == 1 and len(back) == 1, warnings
+    resume = int(re.search(r"again from tick (\d+)", back[0]).group(1))  # type: ignore[union-attr]
+    back_t = float(back[0].split()[0].removeprefix("t="))
+    assert 0.0 <= resume / 10.0 - back_t <= 0.1 + 1e-9  # waiting again within one period
+    # the controller answers every tick from the resume tick on: one per control period
+    t = np.load(tmp_path / "run" / "controller.npz")["control_t"]
+    after = t[t >= resume / 10.0 - 1e-9]
+    assert after[0] == pytest.approx(resume / 10.0)
+    np.testing.assert_allclose(np.diff(after), 0.1, atol=1e-9)
+    assert after[-1] == pytest.approx(60.0 - 0.1, abs=0.11)  # to the end of the run
+    # while lost the drives paced the plant at real time: the spell lasted about the
+    # stall's wall time in sim time (not the ~30 s the plant computes in that time)
+    lost_t = float(lost[0].split()[0].removeprefix("t="))
+    assert 1.0 < back_t - lost_t < 10.0, (lost_t, back_t)
+    # the drives obeyed it again: the watchdog had zeroed them, the PID moves them again
+    with np.load(tmp_path / "run" / "plant.npz") as z:
+        tt, rate = z["t"], np.abs(z["payout_rate"]).max(axis=1)
+    held = rate[(tt > back_t - 0.3) & (tt < back_t)]
+    moving = rate[(tt > resume / 10.0) & (tt < resume / 10.0 + 1.0)]
+    assert held.max() < 1e-6 < moving.max(), (held.max(), moving.max())
+    print(f"\nstall: {lost[0]}\n       {back[0]}")
+
+
+def _rogue(tmp_path: Path, domain: int) -> subprocess.Popen[bytes]:
+    script = tmp_path / "rogue.py"
+    script.write_text(ROGUE)
+    return subprocess.Popen([sys.executable, str(script)], env=graph_env(domain),
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+
+
+def test_a_rogue_commander_ends_a_lockstep_run_without_moving_the_platform(
+        tmp_path: Path) -> None:
+    domain = fresh_domain_id()
+    T = 300.0
+    proc = _run(tmp_path, domain, "--duration", str(T))
+    rogue: subprocess.Popen[bytes] | None = None
+    try:
+        _wait_sim_time(domain, 2.0, proc)
+        rogue = _rogue(tmp_path, domain)
+        stdout, stderr = proc.communicate(timeout=600)
+    finally:
+        for p in (proc, rogue):
+            if p is not None and p.poll() is None:
+                p.kill()
+    assert proc.returncode == 1, stderr
+    assert "lar run: error: foreign commands at t = " in stderr
+    assert "node '/rogue_commander' ignored" in stderr
+    summary = json.loads(stdout)
+    assert any("winch: authority" in w and "/rogue_commander" in w
+               for w in summary["warnings"])
+    # up to the error the platform moved exactly as in a clean run (the in-process loop)
+    with np.load(tmp_path / "run" / "plant.npz") as z:
+        g = {k: z[k] for k in ("t", "platform_position", "payout_rate")}
+    n = len(g["t"])
+    assert 1000 < n < int(T * 1000), n  # ended by the error, after the rogue started
+    ref = run_in_process(load_scenario("calm", list(TURB)), duration=T, controller="pid",
+                         seed=4).histories
+    for key in ("platform_position", "payout_rate"):
+        a, b = g[key], ref[key][:n]
+        assert np.max(np.abs(a - b)) <= 1e-9 * max(np.max(np.abs(b)), 1e-300), key
+    assert np.max(np.abs(g["payout_rate"])) < 0.23 + 1e-9
+
+
+def test_a_rogue_commander_is_ignored_in_realtime(tmp_path: Path) -> None:
+    domain = fresh_domain_id()
+    proc = _run(tmp_path, domain, "--duration", "12", "--clock", "realtime")
+    rogue: subprocess.Popen[bytes] | None = None
+    try:
+        _wait_sim_time(domain, 1.0, proc)
+        rogue = _rogue(tmp_path, domain)
+        stdout, stderr = proc.communicate(timeout=300)
+    finally:
+        for p in (proc, rogue):
+            if p is not None and p.poll() is None:
+                p.kill()
+    assert proc.returncode == 0, stderr
+    summary = json.loads(stdout)
+    hits = [w for w in summary["warnings"] if "winch: authority" in w]
+    assert len(hits) == 1 and "node '/rogue_commander' ignored" in hits[0], summary["warnings"]
+    # obeyed, 100 m/s (clipped to 0.23 m/s) would push the platform metres off its set
+    # point within seconds; the controller's commands kept it where a clean run keeps it
+    with np.load(tmp_path / "run" / "plant.npz") as z:
+        rate, pos = z["payout_rate"], z["platform_position"]
+    sp = load_scenario("calm", list(TURB)).geometry.platform_target()
+    assert np.max(np.abs(rate)) < 0.2, np.max(np.abs(rate))
+    assert np.max(np.linalg.norm(pos - sp, axis=1)) < 1.0
