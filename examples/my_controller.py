@@ -51,9 +51,11 @@ class MyController(Node):
         else:  # lockstep: exactly one command per tick, in tick order
             self.ticks.put(topic, msg)
             due = self.ticks.due()
-        for _t, got in due:
+        for t, got in due:
             u = np.zeros(len(self.W)) if got is None else self.law(got["/lar/gps/platform"])
-            self.pub.publish(Float64MultiArray(data=[float(x) for x in u]))
+            # lockstep: stamped with its tick (the drives pair by tick, drop stale ones)
+            self.pub.publish(Float64MultiArray(data=[float(x) for x in u]) if t is None
+                             else self.ticks.command(t, u))
 
     def law(self, r) -> np.ndarray:
         if not np.all(np.isfinite(r)):

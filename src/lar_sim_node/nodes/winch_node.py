@@ -43,8 +43,7 @@ class WinchNode(LarNode):
         self.clock = self.declare_clock()
         self.core = DriveStepper(sc, expect_controller=bool(p("expect_controller", True).value),
                                  timeout_s=float(p("command_timeout_s", 2.0).value),
-                                 resume_timeout_s=float(p("command_resume_timeout_s",
-                                                          10.0).value))
+                                 resume_timeout_s=float(p("command_resume_timeout_s", 10.0).value))
         batch_s = float(p("realtime_batch_s", 0.01).value)
         if self.clock is ClockMode.REALTIME:  # SCHED_FIFO where permitted, not pinned
             rt = setup_realtime(int(p("realtime_priority", DEFAULT_PRIORITY).value))
@@ -75,7 +74,7 @@ class WinchNode(LarNode):
             self._foreign(verdict)
             return
         if verdict.registered:
-            self.get_logger().info(f"commands from {verdict.node} (registered controller)")
+            self.get_logger().info(f"obeying {verdict.node} (the registered controller)")
         c = cv.commands_from_msg(msg)
         if self.clock is ClockMode.REALTIME:
             self.core.bank.set_command(c)
@@ -84,13 +83,14 @@ class WinchNode(LarNode):
         self._step()
 
     def _command_publishers(self) -> list[Endpoint]:
-        """The commands topic's publishers in the graph (waits up to 0.2 s for a
-        publisher whose first message came before its discovery reached the graph)."""
+        """The commands topic's publishers in the graph (waits up to 0.2 s for one whose
+        first message came before its discovery, or its node's name, reached the graph)."""
         for _ in range(20):
-            eps = [Endpoint(f"{i.node_namespace.rstrip('/')}/{i.node_name}",
-                            bytes(i.endpoint_gid))
+            eps = [Endpoint("?" if "_UNKNOWN_" in i.node_name else
+                            f"{i.node_namespace.rstrip('/')}/{i.node_name}", bytes(i.endpoint_gid))
                    for i in self.get_publishers_info_by_topic(tp.COMMANDS)]
-            if len(eps) >= self._subs[tp.COMMANDS].get_publisher_count():
+            if len(eps) >= self._subs[tp.COMMANDS].get_publisher_count() and \
+                    all(e.node != "?" for e in eps):
                 return eps
             time.sleep(0.01)
         return eps

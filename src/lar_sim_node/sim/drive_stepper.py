@@ -17,8 +17,8 @@ integrated at once):
     controller answers again: its first command (even one for a tick already
     sent, which is dropped) ends the spell, the drives wait for it again from the tick
     then due (up to ``resume_timeout_s`` for that first tick: the controller skips the
-    ticks it missed but still reads its backlog of inputs), and report the spell. With ``expect_controller`` false they freewheel until
-    the first command.
+    ticks it missed but still reads its backlog of inputs), and report the spell. With
+    ``expect_controller`` false they freewheel until the first command.
 ``realtime``
     :meth:`DriveStepper.realtime` steps the bank up to the current sim time; a command
     applies from the next tick after it arrives.
