@@ -160,7 +160,7 @@ TOPICS: tuple[Topic, ...] = (
     Topic(COMMANDS, "std_msgs/msg/Float64MultiArray", "lockstep", "", "m/s", "controller",
           ("winch", "recorder"), 10.0,
           "payout-velocity command per winch (u̇_c > 0 pays out); applies from the next "
-          "drive tick"),
+          "drive tick; lockstep: a layout dimension 'tick=m' names the tick it answers"),
     Topic(WINCH_STATE, "sensor_msgs/msg/JointState", "lockstep", "", "m, m/s", "winch",
           ("plant", "controller", "recorder"), 500.0,
           "batch of k consecutive 500 Hz drive samples: name = winch_1..winch_n repeated k "
