@@ -120,7 +120,7 @@ def test_lockstep_recovers_within_a_period_after_a_controller_stall(tmp_path: Pa
     held = rate[(tt > back_t - 0.3) & (tt < back_t)]
     moving = rate[(tt > resume / 10.0) & (tt < resume / 10.0 + 1.0)]
     assert held.max() < 1e-6 < moving.max(), (held.max(), moving.max())
-    print(f"\nstall: {lost[0]}\n       {back[0]}")
+    print("\nstall:", *warnings, sep="\n  ")
 
 
 def _rogue(tmp_path: Path, domain: int) -> subprocess.Popen[bytes]:
