@@ -26,10 +26,13 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
-__all__ = ["AUTHORITY_CHECK", "CONTROLLER_NODE", "CommandAuthority", "Endpoint", "Verdict"]
+__all__ = ["AUTHORITY_CHECK", "CONTROLLER_NODE", "RELOOK_EVERY", "CommandAuthority", "Endpoint",
+           "Verdict"]
 
 #: Diagnostics check name of the drives' command authority (``"winch: authority"``).
 AUTHORITY_CHECK = "authority"
+#: A publisher the graph did not list is looked up again every this many commands.
+RELOOK_EVERY = 20
 #: Fully qualified name of the node whose publisher may become the registered one.
 CONTROLLER_NODE = "/lar_controller"
 
@@ -93,6 +96,7 @@ class CommandAuthority:
     unidentified: int = 0
     waiting: int = 0
     announced: bool = False
+    _unnamed: dict[bytes, int] = field(default_factory=dict)
     foreign: dict[bytes, _Foreign] = field(default_factory=dict)
 
     @property
@@ -109,7 +113,8 @@ class CommandAuthority:
         """The verdict on a command from endpoint ``gid`` (None: the middleware gave none).
 
         ``publishers()`` lists the topic's publishers in the graph; it is called only for
-        a gid not decided before (the first command of each publisher).
+        a gid not decided before (the first command of each publisher; for one the graph
+        did not list, every :data:`RELOOK_EVERY`-th).
         """
         if gid is not None and gid == self.master:
             return Verdict(True, self.master_node)
@@ -117,6 +122,11 @@ class CommandAuthority:
         if known is not None:
             known.count += 1
             return Verdict(False, known.node, count=known.count, fatal=True)
+        seen = self._unnamed.get(gid, 0) if gid is not None else 0
+        if gid is not None and seen % RELOOK_EVERY:  # unlisted at its last lookup
+            self._unnamed[gid] = seen + 1
+            self.unidentified += 1
+            return Verdict(False, "?", count=self.unidentified)
         graph = list(publishers()) if gid is not None else []
         node = next((e.node for e in graph if e.gid == gid), "?")
         if gid is not None and node == self.master_node:
@@ -128,7 +138,9 @@ class CommandAuthority:
             # a second instance of the controller node: held off until it announces
             self.waiting += 1
             return Verdict(False, node, first=self.waiting == 1, count=self.waiting)
-        if gid is None or node == "?":  # not in the graph (yet): decided again next time
+        if gid is None or node == "?":  # not in the graph (yet): decided again later
+            if gid is not None:
+                self._unnamed[gid] = seen + 1
             self.unidentified += 1
             return Verdict(False, node, first=self.unidentified == 1, count=self.unidentified)
         self.foreign[gid] = _Foreign(node, 1)

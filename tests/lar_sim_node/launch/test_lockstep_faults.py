@@ -178,7 +178,8 @@ def test_a_rogue_commander_is_ignored_in_realtime(tmp_path: Path) -> None:
     assert proc.returncode == 0, stderr
     summary = json.loads(stdout)
     hits = [w for w in summary["warnings"] if "winch: authority" in w]
-    assert len(hits) == 1 and "node '/rogue_commander' ignored" in hits[0], summary["warnings"]
+    named = [w for w in hits if "node '/rogue_commander' ignored" in w]
+    assert len(named) == 1 and len(hits) <= 2, summary["warnings"]  # (+ once unnamed)
     # obeyed, 100 m/s (clipped to 0.23 m/s) would push the platform metres off its set
     # point within seconds; the controller's commands kept it where a clean run keeps it
     with np.load(tmp_path / "run" / "plant.npz") as z:

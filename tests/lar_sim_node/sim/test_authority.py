@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from lar_sim_node.sim.authority import CommandAuthority, Endpoint
+from lar_sim_node.sim.authority import RELOOK_EVERY, CommandAuthority, Endpoint
 
 CTRL, CTRL2, ROGUE = b"\x01" * 16, b"\x02" * 16, b"\x03" * 16
 
@@ -66,6 +66,10 @@ def test_a_publisher_the_graph_does_not_list_is_dropped_but_not_fatal() -> None:
     assert not v.accepted and v.first and not v.fatal and v.node == "?"
     assert not a.decide(ROGUE, g).first  # reported once
     g.eps.append(Endpoint("/rogue", ROGUE))
+    n = g.lookups
+    for _ in range(RELOOK_EVERY - 2):  # not looked up on every command
+        assert a.decide(ROGUE, g).node == "?"
+    assert g.lookups == n
     v = a.decide(ROGUE, g)  # decided again, now with its name
     assert v.node == "/rogue" and v.fatal and not v.accepted
     assert not a.decide(None, g).accepted  # no identity at all: never obeyed
