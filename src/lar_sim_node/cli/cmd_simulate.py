@@ -186,4 +186,5 @@ def _bag_recorder(args: argparse.Namespace, sc: object, controller: str, seed: i
                                                              indent=1))
     return SimBagRecorder(args.record, metadata={PROVENANCE: prov.to_metadata()},
                           drive_rate_hz=plan.scenario.winch.rate_hz,
+                          control_rate_hz=float(plan.params["controller"]["rate_hz"]),  # type: ignore[arg-type]
                           winches=plan.params["controller"]["winch_positions"])  # type: ignore[arg-type]

@@ -92,6 +92,8 @@ class SimBagRecorder:
     storage : StorageFormat
     extra : sequence of ExtraTopics  Builders of further topics per truth row.
     drive_rate_hz : float  Rate of the drive samples in a batch (the scenario's winch rate).
+    control_rate_hz : float  Control rate [Hz]: a command at ``t`` is stamped with tick
+        ``round(t · control_rate_hz)``, as the controller node stamps it.
     winches : (n, 3) [m], optional  Winch positions drawn in the derived
         ``/lar/scene/markers`` (the recorder core also derives ``/tf``, as the graph's).
     """
@@ -99,9 +101,9 @@ class SimBagRecorder:
     def __init__(self, path: str | Path, *, metadata: Mapping[str, Mapping[str, str]] | None = None,
                  storage: StorageFormat = StorageFormat.MCAP,
                  extra: Sequence[ExtraTopics] = (), drive_rate_hz: float = 500.0,
-                 winches: np.ndarray | None = None) -> None:
+                 control_rate_hz: float = 10.0, winches: np.ndarray | None = None) -> None:
         self.path = Path(path)
-        self.drive_rate_hz = float(drive_rate_hz)
+        self.drive_rate_hz, self.control_rate_hz = float(drive_rate_hz), float(control_rate_hz)
         self.typestore = default_typestore()
         writer = BagWriter(self.path, storage=storage, metadata=metadata,
                            flush_period_s=3600.0).open()
@@ -149,7 +151,7 @@ class SimBagRecorder:
         self.publish(tp.CLOCK, cv.clock_to_msg(0.0))
 
     def command(self, t: float, command: np.ndarray) -> None:
-        self.publish(tp.COMMANDS, cv.commands_to_msg(command))
+        self.publish(tp.COMMANDS, cv.commands_to_msg(command, round(t * self.control_rate_hz)))
 
     def drive_batch(self, t0: float, payout: np.ndarray, payout_rate: np.ndarray) -> None:
         self.publish(tp.WINCH_STATE, cv.winch_state_to_msg(t0, payout, payout_rate))
