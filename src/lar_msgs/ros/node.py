@@ -178,6 +178,9 @@ class LarNode(GraphNode):
     started by hand with ``autostart``, once the node is ready).
     """
 
+    #: True for a node with :meth:`sub_info` subscriptions (see there).
+    message_info = False
+
     def __init__(self, role: str, **kwargs: Any) -> None:
         super().__init__(role, **kwargs)
         self.graph_roles: tuple[str, ...] = tuple(
@@ -232,6 +235,28 @@ class LarNode(GraphNode):
         if name == CLOCK and time_sub is not None:
             self.destroy_subscription(time_sub)
             self._time_sub = self._time_source._clock_sub = s
+        self._subs[name] = s
+        return s
+
+    def sub_info(self, name: str, callback: Callable[[Any, Any], None]) -> Subscription:
+        """:meth:`sub` whose callback also gets the rclpy message info (``publisher_gid``:
+        who sent it). A node that uses it sets :attr:`message_info` (rclpy's events
+        executor delivers no message info: :func:`run_node` spins it with the
+        ``SingleThreadedExecutor``). Messages pass the same door as :meth:`sub`'s."""
+        row = TOPIC_BY_NAME[name]
+
+        def call(msg: Any, info: Any) -> None:
+            if not self.door.admit(name, msg):
+                return
+            try:
+                callback(msg, info)
+            except Exception as exc:  # a bug: reported, then the node ends with it
+                self._report(cv.DiagLevel.ERROR, CALLBACK_ERROR_CHECK,
+                             f"{type(exc).__name__} in the {name} callback: {exc}"[:500])
+                raise
+
+        s = self.create_subscription(cv.msg_class(row.msg_type), name, call,
+                                     to_rclpy(row.qos))
         self._subs[name] = s
         return s
 
@@ -407,7 +432,7 @@ def run_node(factory: Callable[[], Node], args: Sequence[str] | None = None) -> 
                 # the rig's nodes: the events executor; the recorder and player keep the
                 # Python one (their drain loops and futures are written against it)
                 executor = make_executor() if isinstance(node, LarNode) \
-                    else SingleThreadedExecutor()
+                    and not node.message_info else SingleThreadedExecutor()
                 executor.add_node(node)
                 spin = getattr(node, "spin", None)
                 if callable(spin):

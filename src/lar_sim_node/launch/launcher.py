@@ -24,8 +24,10 @@ What ``lar run`` does, in order:
 3. The run ends when the plant exits (it stops at the duration), or when a node dies
    (after ``grace_s`` of wall time, so that the consequences, e.g. a tripped winch
    watchdog, are reported), when the sim time has not advanced for ``stall_timeout_s`` of
-   wall time (the error names the nodes that look stuck), or on Ctrl-C. Children are
-   stopped like ``ros2 launch`` does: SIGINT, wait, SIGTERM, wait, SIGKILL.
+   wall time (the error names the nodes that look stuck), or on Ctrl-C, or — lockstep —
+   once the drives report commands from a publisher other than the registered
+   controller (an error naming it). Children are stopped like ``ros2 launch`` does:
+   SIGINT, wait, SIGTERM, wait, SIGKILL.
 4. The run folder becomes a :class:`~lar_sim_node.sim.loop.RunResult` and the summary
    (:mod:`lar_sim_node.launch.results`).
 """
@@ -48,10 +50,12 @@ from lar_sim_node.launch.processes import Children, node_commands
 from lar_sim_node.launch.results import collect, graph_summary
 from lar_sim_node.ros.domain_lock import DomainLock, DomainTakenError, claim_domain, try_claim
 from lar_sim_node.ros.env import fresh_domain_id, graph_env
+from lar_sim_node.sim.authority import AUTHORITY_CHECK
 from lar_sim_node.sim.loop import RunResult
 from lar_sim_node.sim.summary import Event, EventLevel
 
-__all__ = ["ExternalControllerTimeoutError", "GraphRun", "NodeDiedError", "launch", "run_graph"]
+__all__ = ["ExternalControllerTimeoutError", "ForeignCommandError", "GraphRun", "NodeDiedError",
+           "launch", "run_graph"]
 
 #: Domains tried for a graph without ``--domain-id`` before giving up.
 DOMAIN_TRIES = 8
@@ -218,12 +222,24 @@ def _stalled(plan: Plan, graph: LauncherNode, wanted: set[str], idle_s: float) -
             f"last seen: {', '.join(seen) or 'nothing'}")
 
 
+class ForeignCommandError(LarError, RuntimeError):
+    """Lockstep: the drives received commands from a publisher other than the
+    registered controller (``winch: authority`` error on ``/diagnostics``)."""
+
+
+def _foreign_command(graph: LauncherNode) -> Event | None:
+    """The drives' first command-authority error, if any."""
+    return next((e for e in graph.diagnostics if e.level is EventLevel.ERROR
+                 and e.name == f"winch: {AUTHORITY_CHECK}"), None)
+
+
 def _watch(plan: Plan, graph: LauncherNode, children: Children,
            dead: list[tuple[str, int | None]], respawns: dict[str, int]) -> str | None:
     """Run until the plant exits, or ``grace_s`` after another node died (respawning
     dead nodes other than the plant while ``respawn`` allows), or ``stall_timeout_s``
     without progress of the sim time (returns the stall error), or another graph's node
-    joins (raises :class:`DomainTakenError`)."""
+    joins (raises :class:`DomainTakenError`); raise :class:`ForeignCommandError` once the
+    drives report a foreign command."""
     opts = plan.options
     died_at: float | None = None
     started = time.monotonic()
@@ -231,6 +247,8 @@ def _watch(plan: Plan, graph: LauncherNode, children: Children,
     next_check = 0.0
     while True:
         graph.spin(0.05)
+        if (e := _foreign_command(graph)) is not None:
+            raise ForeignCommandError(f"foreign commands at t = {e.t:.3f} s: {e.message}")
         plant = children.poll("plant")
         if plant is not None:
             if plant != 0 and not dead:
@@ -338,6 +356,8 @@ def _launch(plan: Plan) -> GraphRun:
         graph.spin(0.5)  # last diagnostics; the GPS fix of T reaches the recorder
     except KeyboardInterrupt:
         message = INTERRUPTED
+    except ForeignCommandError as exc:
+        message = str(exc)
     finally:
         codes = children.stop_all()
         graph.close()
