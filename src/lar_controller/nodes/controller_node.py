@@ -131,8 +131,7 @@ class ControllerNode(LarNode):
             self._pubs[tp.COMMANDS].publish(cv.commands_to_msg(cmd, round(t_m * self.inputs.rate)))
 
     def _on_timer(self) -> None:
-        args = self.inputs.latest() if self.started else None
-        if args is not None:
+        if (args := self.inputs.latest() if self.started else None) is not None:
             cmd = self.manager.tick(self.clock_t, *args)
             self._pubs[tp.COMMANDS].publish(cv.commands_to_msg(cmd))
 
