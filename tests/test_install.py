@@ -169,6 +169,8 @@ def test_lar_run_starts_the_installed_nodes(
                            "--run-dir", "run", *domain], work, env, timeout=240.0))
     assert out["lar_sim_version"] == _version()
     assert out["dead_nodes"] == [] and set(out["exit_codes"].values()) == {0}, out
-    with np.load(work / "run" / "plant.npz") as z:
+    parts = sorted((work / "run" / "plant.parts").glob("part-*.npz"))
+    assert parts, "no history parts in the run folder"
+    with np.load(parts[-1]) as z:  # the last part ends at the run's end
         assert str(z["lar_sim_version"]) == _version()
         assert z["t"][-1] == pytest.approx(10.0, abs=0.01)

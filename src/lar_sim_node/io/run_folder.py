@@ -36,9 +36,10 @@ DEFAULT_BAG_NAME = "bag"
 """Name of the bag folder inside the run folder for a bare ``--record`` (no ``.bag``
 suffix: rosbags' ``AnyReader`` takes ``*.bag`` for a ROS 1 bag)."""
 
-STALE_RESULTS = ("plant.npz", "plant_timing.json", "controller.npz", "summary.png",
-                 "recorder_stats.json")
-"""Files of a run folder that the run's summary is read from (cleared before a new run)."""
+STALE_RESULTS = ("plant.npz", "plant.parts", "plant_timing.json", "controller.npz",
+                 "summary.png", "recorder_stats.json")
+"""Files (and the plant's folder of history parts) of a run folder that the run's summary
+is read from (cleared before a new run)."""
 
 _BAG_FILES = {"metadata.yaml", ".lar_reserve"}
 
@@ -74,6 +75,11 @@ def clear_stale_results(run_dir: str | Path) -> list[str]:
         f = Path(run_dir) / name
         if f.is_file():
             f.unlink()
+            gone.append(name)
+        elif f.is_dir() and not f.is_symlink():
+            for part in f.iterdir():
+                part.unlink()
+            f.rmdir()
             gone.append(name)
     return gone
 

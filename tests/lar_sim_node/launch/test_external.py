@@ -16,6 +16,7 @@ import pytest
 
 from lar_sim_node.config.loader import load_scenario
 from lar_sim_node.ros.env import fresh_domain_id, graph_env
+from lar_sim_node.sim.chunks import load_histories
 from lar_sim_node.sim.loop import run_in_process
 
 pytestmark = pytest.mark.ros
@@ -94,8 +95,9 @@ def test_example_equals_builtin_pid_with_kp_only(tmp_path: Path, T: float,
     summary = json.loads(stdout)
     assert summary["controller"] == "external"
     assert summary["warnings"] == []  # no tick went unanswered
-    with np.load(tmp_path / "run" / "plant.npz") as z:
-        g = {k: z[k] for k in z.files}
+    z = load_histories(tmp_path / "run")
+    assert z is not None
+    g = {k: z[k] for k in z.files}
     sc = load_scenario("calm", [*TURB, "controller.name=pid", "controller.ki=0",
                                 "controller.kd=0"])
     ref = run_in_process(sc, duration=T, controller="pid", seed=seed,

@@ -24,6 +24,7 @@ from lar_sim_node.launch import LaunchOptions, run_graph
 from lar_sim_node.ros import introspect as ri
 from lar_sim_node.ros.domain_lock import holder
 from lar_sim_node.ros.env import fresh_domain_id, graph_env
+from lar_sim_node.sim.chunks import load_histories
 
 pytestmark = pytest.mark.ros
 
@@ -90,8 +91,9 @@ def _stop(proc: subprocess.Popen[str]) -> None:
 
 
 def _platform(run_dir: Path) -> np.ndarray:
-    with np.load(run_dir / "plant.npz") as d:
-        return np.asarray(d["platform_position"])
+    d = load_histories(run_dir)
+    assert d is not None
+    return np.asarray(d["platform_position"])
 
 
 @pytest.fixture(scope="module")

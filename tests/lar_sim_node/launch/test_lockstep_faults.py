@@ -24,6 +24,7 @@ import pytest
 from lar_sim_node.config.loader import load_scenario
 from lar_sim_node.ros import introspect as ri
 from lar_sim_node.ros.env import fresh_domain_id, graph_env
+from lar_sim_node.sim.chunks import load_histories
 from lar_sim_node.sim.loop import run_in_process
 
 pytestmark = pytest.mark.ros
@@ -115,8 +116,9 @@ def test_lockstep_recovers_within_a_period_after_a_controller_stall(tmp_path: Pa
     lost_t = float(lost[0].split()[0].removeprefix("t="))
     assert 1.0 < back_t - lost_t < 10.0, (lost_t, back_t)
     # the drives obeyed it again: the watchdog had zeroed them, the PID moves them again
-    with np.load(tmp_path / "run" / "plant.npz") as z:
-        tt, rate = z["t"], np.abs(z["payout_rate"]).max(axis=1)
+    z = load_histories(tmp_path / "run")
+    assert z is not None
+    tt, rate = z["t"], np.abs(z["payout_rate"]).max(axis=1)
     held = rate[(tt > back_t - 0.3) & (tt < back_t)]
     moving = rate[(tt > resume / 10.0) & (tt < resume / 10.0 + 1.0)]
     assert held.max() < 1e-6 < moving.max(), (held.max(), moving.max())
@@ -151,8 +153,9 @@ def test_a_rogue_commander_ends_a_lockstep_run_without_moving_the_platform(
     assert any("winch: authority" in w and "/rogue_commander" in w
                for w in summary["warnings"])
     # up to the error the platform moved exactly as in a clean run (the in-process loop)
-    with np.load(tmp_path / "run" / "plant.npz") as z:
-        g = {k: z[k] for k in ("t", "platform_position", "payout_rate")}
+    z = load_histories(tmp_path / "run")
+    assert z is not None
+    g = {k: z[k] for k in ("t", "platform_position", "payout_rate")}
     n = len(g["t"])
     assert 1000 < n < int(T * 1000), n  # ended by the error, after the rogue started
     ref = run_in_process(load_scenario("calm", list(TURB)), duration=T, controller="pid",
@@ -182,8 +185,9 @@ def test_a_rogue_commander_is_ignored_in_realtime(tmp_path: Path) -> None:
     assert len(named) == 1 and len(hits) <= 2, summary["warnings"]  # (+ once unnamed)
     # obeyed, 100 m/s (clipped to 0.23 m/s) would push the platform metres off its set
     # point within seconds; the controller's commands kept it where a clean run keeps it
-    with np.load(tmp_path / "run" / "plant.npz") as z:
-        rate, pos = z["payout_rate"], z["platform_position"]
+    z = load_histories(tmp_path / "run")
+    assert z is not None
+    rate, pos = z["payout_rate"], z["platform_position"]
     sp = load_scenario("calm", list(TURB)).geometry.platform_target()
     assert np.max(np.abs(rate)) < 0.2, np.max(np.abs(rate))
     assert np.max(np.linalg.norm(pos - sp, axis=1)) < 1.0

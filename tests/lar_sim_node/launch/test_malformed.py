@@ -16,6 +16,7 @@ import pytest
 from lar_msgs import topics as tp
 from lar_sim_node.config.loader import load_scenario
 from lar_sim_node.ros.env import fresh_domain_id, graph_env
+from lar_sim_node.sim.chunks import load_histories
 from lar_sim_node.sim.loop import run_in_process
 
 pytestmark = pytest.mark.ros
@@ -97,7 +98,8 @@ def test_lockstep_drops_malformed_and_keeps_the_trajectory(tmp_path: Path) -> No
     topics = {m.topic for m in read_messages(bag)}
     assert {tp.COMMANDS, tp.WINCH_STATE, tp.CLOCK, tp.TRUTH_PLATFORM} <= topics
     assert (bag / "metadata.yaml").is_file()
-    got = np.load(tmp_path / "run" / "plant.npz")
+    got = load_histories(tmp_path / "run")
+    assert got is not None
     ref = run_in_process(load_scenario("calm"), duration=T, controller="pid",
                          seed=int(summary["seed"])).histories
     assert got["t"].shape == ref["t"].shape == (30000,)

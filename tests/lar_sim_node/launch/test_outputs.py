@@ -18,6 +18,7 @@ from pathlib import Path
 import pytest
 
 from lar_sim_node.ros.env import fresh_domain_id, graph_env
+from lar_sim_node.sim.chunks import has_histories, load_histories
 
 pytestmark = pytest.mark.ros
 
@@ -73,7 +74,7 @@ def test_main_job_runs_twice_each_in_its_own_folder_with_a_sim_time_bag(
     from lar_sim_node.io.bag import bag_info, check_mcap
 
     for run in main_job_twice:
-        assert run.name.startswith("default-") and (run / "plant.npz").is_file()
+        assert run.name.startswith("default-") and has_histories(run)
         info = bag_info(run / "bag")
         assert info.start_ns < 10**9 and 1.9 < info.duration_s < 2.5  # sim time, not epoch
         assert check_mcap(run / "bag" / "bag.mcap").ok
@@ -131,9 +132,10 @@ def test_taken_or_unwritable_outputs_are_refused_before_anything_starts(
 
 def test_reused_run_dir_never_reports_the_earlier_run(main_job_twice: list[Path]) -> None:
     """The plant of a second run in the same folder is killed before it wrote anything:
-    the summary has no statistics (the first run's plant.npz is gone), exit 1."""
+    its summary never shows the first run's results (they are cleared at the start: the
+    folder holds only what the second run's plant wrote before it died), exit 1."""
     run = main_job_twice[1]
-    assert (run / "plant.npz").is_file()
+    assert has_histories(run)
     proc = subprocess.Popen([*LAR, "run", "symmetric", "--clock", "lockstep", "--duration",
                              "60", "--seed", "7", "--run-dir", str(run), "--domain-id",
                              str(DOMAIN), "--no-plot"], cwd=run.parent, env=_env(),
@@ -157,8 +159,12 @@ def test_reused_run_dir_never_reports_the_earlier_run(main_job_twice: list[Path]
         if proc.poll() is None:
             proc.kill()
     assert proc.returncode == 1, err
-    assert re.search(r"^seed +7$", out, re.M) and "platform_mean_m" not in out, out
-    assert "'plant'" in err and not (run / "plant.npz").exists()
+    assert re.search(r"^seed +7$", out, re.M) and "'plant'" in err, (out, err)
+    h = load_histories(run)
+    if h is None:  # killed before its first 5 s part: no statistics at all
+        assert "platform_mean_m" not in out, out
+    else:  # only the second run's parts: it ran past the first run's 2 s
+        assert h["t"][-1] > 2.5, h["t"][-1]
 
 
 def test_a_recorder_that_cannot_start_says_why_on_the_terminal(tmp_path: Path) -> None:
