@@ -97,7 +97,7 @@ def test_example_equals_builtin_pid_with_kp_only(tmp_path: Path, T: float,
     assert summary["warnings"] == []  # no tick went unanswered
     z = load_histories(tmp_path / "run")
     assert z is not None
-    g = {k: z[k] for k in z.files}
+    g = z
     sc = load_scenario("calm", [*TURB, "controller.name=pid", "controller.ki=0",
                                 "controller.kd=0"])
     ref = run_in_process(sc, duration=T, controller="pid", seed=seed,
