@@ -1,7 +1,9 @@
 """A hostile process for the hardening tests: malformed messages on every topic the
 graph's nodes subscribe to, until SIGTERM; then prints ``{topic: messages sent}`` as JSON.
 
-Run: ``python malformed_publisher.py PERIOD_S`` with the graph's ``ROS_DOMAIN_ID``. The
+Run: ``python malformed_publisher.py PERIOD_S [LOG]`` with the graph's ``ROS_DOMAIN_ID``;
+with ``LOG`` (a node's log file) it joins the domain only once that log says the node
+started (a graph refuses a foreign publisher on its domain before its start). The
 JSON also holds ``"heartbeats"``: the newest ``"<role>: status"`` seen per role, as
 ``[level, {key: value}]``.
 Each topic cycles through its variants (NaN, inf, wrong length, empty, absurd stamps,
@@ -117,6 +119,12 @@ def main(argv: list[str]) -> int:
         stop = True
 
     signal.signal(signal.SIGTERM, on_term)
+    if len(argv) > 2:  # join only once the graph runs
+        from pathlib import Path
+
+        log = Path(argv[2])
+        while not stop and not (log.is_file() and "started" in log.read_text()):
+            time.sleep(0.05)
     rclpy.init(signal_handler_options=SignalHandlerOptions.NO)  # SIGTERM is ours
     node = Node("lar_hostile", start_parameter_services=False)
     graph_t = [0.0]

@@ -50,7 +50,9 @@ def _hostile_run(tmp_path: Path, clock: str, duration: float,
                     os.environ.get("PYTHONPATH", "")) if p)
     # every 0.1 s a malformed message on each topic (the 11 topics at 10 Hz: enough to hit
     # every node many times per run without starving a loaded machine)
-    hostile = subprocess.Popen([sys.executable, str(HOSTILE), "0.1"], env=env,
+    # it joins once the drives have started: before, the graph would refuse the domain
+    hostile = subprocess.Popen([sys.executable, str(HOSTILE), "0.1",
+                                str(tmp_path / "run" / "winch.log")], env=env,
                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
         run = subprocess.run(
@@ -85,7 +87,7 @@ def _check_reported(summary: dict, hostile: dict) -> None:
 
 
 def test_lockstep_drops_malformed_and_keeps_the_trajectory(tmp_path: Path) -> None:
-    T = 30.0
+    T = 120.0  # several wall seconds of lockstep after the hostile process has joined
     bag = tmp_path / "bag"
     summary, hostile, _err = _hostile_run(tmp_path, "lockstep", T, "--record", str(bag))
     _check_reported(summary, hostile)
@@ -102,7 +104,7 @@ def test_lockstep_drops_malformed_and_keeps_the_trajectory(tmp_path: Path) -> No
     assert got is not None
     ref = run_in_process(load_scenario("calm"), duration=T, controller="pid",
                          seed=int(summary["seed"])).histories
-    assert got["t"].shape == ref["t"].shape == (30000,)
+    assert got["t"].shape == ref["t"].shape == (round(T * 1000),)
     for key in ("platform_position", "payout", "tether_tension_top"):
         np.testing.assert_array_equal(got[key], ref[key], err_msg=key)
     cmds = np.load(tmp_path / "run" / "controller.npz")["commands"]
@@ -110,7 +112,7 @@ def test_lockstep_drops_malformed_and_keeps_the_trajectory(tmp_path: Path) -> No
 
 
 def test_realtime_drops_malformed_and_completes(tmp_path: Path) -> None:
-    summary, hostile, _err = _hostile_run(tmp_path, "realtime", 4.0)
+    summary, hostile, _err = _hostile_run(tmp_path, "realtime", 6.0)
     _check_reported(summary, hostile)
-    assert summary["duration_s"] == pytest.approx(4.0, abs=0.05)
+    assert summary["duration_s"] == pytest.approx(6.0, abs=0.05)
     assert np.all(np.isfinite(summary["platform_mean_m"]))
