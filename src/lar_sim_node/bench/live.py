@@ -5,9 +5,12 @@ node (``lar run --foxglove``) and a WebSocket client subscribed to every channel
 Foxglove would be (the ``websockets`` package, a dev dependency; without it the bridge
 runs with no client and ``foxglove_client`` says so). Figures: the median ``rtf`` of
 each, and ``foxglove_cost_fraction`` = 1 − median(rtf_with / rtf_without) of the pairs
-(target ≤ 0.10); ``graph_cpu_s_per_sim_s_*``: CPU seconds of all node processes per sim
-second (the bridge's included), which a machine shared with other work distorts less
-than the wall-clock rtf.
+(target ≤ 0.10), with the bridge's default thinning (``lar run --foxglove-max-rate``, 100
+messages per channel and wall second); ``foxglove_cost_fraction_unthinned``: the same
+with every message forwarded (``--foxglove-max-rate 0``, 2 pairs);
+``graph_cpu_s_per_sim_s_*``: CPU seconds of all node processes per sim second (the
+bridge's included), which a machine shared with other work distorts less than the
+wall-clock rtf.
 """
 
 from __future__ import annotations
@@ -68,14 +71,16 @@ class _Subscriber(threading.Thread):
 
 
 def _lockstep(name: str, overrides: tuple[str, ...], seconds: float, run_dir: Path,
-              port: int | None, domain_id: int | None) -> tuple[float, float]:
+              port: int | None, domain_id: int | None,
+              max_rate_hz: float = 100.0) -> tuple[float, float]:
     """``(rtf, CPU seconds of all node processes per sim second)`` of one lockstep run."""
     from lar_sim_node.launch import LaunchOptions, run_graph
 
     ru0 = resource.getrusage(resource.RUSAGE_CHILDREN)
     out = run_graph(LaunchOptions(name, overrides=overrides, controller="pid",
                                   duration=seconds, run_dir=run_dir, domain_id=domain_id,
-                                  foxglove=None if port is None else ("127.0.0.1", port)),
+                                  foxglove=None if port is None else ("127.0.0.1", port),
+                                  foxglove_max_rate_hz=max_rate_hz),
                     reraise_interrupt=True)
     if not out.ok:
         raise LarError(f"bench graph --foxglove: lockstep run failed: {out.message}")
@@ -86,7 +91,20 @@ def _lockstep(name: str, overrides: tuple[str, ...], seconds: float, run_dir: Pa
 
 def bench_foxglove(name: str, overrides: tuple[str, ...], seconds: float, tmp: Path,
                    pairs: int = 3, domain_id: int | None = None,
-                   client: bool = True) -> dict[str, Any]:
+                   client: bool = True, unthinned_pairs: int = 2) -> dict[str, Any]:
+    """Thinned (default) pairs, then ``unthinned_pairs`` with every message forwarded."""
+    out = _pairs(name, overrides, seconds, tmp / "thinned", pairs, domain_id, client, 100.0)
+    if unthinned_pairs:
+        raw = _pairs(name, overrides, seconds, tmp / "unthinned", unthinned_pairs,
+                     domain_id, client, 0.0)
+        out["foxglove_cost_fraction_unthinned"] = raw["foxglove_cost_fraction"]
+        out["foxglove_ratios_unthinned"] = raw["foxglove_ratios"]
+        out["foxglove_client_frames_unthinned"] = raw["foxglove_client_frames"]
+    return out
+
+
+def _pairs(name: str, overrides: tuple[str, ...], seconds: float, tmp: Path, pairs: int,
+           domain_id: int | None, client: bool, max_rate_hz: float) -> dict[str, Any]:
     """Alternate ``pairs`` lockstep runs without / with the bridge (and a client);
     ``domain_id``: ROS_DOMAIN_ID of the runs (default: a fresh one each); ``client``:
     False runs the bridge with nobody connected (what the bridge alone costs)."""
@@ -105,7 +123,7 @@ def bench_foxglove(name: str, overrides: tuple[str, ...], seconds: float, tmp: P
             sub.start()
         try:
             rtf, cpu = _lockstep(name, overrides, seconds, tmp / f"foxglove-{k}", port,
-                                 domain_id)
+                                 domain_id, max_rate_hz)
             with_.append(rtf)
             cpu1.append(cpu)
         finally:
