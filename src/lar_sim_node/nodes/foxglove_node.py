@@ -94,8 +94,10 @@ class FoxgloveNode(GraphNode):
         self.core = BridgeCore(self.server, W,
                                truth_period=float(p("truth_period_s", 0.01).value),
                                max_rate_hz=float(p("max_rate_hz", 100.0).value))
-        # on a node no executor waits on: messages queue in DDS until the next poll
-        self.inbox = Node("_lar_foxglove_inbox", context=self.context)
+        # on a node no executor waits on: messages queue in DDS until the next poll (not
+        # renamed by the launcher's ``__node:=`` remap, meant for the bridge node alone)
+        self.inbox = Node("_lar_foxglove_inbox", context=self.context,
+                          use_global_arguments=False, start_parameter_services=False)
         self.subs = {name: self.inbox.create_subscription(
             cv.msg_class(msgtype), name, lambda _d: None,
             to_rclpy(TOPIC_BY_NAME[name].qos), raw=True)
