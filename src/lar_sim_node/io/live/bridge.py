@@ -237,15 +237,19 @@ class BridgeCore:
             except MalformedMessageError as exc:
                 self.dropped.drop(tp.TRUTH_BATCH, str(exc))
         log = self.server.log_cdr
-        for i in thin(len(samples), self._allow(tp.TRUTH_PLATFORM, len(samples))):
+        keep = thin(len(samples), self._allow(tp.TRUTH_PLATFORM, len(samples)))
+        # thinned: the scene once, from the newest sample; unthinned: at every boundary
+        scenes = range(len(samples)) if self.max_rate <= 0.0 else keep[-1:]
+        for i in keep:
             t, platform, aerostat, _a = samples[i]
             log(tp.TRUTH_PLATFORM, platform, t)
             log(tp.TRUTH_AEROSTAT, aerostat, t)
-        if samples and samples[-1][0] >= self.next_scene_ns:
-            t, platform, _b, a = samples[-1]
-            self.next_scene_ns = t + self.period_ns - t % self.period_ns
-            self.platform = np.frombuffer(platform, "<f8", 3, len(platform) - 56).copy()
-            self.scene(t, self.platform, a[:3].copy(), _euler(a[3:]))
+        for i in scenes:
+            t, platform, _b, a = samples[i]
+            if t >= self.next_scene_ns:
+                self.next_scene_ns = t + self.period_ns - t % self.period_ns
+                self.platform = np.frombuffer(platform, "<f8", 3, len(platform) - 56).copy()
+                self.scene(t, self.platform, a[:3].copy(), _euler(a[3:]))
 
     def _samples(self, data: bytes) -> list[tuple[int, bytes, bytes, np.ndarray]]:
         """A truth batch's samples (:func:`poses_from_batch_cdr`), checked: an odd or empty

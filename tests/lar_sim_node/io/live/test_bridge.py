@@ -263,3 +263,16 @@ def test_poll_forwards_a_real_time_trickle_whole() -> None:
     assert len([1 for t, _d, _n in sink.logged if t == tp.TRUTH_PLATFORM]) == 100
     assert len([1 for t, _d, _n in sink.logged if t == tp.CLOCK]) == 10
     assert len(sink.scenes) == 10
+
+
+def test_unthinned_poll_forwards_every_sample_and_the_10_hz_scene() -> None:
+    """``max_rate_hz`` 0: seven windows in one poll give all 70 samples per channel and
+    a scene at each of the seven 0.1 s boundaries."""
+    sink = _TimedSink()
+    core = BridgeCore(sink, np.zeros((3, 3)), truth_period=0.01,  # type: ignore[arg-type]
+                      max_rate_hz=0.0)
+    core.on_poll({tp.TRUTH_BATCH: [_batch(w * 100_000_000 + 10_000_000, "lar_world", 10)[0]
+                                   for w in range(7)]}, 0.0)
+    assert len([1 for t, _d, _n in sink.logged if t == tp.TRUTH_PLATFORM]) == 70
+    assert [s[0] for s in sink.scenes] == [10_000_000] + [w * 100_000_000
+                                                          for w in range(1, 7)] + [700_000_000]
