@@ -18,14 +18,14 @@ no topic) and the location fixes.
 Thinning (:meth:`BridgeCore.on_poll`). The node does not wake for every message: it
 takes what is queued on all its subscriptions ``poll_hz`` times a wall second (30) and
 forwards at most ``max_rate_hz`` (100; 0: no thinning) messages per channel and wall
-second (a token bucket holding 0.2 s of them) — evenly spaced over the poll's messages,
-the newest always among them — and the scene at most once per poll. A real-time run (100
-Hz truth at most) is forwarded whole; a lockstep run at 20× real time is thinned to
-about a twentieth, which is what a screen can show (the bag keeps every sample). Waking
-once per lockstep window instead cost the lockstep graph a fifth of its speed on two
-cores.
-Header-less messages (the commands) are logged at the
-``/clock`` they followed: the k-th newest of a poll at the k-th newest clock.
+second (a token bucket holding 0.2 s of them), evenly spaced over the poll's messages
+with the newest always among them, and the scene at most once per poll (unthinned: at
+every ``scene_period``). A real-time run (100 Hz truth at most) is forwarded whole; a
+lockstep run at 20x real time is thinned to about a twentieth, which is what a screen
+can show (the bag keeps every sample). Forwarding everything, woken per lockstep window,
+cost the lockstep graph about a fifth of its speed on two cores (docs/foxglove.md).
+Header-less messages (the commands) are logged at the ``/clock`` they followed: the k-th
+newest of a poll at the k-th newest clock.
 
 Malformed input (the bridge never deserialises, so it checks what its decoders read): a
 negative stamp or ``/clock``, a truth batch of an odd number of poses or with a
