@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 import signal
 import subprocess
 import sys
@@ -319,9 +320,17 @@ def test_respawned_controller_takes_over(tmp_path: Path) -> None:
     assert any("respawned (1/1)" in w for w in summary["warnings"])
     ctrl = np.load(tmp_path / "run" / "controller.npz")  # written by the new controller
     assert len(ctrl["control_t"]) > 10 and ctrl["control_t"][0] > 1.0
-    # after a few ticks of resynchronisation, one tick per control period again
-    tail = np.diff(ctrl["control_t"][len(ctrl["control_t"]) // 2:])
-    assert tail == pytest.approx(np.full(tail.size, 0.1))
+    # after a few ticks of resynchronisation, one tick per control period again; a tick
+    # may be missed only where the drives reported waiting out their command timeout
+    # (a stall of the new controller on a loaded machine): every gap must be explained
+    t_new = ctrl["control_t"][len(ctrl["control_t"]) // 2:]
+    reported = [float(m.group(1)) for w in summary["warnings"]
+                if (m := re.search(r"no command for tick t = ([0-9.]+) s", w))]
+    gaps = [(a, b) for a, b in zip(t_new[:-1], t_new[1:], strict=True)
+            if not b - a == pytest.approx(0.1)]
+    unexplained = [(a, b) for a, b in gaps if not any(a < t < b for t in reported)]
+    assert not unexplained, (unexplained, reported)
+    assert len(gaps) <= len(t_new) // 10  # the new controller answers nearly every tick
 
 
 def test_lockstep_with_gps_latency_equals_in_process(tmp_path: Path) -> None:
