@@ -340,7 +340,12 @@ def _claim_domain(plan: Plan) -> tuple[dict[str, str], LauncherNode, DomainLock]
 def _launch(plan: Plan) -> GraphRun:
     env, graph, lock = _claim_domain(plan)
     try:
-        clear_stale_results(plan.run_dir)  # a reused run folder never reports an earlier run
+        gone = clear_stale_results(plan.run_dir)  # a reused run folder never reports an earlier run
+        if gone:
+            kept = sorted(f.name for f in plan.run_dir.iterdir() if f.name != "params.yaml")
+            log.warning("lar run: %s held an earlier run: removed its %s; left as they were: "
+                        "%s (node logs are appended to)", plan.run_dir, ", ".join(gone),
+                        ", ".join(kept) or "nothing")
         children = Children(node_commands(plan), env, plan.run_dir)
     except BaseException:
         graph.close()
