@@ -78,10 +78,15 @@ def _check(args: argparse.Namespace) -> int:
             print(json.dumps({"path": str(path), "ok": False, **_check_dict(check)}, indent=2))
         else:
             print("\n".join([f"bag:         {path}", *check.lines()]))
-        what = (f"{len(check.damaged)} damaged chunk(s), first {check.damaged[0].describe()}"
-                if check.damaged else "; ".join(
-                    [*check.problems, f"data CRC {check.data_crc}",
-                     f"summary CRC {check.summary_crc}"]))
+        if check.damaged:
+            what = f"{len(check.damaged)} damaged chunk(s), first {check.damaged[0].describe()}"
+        else:
+            where = ([f"{len(check.records)} damaged record(s) outside the chunks, first "
+                      f"{check.records[0].describe()}"] if check.records else check.problems)
+            what = "; ".join([f"data CRC {check.data_crc}", f"summary CRC {check.summary_crc}",
+                              *where, f"messages lost: {check.messages_lost}"])
+            if check.records or check.summary_crc == "mismatch":
+                what += f"; `lar bag repair {path}` rebuilds the file from its chunks"
         raise BagCorruptError(f"bag {path} fails its check: {what}")
     info = bag_info(path)  # reads every message: what the readers will return
     if args.json:
@@ -103,6 +108,9 @@ def _check_dict(check: object) -> dict[str, object]:
             "damaged": [{"index": d.index, "offset": d.offset, "start_ns": d.start_ns,
                          "end_ns": d.end_ns, "topics": list(d.topics), "reason": d.reason}
                         for d in check.damaged],
+            "damaged_records": [{"what": r.what, "offset": r.offset, "end": r.end,
+                                 "reason": r.reason} for r in check.records],
+            "messages_lost": check.messages_lost,
             "problems": list(check.problems)}
 
 
@@ -110,6 +118,8 @@ def _repair(args: argparse.Namespace) -> int:
     from lar_sim_node.io.bag import repair_bag
 
     r = repair_bag(args.bag)
+    for line in r.rebuilt_records:
+        print(f"{r.path}: {line}")
     if r.damaged:
         from lar_sim_node.io.bag import BagCorruptError
 
@@ -122,13 +132,13 @@ def _repair(args: argparse.Namespace) -> int:
         print(f"{r.path}: healthy, {r.messages} messages; nothing to repair")
     else:
         done = [
-            *(["MCAP summary"] if r.rebuilt_summary else []),
+            *(["the MCAP file from its readable chunks" if r.rebuilt_records else
+               "MCAP summary"] if r.rebuilt_summary else []),
             *(["metadata.yaml"] if r.rebuilt_metadata else []),
         ]
-        print(
-            f"{r.path}: rebuilt {' and '.join(done)}; {r.messages} messages readable, "
-            f"{r.dropped_bytes} bytes of an incomplete tail dropped"
-        )
+        tail = (f", {r.dropped_bytes} bytes of an incomplete tail dropped"
+                if r.dropped_bytes or not r.rebuilt_records else "")
+        print(f"{r.path}: rebuilt {' and '.join(done)}; {r.messages} messages readable{tail}")
     return 0
 
 

@@ -20,7 +20,7 @@ if TYPE_CHECKING:
     from rosbags.interfaces import Qos
 
 __all__ = ["BagMessage", "bag_metadata", "bag_offered_qos", "bag_topics", "open_reader",
-           "read_messages"]
+           "read_messages", "require_mcap_file"]
 
 
 @dataclass(frozen=True)
@@ -52,7 +52,7 @@ def open_reader(path: str | Path) -> Any:
             f"bag {path} has no metadata.yaml (recorder killed?); run `lar bag repair {path}`"
         )
     if path.is_file():
-        _require_mcap_file(path)
+        require_mcap_file(path)
     reader = Reader(path)
     try:
         reader.open()
@@ -67,7 +67,7 @@ _MIN_MCAP = 8 + 9 + 4 + 4 + 9 + 4 + 9 + 20 + 8
 """Smallest well-formed MCAP file: magic, empty Header, DataEnd, Footer, magic [B]."""
 
 
-def _require_mcap_file(path: Path) -> None:
+def require_mcap_file(path: Path) -> None:
     """Refuse (:class:`BagFormatError`, exit 2) a bare file that cannot be an MCAP file."""
     size = path.stat().st_size
     with path.open("rb") as fh:

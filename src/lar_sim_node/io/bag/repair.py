@@ -7,6 +7,12 @@ chunks plus a torn tail, without summary, footer or ``metadata.yaml``. The repai
 truncates the storage file after its last complete record, appends a fresh summary
 (schemas, channels, chunk indexes, statistics) and footer, and rebuilds
 ``metadata.yaml``; it needs almost no free space, so it also works after a full disk.
+
+A finished file damaged outside its chunks (a message index, the header, a Metadata
+record, a broken record frame, the summary: what
+:func:`~lar_sim_node.io.bag.mcap_crc.check_mcap` reports besides damaged chunks) is
+written anew from its readable records, with message indexes built from the chunks
+themselves, beside the old file and renamed over it.
 """
 
 from __future__ import annotations
@@ -15,15 +21,17 @@ import io
 import os
 import sqlite3
 import struct
+import zlib
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import yaml
 
-from lar_sim_node.io.bag.errors import BagCorruptError, BagError, BagPathError
+from lar_sim_node.io.bag.errors import BagCorruptError, BagError, BagFormatError, BagPathError
 from lar_sim_node.io.bag.info import bag_info
-from lar_sim_node.io.bag.mcap_crc import check_mcap, seal_crcs
+from lar_sim_node.io.bag.mcap_crc import McapCheck, check_mcap, seal_crcs
+from lar_sim_node.io.bag.reader import require_mcap_file
 from lar_sim_node.io.bag.storage import (
     check_not_being_written,
     default_typestore,
@@ -57,6 +65,11 @@ class RepairReport:
         Chunks whose CRC or decoding fails, one line each (index, byte offset, time range,
         topics, reason; :meth:`~lar_sim_node.io.bag.mcap_crc.ChunkDamage.describe`). Their
         messages cannot be restored; readers refuse them. Empty for a sound bag.
+    rebuilt_records : tuple of str
+        A finished file damaged outside its chunks (a message index, header or metadata
+        record, the summary; found by :func:`~lar_sim_node.io.bag.mcap_crc.check_mcap`)
+        is written anew from its readable records: one line per record rebuilt or
+        dropped. Empty if the file was not rewritten.
     """
 
     path: Path
@@ -65,6 +78,7 @@ class RepairReport:
     rebuilt_summary: bool
     rebuilt_metadata: bool
     damaged: tuple[str, ...] = ()
+    rebuilt_records: tuple[str, ...] = ()
 
 
 
@@ -77,38 +91,53 @@ def repair_bag(path: str | Path) -> RepairReport:
     provenance) stay readable; ``metadata.yaml``'s ``custom_data`` is kept from the old
     file, or restored from those records. sqlite3: committed transactions are kept by
     sqlite itself. In both cases ``metadata.yaml`` is rebuilt from the readable messages.
-    A healthy bag is left unchanged (``metadata.yaml`` is written only if missing).
+    A finished MCAP file damaged outside its chunks (its data CRC fails although every
+    chunk is sound, a message index does not match its chunk, the summary fails its CRC)
+    is rewritten from its readable records (:func:`_rebuild_mcap`). A healthy bag is left
+    unchanged (``metadata.yaml`` is written only if missing).
 
     Parameters
     ----------
     path : str or Path
-        rosbag2 folder.
+        rosbag2 folder, or a bare ``.mcap`` file (repaired alone, no ``metadata.yaml``); a
+        file that cannot be an MCAP file is a :class:`BagFormatError` (exit 2).
 
     Returns
     -------
     RepairReport
     """
     path = Path(path)
-    if not path.is_dir():
-        raise BagPathError(f"bag {path} does not exist or is not a folder")
+    if path.is_file():  # a bare storage file: repaired alone, no metadata.yaml
+        if path.suffix != ".mcap":
+            raise BagFormatError(f"bag {path} is neither a rosbag2 folder nor an .mcap file")
+        require_mcap_file(path)
+    elif not path.is_dir():
+        raise BagPathError(f"bag {path} does not exist")
     sfile = storage_file(path)
-    check_not_being_written(path)
-    release_reserve(path)
+    if path.is_dir():
+        check_not_being_written(path)
+        release_reserve(path)
     dropped = 0
     rebuilt = False
     damaged: tuple[str, ...] = ()
+    records: tuple[str, ...] = ()
     if sfile.suffix == ".mcap":
         dropped, rebuilt = _repair_mcap(sfile)
-        damaged = tuple(d.describe() for d in check_mcap(sfile).damaged)
+        check = check_mcap(sfile)
+        if _outside_damage(check):
+            records = _rebuild_mcap(sfile, check)
+            rebuilt = True
+            check = check_mcap(sfile)
+        damaged = tuple(d.describe() for d in check.damaged)
     meta = path / "metadata.yaml"
-    wrote_meta = rebuilt or not meta.is_file()
+    wrote_meta = path.is_dir() and (rebuilt or not meta.is_file())
     if wrote_meta:
         _write_metadata(path, sfile, from_summary=bool(damaged))
     if damaged:  # the readers refuse the damaged chunks: count from the chunk indexes
         return RepairReport(path, _indexed_messages(sfile), dropped, rebuilt, wrote_meta,
-                            damaged)
+                            damaged, records)
     info = bag_info(path)
-    return RepairReport(path, info.message_count, dropped, rebuilt, wrote_meta)
+    return RepairReport(path, info.message_count, dropped, rebuilt, wrote_meta, (), records)
 
 
 def _summary_counts(sfile: Path, counts: dict[int, int]) -> tuple[dict[int, int], int, int]:
@@ -219,6 +248,8 @@ class _McapScan:
     channels: dict[int, Any] = field(default_factory=dict)
     chunks: list[_ChunkScan] = field(default_factory=list)
     metadata: list[tuple[int, int, str]] = field(default_factory=list)  # (offset, length, name)
+    # (offset, length, log time, create time, data size, name, media type)
+    attachments: list[tuple[int, int, int, int, int, str, str]] = field(default_factory=list)
     good_end: int = 8  # end of the last record that is kept [B]
 
 
@@ -276,16 +307,7 @@ def _repair_mcap(sfile: Path) -> tuple[int, bool]:
     offsets) and the footer.
     """
     from mcap.data_stream import RecordBuilder
-    from mcap.records import (
-        ChunkIndex,
-        DataEnd,
-        Footer,
-        Header,
-        MessageIndex,
-        MetadataIndex,
-        Statistics,
-        SummaryOffset,
-    )
+    from mcap.records import Header, MessageIndex
 
     data = sfile.read_bytes()
     if len(data) < 8 or data[:8] != _MCAP_MAGIC:
@@ -308,8 +330,34 @@ def _repair_mcap(sfile: Path) -> tuple[int, bool]:
             MessageIndex(channel_id=cid, records=entries).write(builder)
             last.index_records.append((cid, start, cut + builder.count))
     dropped = len(data) - cut
+    _write_summary(builder, cut, scan)
+    tail = builder.end() + _MCAP_MAGIC
+    with sfile.open("r+b") as fh:
+        fh.truncate(cut)
+        fh.seek(cut)
+        fh.write(tail)
+        fh.flush()
+        os.fsync(fh.fileno())
+    seal_crcs(sfile)
+    return dropped, True
+
+
+def _write_summary(builder: Any, base: int, scan: _McapScan) -> None:
+    """Append the data end record, the summary (schemas, channels, chunk indexes, metadata
+    and attachment indexes, statistics, summary offsets) and the footer of ``scan`` to
+    ``builder``, whose first byte lies at file offset ``base``."""
+    from mcap.records import (
+        AttachmentIndex,
+        ChunkIndex,
+        DataEnd,
+        Footer,
+        MetadataIndex,
+        Statistics,
+        SummaryOffset,
+    )
+
     DataEnd(data_section_crc=0).write(builder)
-    summary_start = cut + builder.count
+    summary_start = base + builder.count
     chunk_index = [
         ChunkIndex(
             message_start_time=c.message_start_time if c.index else 0,
@@ -330,13 +378,16 @@ def _repair_mcap(sfile: Path) -> tuple[int, bool]:
         (0x04, list(scan.channels.values())),
         (0x08, chunk_index),
         (0x0D, [MetadataIndex(offset=o, length=n, name=name) for o, n, name in scan.metadata]),
+        (0x0A, [AttachmentIndex(offset=o, length=n, log_time=t, create_time=c, data_size=z,
+                                name=name, media_type=media)
+                for o, n, t, c, z, name, media in scan.attachments]),
     )
     for opcode, group in records:
         start = builder.count
         for record in group:
             record.write(builder)
         if builder.count > start:
-            groups.append((opcode, cut + start, builder.count - start))
+            groups.append((opcode, base + start, builder.count - start))
     counts: dict[int, int] = {}
     times = [t for c in scan.chunks for e in c.index.values() for t, _ in e]
     for c in scan.chunks:
@@ -347,29 +398,177 @@ def _repair_mcap(sfile: Path) -> tuple[int, bool]:
         message_count=len(times),
         schema_count=len(scan.schemas),
         channel_count=len(scan.channels),
-        attachment_count=0,
+        attachment_count=len(scan.attachments),
         metadata_count=len(scan.metadata),
         chunk_count=len(chunk_index),
         message_start_time=min(times, default=0),
         message_end_time=max(times, default=0),
         channel_message_counts=dict(sorted(counts.items())),
     ).write(builder)
-    groups.append((0x0B, cut + start, builder.count - start))
-    offsets_start = cut + builder.count
+    groups.append((0x0B, base + start, builder.count - start))
+    offsets_start = base + builder.count
     for opcode, gstart, glen in groups:
         SummaryOffset(group_opcode=opcode, group_start=gstart, group_length=glen).write(builder)
     Footer(summary_start=summary_start, summary_offset_start=offsets_start, summary_crc=0).write(
         builder
     )
-    tail = builder.end() + _MCAP_MAGIC
-    with sfile.open("r+b") as fh:
-        fh.truncate(cut)
-        fh.seek(cut)
-        fh.write(tail)
+
+
+def _outside_damage(check: McapCheck) -> bool:
+    """True if a finished MCAP file is damaged outside its chunks: a record that fails its
+    check, a summary that fails its CRC or cannot be read, or a data CRC mismatch that no
+    damaged chunk explains."""
+    return bool(check.records or check.problems or check.summary_crc == "mismatch"
+                or (check.data_crc == "mismatch" and not check.damaged))
+
+
+def _rebuild_mcap(sfile: Path, check: McapCheck) -> tuple[str, ...]:
+    """Write an MCAP file anew from its readable records; return what was rebuilt.
+
+    The header, schemas, channels, Metadata and Attachment records that parse are kept;
+    every chunk that decodes is kept (its header's time range taken from its messages)
+    with message indexes built from its records; a damaged chunk is kept as it is, with
+    the message indexes written after it (its messages stay counted, and refused); a
+    record that does not parse is dropped and the walk goes on at the next chunk the
+    check found. Then a fresh summary and footer, and both CRCs. The new file is written
+    beside the old one and renamed over it (the repair needs the file's size free).
+    """
+    from mcap.data_stream import ReadDataStream, RecordBuilder
+    from mcap.records import Attachment, Channel, Chunk, Header, MessageIndex, Metadata, Schema
+
+    def parse(cls: Any, content: memoryview) -> Any:
+        return cls.read(ReadDataStream(io.BytesIO(bytes(content))))
+
+    data = memoryview(sfile.read_bytes())
+    scan = _McapScan()
+    builder = RecordBuilder()  # the file after its magic: offset = 8 + builder.count
+    notes: list[str] = [f"rebuilt: {r.describe()}" for r in check.records]
+    notes += [f"rebuilt after: {p}" for p in check.problems]
+    if check.summary_crc == "mismatch":
+        notes.append("rebuilt: the summary (its CRC failed)")
+    head = _read_record(data, 8)
+    try:
+        header = parse(Header, head[1]) if head is not None and head[0] == 0x01 else None
+    except Exception:  # the mcap parser's errors have no common base
+        header = None
+    (header or Header(profile="ros2", library="lar bag repair")).write(builder)
+    chunk_len = _indexed_chunks(sfile) if check.summary_crc != "mismatch" else {}
+    resync = sorted({*check.chunk_offsets, *chunk_len, *_indexed_metadata(sfile, check)})
+    last: _ChunkScan | None = None
+    pos = 8
+    while pos + 9 <= len(data):
+        rec = _read_record(data, pos)
+        if pos in chunk_len and (rec is None or rec[0] != 0x06 or rec[2] - pos != chunk_len[pos]):
+            end = pos + chunk_len[pos]  # a damaged chunk frame: its length from the summary
+            rec = (0x06, data[pos + 9 : end], end) if end <= len(data) else None
+            if rec is not None:
+                notes.append(f"rebuilt: the record frame of the chunk at byte {pos} (from the "
+                             "summary's chunk index)")
+        if rec is None:
+            nxt = min((r for r in resync if r > pos), default=len(data))
+            notes.append(f"dropped: bytes {pos}-{nxt} (a record frame runs past the file)")
+            pos = nxt
+            continue
+        opcode, content, end = rec
+        if opcode in (0x0F, 0x02):  # data end / footer: the old summary follows
+            break
+        at = 8 + builder.count
+        try:
+            if opcode == 0x01:
+                pass  # the header is written first
+            elif opcode in (0x03, 0x04):
+                record = parse({0x03: Schema, 0x04: Channel}[opcode], content)
+                (scan.schemas if opcode == 0x03 else scan.channels)[record.id] = record
+                record.write(builder)
+            elif opcode == 0x06:
+                try:
+                    last = _scan_chunk(content, at, 0, scan)
+                except Exception:  # whole frame, bad content (CRC): kept as it is
+                    last = _damaged_chunk(content, at, 0)
+                    builder.write(bytes(data[pos:end]))
+                else:
+                    chunk = parse(Chunk, content)
+                    times = [t for e in last.index.values() for t, _ in e]
+                    chunk.message_start_time = min(times, default=0)
+                    chunk.message_end_time = max(times, default=0)
+                    last.message_start_time = chunk.message_start_time
+                    last.message_end_time = chunk.message_end_time
+                    chunk.write(builder)
+                    last.end = 8 + builder.count
+                    for cid, entries in last.index.items():
+                        start = 8 + builder.count
+                        MessageIndex(channel_id=cid, records=entries).write(builder)
+                        last.index_records.append((cid, start, 8 + builder.count))
+                last.end = last.end or 8 + builder.count
+                scan.chunks.append(last)
+            elif opcode == 0x07:
+                if last is not None and last.damaged:  # the index counts its messages
+                    (cid,) = struct.unpack_from("<H", content, 0)
+                    entries = parse(MessageIndex, content).records
+                    builder.write(bytes(data[pos:end]))
+                    last.index[cid] = entries
+                    last.index_records.append((cid, at, 8 + builder.count))
+                # else: built anew from the chunk's own records
+            elif opcode == 0x0C:
+                meta = parse(Metadata, content)
+                builder.write(bytes(data[pos:end]))
+                scan.metadata.append((at, end - pos, meta.name))
+            elif opcode == 0x09:
+                att = parse(Attachment, content)
+                if zlib.crc32(content[:-4]) != struct.unpack_from("<I", content,
+                                                                   len(content) - 4)[0]:
+                    raise ValueError("attachment CRC mismatch")
+                builder.write(bytes(data[pos:end]))
+                scan.attachments.append((at, end - pos, att.log_time, att.create_time,
+                                         len(att.data), att.name, att.media_type))
+            else:
+                raise ValueError(f"opcode 0x{opcode:02x} is no record lar keeps")
+        except Exception as exc:  # the mcap parser's errors have no common base
+            notes.append(f"dropped: record 0x{opcode:02x} at bytes {pos}-{end} "
+                         f"({str(exc) or type(exc).__name__})")
+        pos = end
+    if len(scan.chunks) < check.chunks:
+        raise BagCorruptError(
+            f"bag file {sfile}: {check.chunks - len(scan.chunks)} of its {check.chunks} chunks "
+            "cannot be found again past a damaged record frame; the file is left as it is "
+            f"({'; '.join(notes)})")
+    _write_summary(builder, 8, scan)
+    tmp = sfile.with_name(sfile.name + ".repair")
+    with tmp.open("wb") as fh:
+        fh.write(_MCAP_MAGIC + builder.end() + _MCAP_MAGIC)
         fh.flush()
         os.fsync(fh.fileno())
-    seal_crcs(sfile)
-    return dropped, True
+    seal_crcs(tmp)
+    tmp.replace(sfile)
+    return tuple(notes)
+
+
+def _indexed_chunks(sfile: Path) -> dict[int, int]:
+    """File offset → record length [B] of every chunk the summary indexes ({} if none)."""
+    from mcap.reader import make_reader
+
+    try:
+        with sfile.open("rb") as fh:
+            summary = make_reader(fh).get_summary()
+    except Exception:  # the mcap reader's errors have no common base
+        return {}
+    if summary is None:
+        return {}
+    return {ci.chunk_start_offset: ci.chunk_length for ci in summary.chunk_indexes}
+
+
+def _indexed_metadata(sfile: Path, check: McapCheck) -> list[int]:
+    """File offsets of the Metadata records the summary indexes ([] if none)."""
+    from mcap.reader import make_reader
+
+    if check.summary_crc == "mismatch":
+        return []
+    try:
+        with sfile.open("rb") as fh:
+            summary = make_reader(fh).get_summary()
+    except Exception:  # the mcap reader's errors have no common base
+        return []
+    return [] if summary is None else [m.offset for m in summary.metadata_indexes]
 
 
 def _type_hash(msgtype: str) -> str:
