@@ -267,6 +267,7 @@ class _ChunkRef:
     start_ns: int = 0
     end_ns: int = 0
     channels: set[int] = field(default_factory=set)
+    index: Any = None  # the summary's ChunkIndex record, if the summary holds
 
 
 def _summary_chunks(data: Any, summary_start: int) -> tuple[list[_ChunkRef], dict[int, str]]:
@@ -284,7 +285,7 @@ def _summary_chunks(data: Any, summary_start: int) -> tuple[list[_ChunkRef], dic
             break
         if isinstance(rec, ChunkIndex):
             refs.append(_ChunkRef(rec.chunk_start_offset, rec.message_start_time,
-                                  rec.message_end_time, set(rec.message_index_offsets)))
+                                  rec.message_end_time, set(rec.message_index_offsets), rec))
         elif isinstance(rec, Channel):
             topics[rec.id] = rec.topic
     return refs, topics
@@ -321,7 +322,29 @@ def _decode_chunk(data: memoryview, ref: _ChunkRef) -> _Decoded:
     if payload_at + csize != body + length:
         return _Decoded("chunk header damaged (sizes do not match its record length)",
                         crc != 0)
-    payload = bytes(data[payload_at : payload_at + csize])
+    return _decode_payload(bytes(data[payload_at : payload_at + csize]), comp, usize, crc)
+
+
+def _decode_by_index(data: memoryview, ref: _ChunkRef) -> tuple[_Decoded, int] | None:
+    """A chunk whose header fails, read with the sizes and compression of the summary's
+    chunk index instead (its CRC from the header): (the sound chunk, offset of its data),
+    None unless it decodes and passes its CRC."""
+    ci = ref.index
+    if ci is None:
+        return None
+    body = ref.offset + 9
+    payload_at = body + 32 + len(ci.compression.encode()) + 8
+    if payload_at + ci.compressed_size != ref.offset + ci.chunk_length or \
+            ref.offset + ci.chunk_length > len(data):
+        return None
+    (crc,) = struct.unpack_from("<I", data, body + 24)
+    payload = bytes(data[payload_at : payload_at + ci.compressed_size])
+    dec = _decode_payload(payload, ci.compression, ci.uncompressed_size, crc)
+    return (dec, payload_at) if dec.reason is None and dec.has_crc else None
+
+
+def _decode_payload(payload: bytes, comp: str, usize: int, crc: int) -> _Decoded:
+    """Decompress a chunk's data, check its size and CRC, list its records."""
     try:
         if comp == "zstd":
             import zstandard
@@ -476,7 +499,7 @@ def _check_records(data: memoryview, frames: list[tuple[int, int, int]],
     for opcode, pos, end in frames:
         body = pos + 9
         try:
-            if opcode == _OP_CHUNK:
+            if opcode == _OP_CHUNK or pos in chunks:  # (a chunk's opcode may be hit)
                 last = chunks.get(pos)
                 if last is None:
                     unverified.append(f"chunk at bytes {pos}-{end} (not in the summary)")
@@ -592,8 +615,15 @@ def _check(sfile: Path, data: Any, view: memoryview) -> McapCheck:
     out.chunks = len(refs)
     out.chunk_offsets = sorted(r.offset for r in refs)
     decoded: dict[int, tuple[int, _Decoded]] = {}
+    headers: list[RecordDamage] = []
     for i, ref in enumerate(refs):
         dec = _decode_chunk(view, ref)
+        if dec.reason is not None and (alt := _decode_by_index(view, ref)) is not None:
+            headers.append(RecordDamage(
+                f"header of chunk {i}", ref.offset, alt[1],
+                f"{dec.reason}; its data, read with the summary's chunk index, decodes and "
+                "passes its CRC"))
+            dec = alt[0]
         decoded[ref.offset] = (i, dec)
         out.chunks_with_crc += dec.has_crc
         topics.update({k: v for k, v in dec.topics.items() if k not in topics})
@@ -602,7 +632,7 @@ def _check(sfile: Path, data: Any, view: memoryview) -> McapCheck:
                                dec.reason)
                    for ref in refs for i, dec in [decoded[ref.offset]] if dec.reason is not None]
     unverified: list[str] = []
-    out.records = broken + _check_records(view, frames, decoded, topics, unverified)
+    out.records = broken + headers + _check_records(view, frames, decoded, topics, unverified)
     out.records.sort(key=lambda r: r.offset)
     if out.data_crc == "mismatch" and not out.damaged and not out.records:
         out.problems.append(

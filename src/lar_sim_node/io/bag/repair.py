@@ -125,7 +125,7 @@ def repair_bag(path: str | Path) -> RepairReport:
         dropped, rebuilt = _repair_mcap(sfile)
         check = check_mcap(sfile)
         if _outside_damage(check):
-            records = _rebuild_mcap(sfile, check)
+            records = _rebuild_mcap(sfile, check, path if path.is_dir() else None)
             rebuilt = True
             check = check_mcap(sfile)
         damaged = tuple(d.describe() for d in check.damaged)
@@ -422,16 +422,21 @@ def _outside_damage(check: McapCheck) -> bool:
                 or (check.data_crc == "mismatch" and not check.damaged))
 
 
-def _rebuild_mcap(sfile: Path, check: McapCheck) -> tuple[str, ...]:
+def _rebuild_mcap(sfile: Path, check: McapCheck, folder: Path | None) -> tuple[str, ...]:
     """Write an MCAP file anew from its readable records; return what was rebuilt.
 
     The header, schemas, channels, Metadata and Attachment records that parse are kept;
-    every chunk that decodes is kept (its header's time range taken from its messages)
-    with message indexes built from its records; a damaged chunk is kept as it is, with
-    the message indexes written after it (its messages stay counted, and refused); a
-    record that does not parse is dropped and the walk goes on at the next chunk the
-    check found. Then a fresh summary and footer, and both CRCs. The new file is written
-    beside the old one and renamed over it (the repair needs the file's size free).
+    every chunk that decodes is kept (its header's time range taken from its messages; a
+    header that fails is written anew from the summary's chunk index when the data, read
+    with it, passes the CRC) with message indexes built from its records; a damaged chunk
+    is kept as it is, with the message indexes written after it (its messages stay
+    counted, and refused); a record that does not parse is dropped and the walk goes on
+    at the next chunk or Metadata record the summary indexes. A Metadata record dropped
+    so is written again from the ``<name>.<key>`` entries of the bag ``folder``'s
+    ``metadata.yaml`` ``custom_data``, if it has them. Then a fresh summary and footer,
+    and both CRCs. The new file is written beside the old one and renamed over it (the
+    repair needs the file's size free); if a chunk the check found is not found again,
+    :class:`BagCorruptError` is raised and the file is left as it is.
     """
     from mcap.data_stream import ReadDataStream, RecordBuilder
     from mcap.records import Attachment, Channel, Chunk, Header, MessageIndex, Metadata, Schema
@@ -442,17 +447,19 @@ def _rebuild_mcap(sfile: Path, check: McapCheck) -> tuple[str, ...]:
     data = memoryview(sfile.read_bytes())
     scan = _McapScan()
     builder = RecordBuilder()  # the file after its magic: offset = 8 + builder.count
-    notes: list[str] = [f"rebuilt: {r.describe()}" for r in check.records]
-    notes += [f"rebuilt after: {p}" for p in check.problems]
+    notes: list[str] = [f"damaged: {r.describe()}" for r in check.records]
+    notes += [f"damaged: {p}" for p in check.problems]
     if check.summary_crc == "mismatch":
-        notes.append("rebuilt: the summary (its CRC failed)")
+        notes.append("damaged: the summary (its CRC fails); rebuilt")
+    lost_metadata = False
     head = _read_record(data, 8)
     try:
         header = parse(Header, head[1]) if head is not None and head[0] == 0x01 else None
     except Exception:  # the mcap parser's errors have no common base
         header = None
     (header or Header(profile="ros2", library="lar bag repair")).write(builder)
-    chunk_len = _indexed_chunks(sfile) if check.summary_crc != "mismatch" else {}
+    indexed = _indexed_chunks(sfile) if check.summary_crc != "mismatch" else {}
+    chunk_len = {at: ci.chunk_length for at, ci in indexed.items()}
     resync = sorted({*check.chunk_offsets, *chunk_len, *_indexed_metadata(sfile, check)})
     last: _ChunkScan | None = None
     pos = 8
@@ -480,13 +487,21 @@ def _rebuild_mcap(sfile: Path, check: McapCheck) -> tuple[str, ...]:
                 record = parse({0x03: Schema, 0x04: Channel}[opcode], content)
                 (scan.schemas if opcode == 0x03 else scan.channels)[record.id] = record
                 record.write(builder)
-            elif opcode == 0x06:
-                try:
-                    last = _scan_chunk(content, at, 0, scan)
-                except Exception:  # whole frame, bad content (CRC): kept as it is
-                    last = _damaged_chunk(content, at, 0)
+            elif opcode == 0x06 or pos in indexed:
+                sound = _sound_chunk(content, at, indexed.get(pos), scan)
+                if sound is None:  # whole frame, bad content (CRC): kept as it is
+                    ci = indexed.get(pos)
+                    try:
+                        last = _damaged_chunk(content, at, 0)
+                    except struct.error:  # its header is hit too: the summary's figures
+                        if ci is None:
+                            raise
+                        last = _ChunkScan(at, 0, ci.message_start_time, ci.message_end_time,
+                                          ci.compression, ci.compressed_size,
+                                          ci.uncompressed_size, {}, damaged=True)
                     builder.write(bytes(data[pos:end]))
                 else:
+                    content, last = sound
                     chunk = parse(Chunk, content)
                     times = [t for e in last.index.values() for t, _ in e]
                     chunk.message_start_time = min(times, default=0)
@@ -524,9 +539,12 @@ def _rebuild_mcap(sfile: Path, check: McapCheck) -> tuple[str, ...]:
             else:
                 raise ValueError(f"opcode 0x{opcode:02x} is no record lar keeps")
         except Exception as exc:  # the mcap parser's errors have no common base
+            lost_metadata = lost_metadata or opcode == 0x0C
             notes.append(f"dropped: record 0x{opcode:02x} at bytes {pos}-{end} "
                          f"({str(exc) or type(exc).__name__})")
         pos = end
+    if lost_metadata and folder is not None:
+        notes += _restore_metadata(builder, scan, folder)
     if len(scan.chunks) < check.chunks:
         raise BagCorruptError(
             f"bag file {sfile}: {check.chunks - len(scan.chunks)} of its {check.chunks} chunks "
@@ -543,8 +561,65 @@ def _rebuild_mcap(sfile: Path, check: McapCheck) -> tuple[str, ...]:
     return tuple(notes)
 
 
-def _indexed_chunks(sfile: Path) -> dict[int, int]:
-    """File offset → record length [B] of every chunk the summary indexes ({} if none)."""
+def _restore_metadata(builder: Any, scan: _McapScan, folder: Path) -> list[str]:
+    """Write the Metadata records named in ``metadata.yaml``'s ``custom_data``
+    (``<name>.<key>`` entries) that the file no longer holds; return what was restored."""
+    from mcap.records import Metadata
+
+    meta = folder / "metadata.yaml"
+    try:
+        doc = yaml.safe_load(meta.read_text()) if meta.is_file() else None
+    except (OSError, yaml.YAMLError):
+        return []
+    custom = ((doc or {}).get("rosbag2_bagfile_information") or {}).get("custom_data") or {}
+    have = {name for _, _, name in scan.metadata}
+    records: dict[str, dict[str, str]] = {}
+    for key, value in custom.items():
+        name, dot, sub = str(key).partition(".")
+        if dot and name not in have:
+            records.setdefault(name, {})[sub] = str(value)
+    out = []
+    for name, values in records.items():
+        at = 8 + builder.count
+        Metadata(name=name, metadata=values).write(builder)
+        scan.metadata.append((at, 8 + builder.count - at, name))
+        out.append(f"restored: metadata {name!r} ({len(values)} entries) from metadata.yaml")
+    return out
+
+
+def _sound_chunk(content: memoryview, at: int, index: Any,
+                 scan: _McapScan) -> tuple[memoryview, _ChunkScan] | None:
+    """(content, scan) of a chunk record that decodes and passes its CRC, None if not.
+
+    A chunk whose header fails is tried again with the compression and sizes of the
+    summary's chunk index ``index`` (its CRC from the header, which must be written).
+    """
+    from mcap.data_stream import RecordBuilder
+    from mcap.records import Chunk
+
+    try:
+        return content, _scan_chunk(content, at, 0, scan)
+    except Exception:  # the mcap parser's errors have no common base
+        pass
+    if index is None or len(content) < 28:
+        return None
+    (crc,) = struct.unpack_from("<I", content, 24)
+    start = 32 + len(index.compression.encode()) + 8
+    if crc == 0 or start + index.compressed_size != len(content):
+        return None
+    builder = RecordBuilder()
+    Chunk(message_start_time=0, message_end_time=0, uncompressed_size=index.uncompressed_size,
+          uncompressed_crc=crc, compression=index.compression,
+          data=bytes(content[start:])).write(builder)
+    fixed = memoryview(builder.end())[9:]
+    try:
+        return fixed, _scan_chunk(fixed, at, 0, scan)
+    except Exception:  # the mcap parser's errors have no common base
+        return None
+
+
+def _indexed_chunks(sfile: Path) -> dict[int, Any]:
+    """File offset → ChunkIndex record of every chunk the summary indexes ({} if none)."""
     from mcap.reader import make_reader
 
     try:
@@ -554,7 +629,7 @@ def _indexed_chunks(sfile: Path) -> dict[int, int]:
         return {}
     if summary is None:
         return {}
-    return {ci.chunk_start_offset: ci.chunk_length for ci in summary.chunk_indexes}
+    return {ci.chunk_start_offset: ci for ci in summary.chunk_indexes}
 
 
 def _indexed_metadata(sfile: Path, check: McapCheck) -> list[int]:

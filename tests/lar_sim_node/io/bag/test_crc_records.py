@@ -24,9 +24,12 @@ def lar(*argv: str) -> subprocess.CompletedProcess[str]:
                           capture_output=True, text=True, timeout=120)
 
 
+PROVENANCE = {"scenario": "symmetric", "seed": "7", "note": "x" * 300}
+
+
 def write_bag(path: Path, n: int = 12) -> None:
-    """n chunks of 20 messages on two topics (a chunk per flush)."""
-    with BagWriter(path, flush_period_s=3600.0) as w:
+    """n chunks of 20 messages on two topics (a chunk per flush), with a Metadata record."""
+    with BagWriter(path, flush_period_s=3600.0, metadata={"lar_test": PROVENANCE}) as w:
         for i in range(n):
             for k in range(10):
                 t = 1_000_000_000 + i * 10_000_000 + k * 1000
@@ -85,7 +88,7 @@ def test_damaged_message_index_is_named_and_repair_rebuilds_it(tmp_path: Path) -
 
     r = lar("bag", "repair", str(bag))
     assert r.returncode == 0, r.stderr
-    assert "rebuilt: message index of channel 2 (/lar/b) after chunk 7" in r.stdout
+    assert "damaged: message index of channel 2 (/lar/b) after chunk 7" in r.stdout
     assert "rebuilt the MCAP file from its readable chunks" in r.stdout
     assert "240 messages readable" in r.stdout and "healthy" not in r.stdout
     r = lar("bag", "info", "--check", str(bag))
@@ -117,6 +120,50 @@ def test_broken_record_frame_is_skipped_to_the_next_chunk(tmp_path: Path) -> Non
     assert check_mcap(sfile).ok
     assert [(m.topic, m.t_ns, m.data) for m in read_messages(bag)] == before
     assert data_section(sfile) == pristine
+
+
+def test_damaged_chunk_header_is_read_with_the_summary_and_rebuilt(tmp_path: Path) -> None:
+    """The uncompressed size in a chunk's header is hit (the CRC covers only the data):
+    the chunk, read with the summary's chunk index, decodes and passes its CRC, so its
+    header is what is named, no message is lost, and the repair writes the header anew."""
+    from mcap.reader import make_reader
+
+    bag = tmp_path / "b"
+    write_bag(bag)
+    sfile = bag / "b.mcap"
+    pristine = data_section(sfile)
+    before = [(m.topic, m.t_ns, m.data) for m in read_messages(bag)]
+    with sfile.open("rb") as fh:
+        at = make_reader(fh).get_summary().chunk_indexes[5].chunk_start_offset
+    flip(sfile, at + 9 + 16, 8)  # uncompressed_size
+    check = check_mcap(sfile)
+    assert not check.damaged and check.messages_lost.startswith("none")
+    assert [(r.what, r.offset) for r in check.records] == [("header of chunk 5", at)]
+    assert "decodes and passes its CRC" in check.records[0].reason
+    r = lar("bag", "repair", str(bag))
+    assert r.returncode == 0, r.stderr
+    assert check_mcap(sfile).ok and data_section(sfile) == pristine
+    assert [(m.topic, m.t_ns, m.data) for m in read_messages(bag)] == before
+
+
+def test_unparsable_metadata_record_is_restored_from_metadata_yaml(tmp_path: Path) -> None:
+    from lar_sim_node.io.bag.mcap_meta import read_metadata
+
+    bag = tmp_path / "b"
+    write_bag(bag)
+    sfile = bag / "b.mcap"
+    data = sfile.read_bytes()
+    at = data.index(b"x" * 300) + 100  # inside the record's value: no longer UTF-8
+    flip(sfile, at, 8)
+    check = check_mcap(sfile)
+    assert [r.what for r in check.records] == ["metadata record"]
+    assert check.records[0].offset < at < check.records[0].end
+    r = lar("bag", "repair", str(bag))
+    assert r.returncode == 0, r.stderr
+    assert "restored: metadata 'lar_test' (3 entries) from metadata.yaml" in r.stdout
+    assert check_mcap(sfile).ok
+    assert read_metadata(sfile)["lar_test"] == PROVENANCE
+    assert len(list(read_messages(bag))) == 240
 
 
 def test_repair_of_a_bare_damaged_mcap_file(tmp_path: Path) -> None:
