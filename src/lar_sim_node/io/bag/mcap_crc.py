@@ -476,6 +476,8 @@ def _message_index_damage(data: memoryview, body: int, end: int,
         return None  # the chunk itself is damaged (reported as such): nothing to compare
     entries = [struct.unpack_from("<QQ", data, body + 6 + 16 * k) for k in range(n // 16)]
     want = dec.index.get(cid, [])
+    if not want and not entries:
+        return None  # an empty index (some writers write one per channel)
     if not want:
         return f"chunk {i} holds no message of channel {cid}"
     if sorted(entries) == sorted(want):
