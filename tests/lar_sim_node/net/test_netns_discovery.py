@@ -1,0 +1,147 @@
+"""Real rclpy processes in separate network namespaces (hosts on a private switch, see
+``netns_hosts``) find each other over Fast DDS: by multicast discovery, and by static
+peers on a switch that drops multicast. No packet of theirs leaves on a real interface.
+
+How "no packet left" is checked: the namespaces have no route out (checked when they are
+built, and here by the kernel's own answer for an outside address), and a packet socket in
+the machine's namespace (``Sniffer``) watches every real interface for the whole test:
+not one RTPS frame, nor one frame from or to 198.18.0.0/15, may show up there. The same
+sniffer on the switch's ports must see the RTPS traffic (else it could be blind). The
+kernel's ``tx_packets`` of the real interfaces are reported too, but not asserted: the
+machine's unrelated traffic moves them, and the traffic of the test is accounted for by
+the frames the sniffer classified.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from pathlib import Path
+
+import pytest
+from netns_hosts import NetnsHosts, Sniffer, real_tx_packets, remove_stale
+
+pytestmark = pytest.mark.ros
+
+PUBSUB = str(Path(__file__).with_name("pubsub.py"))
+DOMAIN = "62"
+
+
+def _env(**ros: str) -> dict[str, str]:
+    env = {k: v for k, v in os.environ.items() if not k.startswith("ROS_")}
+    env.update(ROS_DOMAIN_ID=DOMAIN, RMW_IMPLEMENTATION="rmw_fastrtps_cpp", **ros)
+    return env
+
+
+@contextmanager
+def _no_leak(net: NetnsHosts, seconds: float) -> Iterator[dict[str, object]]:
+    """Watch the real interfaces (and, as the sniffer's own check, the switch) while the
+    body runs; assert afterwards that nothing of the test's showed up on a real one."""
+    real = Sniffer().start()
+    before = real_tx_packets()
+    switch = net.sniff(seconds)
+    seen: dict[str, object] = {}
+    yield seen
+    after = real_tx_packets()
+    counts = real.stop()
+    switch.send_signal(signal.SIGINT)  # it prints what it counted and ends
+    sw = json.loads(switch.communicate(timeout=seconds + 30)[0] or b"{}")
+    seen.update(real=counts, switch=sw,
+                real_tx_delta={k: after[k] - before.get(k, 0) for k in after})
+    print(json.dumps(seen))
+    assert counts.get("out_rtps", 0) == counts.get("in_rtps", 0) == 0, counts
+    assert counts.get("out_harness_addr", 0) == counts.get("in_harness_addr", 0) == 0, counts
+    assert sw.get("in_rtps", 0) > 0, f"the sniffer saw no RTPS on the switch itself: {sw}"
+
+
+def test_hosts_are_isolated_and_removed(netns: Callable[..., NetnsHosts]) -> None:
+    """Each host has its address, no way out, reaches the others; teardown removes all."""
+    net = netns(3)
+    names = [h.ns for h in net.hosts] + [net.switch]
+    listed = subprocess.run(["ip", "netns", "list"], capture_output=True, text=True).stdout
+    assert all(n in listed for n in names)
+    a = net.run("a", ["ip", "-4", "-o", "addr", "show", "dev", "lar0"]).stdout
+    assert "198.18.0.1/24" in a
+    out = net.run("a", ["ip", "route", "get", "192.0.2.1"])  # any address outside
+    assert out.returncode != 0 and "unreachable" in out.stderr.lower(), out
+    assert "default" not in net.run("a", ["ip", "route", "show", "table", "all"]).stdout
+    assert net.reachable("a", "c") and net.reachable("c", "b")
+    assert net.run("b", ["getent", "hosts", "host-c"]).stdout.split()[0] == "198.18.0.3"
+    assert not any(n.startswith(("lar0", "p-")) for n in os.listdir("/sys/class/net"))
+    net.close()
+    listed = subprocess.run(["ip", "netns", "list"], capture_output=True, text=True).stdout
+    assert not any(n in listed for n in names)
+    assert not any(Path("/etc/netns", n).exists() for n in names)
+
+
+def test_link_down_and_up(netns: Callable[..., NetnsHosts]) -> None:
+    """Unplugging a host's cable cuts it off from the others until it is plugged back."""
+    net = netns(2)
+    assert net.reachable("a", "b")
+    net.set_link("b", up=False)
+    assert not net.reachable("a", "b", timeout=1.0)
+    net.set_link("b", up=True)
+    assert net.reachable("a", "b", timeout=5.0)
+
+
+def test_stale_namespaces_of_a_dead_run_are_removed(netns_ok: None) -> None:
+    """A namespace of a crashed run (its pid dead) goes; one of a live pid stays."""
+    dead = subprocess.Popen(["true"])
+    dead.wait()
+    stale, live = f"lar-{dead.pid}-0-a", f"lar-{os.getpid()}-999-a"
+    for name in (stale, live):
+        subprocess.run(["ip", "netns", "add", name], check=True)
+    Path("/etc/netns", stale).mkdir(parents=True, exist_ok=True)
+    try:
+        gone = remove_stale()
+        listed = subprocess.run(["ip", "netns", "list"], capture_output=True, text=True).stdout
+        assert stale in gone and stale not in listed and not Path("/etc/netns", stale).exists()
+        assert live in listed
+    finally:
+        for name in (stale, live):
+            subprocess.run(["ip", "netns", "delete", name], capture_output=True)
+
+
+def _pubsub(net: NetnsHosts, pub_env: dict[str, str],
+            subs: dict[str, dict[str, str]], want: int, wait_s: float) -> dict[str, dict]:
+    """A talker on host a, a listener on each host of ``subs``; their JSON lines."""
+    listeners = {h: net.popen(h, [sys.executable, PUBSUB, "sub", str(want), str(wait_s)],
+                              env=e, stdout=subprocess.PIPE) for h, e in subs.items()}
+    talker = net.popen("a", [sys.executable, PUBSUB, "pub", str(wait_s + 5)], env=pub_env,
+                       stdout=subprocess.PIPE)
+    out = {h: json.loads(p.communicate(timeout=wait_s + 60)[0]) for h, p in listeners.items()}
+    talker.terminate()
+    talker.wait(timeout=30)
+    return out
+
+
+def test_multicast_discovery_across_hosts(netns: Callable[..., NetnsHosts]) -> None:
+    """SUBNET discovery (multicast) between two hosts: the messages arrive."""
+    net = netns(2, multicast=True)
+    env = _env(ROS_AUTOMATIC_DISCOVERY_RANGE="SUBNET")
+    with _no_leak(net, 45.0) as seen:
+        got = _pubsub(net, env, {"b": env}, want=40, wait_s=30.0)
+        seen["ports"] = net.port_counters()
+    assert got["b"]["received"] == 40, got
+    assert seen["switch"].get("out_dds_multicast", 0) > 0  # type: ignore[attr-defined]
+
+
+def test_static_peers_without_multicast(netns: Callable[..., NetnsHosts]) -> None:
+    """A switch that drops multicast: a and b, each naming the other as static peer
+    (b by hostname), talk; c, with no peers and named by nobody, hears nothing."""
+    net = netns(3, multicast=False)
+    a, b = net.host("a"), net.host("b")
+    subnet = {"ROS_AUTOMATIC_DISCOVERY_RANGE": "SUBNET"}
+    with _no_leak(net, 45.0) as seen:
+        got = _pubsub(net, _env(**subnet, ROS_STATIC_PEERS=b.ip),
+                      {"b": _env(**subnet, ROS_STATIC_PEERS=a.hostname), "c": _env(**subnet)},
+                      want=40, wait_s=20.0)
+    assert got["b"]["received"] == 40, got
+    assert got["c"]["received"] == 0, got
+    sw = seen["switch"]
+    assert sw.get("in_dds_multicast", 0) > 0 and sw.get("out_dds_multicast", 0) == 0, sw  # type: ignore[attr-defined]
