@@ -57,12 +57,12 @@ import sys
 import threading
 import time
 import uuid
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
-__all__ = ["PREFIX", "Host", "NetnsHosts", "Sniffer", "netns_unavailable", "real_tx_packets",
-           "remove_stale"]
+__all__ = ["PREFIX", "Host", "NetnsHosts", "Sniffer", "netns_unavailable", "no_leak",
+           "real_tx_packets", "remove_stale"]
 
 PREFIX = "lar-"
 """Every namespace of this harness is ``lar-<pid>-<k>-<suffix>``."""
@@ -323,7 +323,7 @@ _DDS_MULTICAST = ipaddress.ip_address("239.255.0.1")
 def classify(frame: bytes) -> set[str]:
     """What an Ethernet frame is, of what the harness watches for: ``"ipv4"``, ``"rtps"``
     (UDP whose payload starts with ``RTPS``), ``"harness_addr"`` (from or to
-    198.18.0.0/15), ``"dds_multicast"`` (to 239.255.0.1)."""
+    198.18.0.0/15), ``"dds_multicast"`` (to 239.255.0.1), ``"rtps_to_<address>"``."""
     kinds: set[str] = set()
     if len(frame) < 34 or frame[12:14] != b"\x08\x00":
         return kinds
@@ -337,14 +337,24 @@ def classify(frame: bytes) -> set[str]:
         kinds.add("dds_multicast")
     udp = 14 + ihl
     if proto == 17 and frame[udp + 8: udp + 12] == b"RTPS":
-        kinds.add("rtps")
+        kinds.update(("rtps", f"rtps_to_{dst}"))
     return kinds
+
+
+def rtps_sender(frame: bytes) -> tuple[str, str] | None:
+    """``(destination address, sender's GUID prefix in hex)`` of an RTPS frame, else None.
+    The GUID prefix names the sending DDS participant (one per ROS process)."""
+    if "rtps" not in classify(frame):
+        return None
+    udp = 14 + (frame[14] & 0x0F) * 4
+    return str(ipaddress.ip_address(frame[30:34])), frame[udp + 16: udp + 28].hex()
 
 
 class Sniffer:
     """Count frames on the interfaces of this namespace (all but ``lo``, or ``ifaces``)
     from :meth:`start` to :meth:`stop`: per kind (:func:`classify`) and direction
-    (``"out_rtps"``), and the same per interface (``"eth0:out_rtps"``).
+    (``"out_rtps"``), and the same per interface (``"eth0:out_rtps"``); and
+    ``"senders_to_<address>"``: how many distinct DDS participants sent RTPS there.
 
     An ``AF_PACKET`` socket sees every frame the kernel sends or receives on an
     interface, unrelated traffic included: what a test asserts is that none of it is
@@ -353,6 +363,7 @@ class Sniffer:
     def __init__(self, ifaces: Sequence[str] | None = None) -> None:
         self.ifaces = set(ifaces) if ifaces else None
         self.counts: dict[str, int] = {}
+        self._senders: dict[str, set[str]] = {}
         self._sock = socket.socket(socket.AF_PACKET, socket.SOCK_RAW,
                                    socket.htons(_ETH_P_ALL))
         self._stop = threading.Event()
@@ -372,6 +383,8 @@ class Sniffer:
             if iface == "lo" or (self.ifaces is not None and iface not in self.ifaces):
                 continue
             way = "out" if pkttype == _PACKET_OUTGOING else "in"
+            if (sender := rtps_sender(frame)) is not None:
+                self._senders.setdefault(sender[0], set()).add(sender[1])
             for kind in ("frames", *classify(frame)):
                 for key in (f"{way}_{kind}", f"{iface}:{way}_{kind}"):
                     self.counts[key] = self.counts.get(key, 0) + 1
@@ -380,7 +393,37 @@ class Sniffer:
         self._stop.set()
         self._thread.join(timeout=5)
         self._sock.close()
-        return dict(self.counts)
+        return {**self.counts,
+                **{f"senders_to_{dst}": len(g) for dst, g in self._senders.items()}}
+
+
+@contextlib.contextmanager
+def no_leak(net: NetnsHosts) -> Iterator[dict[str, object]]:
+    """Watch the machine's real interfaces (:class:`Sniffer`, :func:`real_tx_packets`)
+    and the switch's ports (:meth:`NetnsHosts.sniff`) while the body runs; then assert
+    that not one RTPS frame nor one frame from or to 198.18.0.0/15 showed up on a real
+    interface, and that the switch did carry RTPS (the sniffer is not blind). The dict
+    yielded gets ``real``, ``switch`` (the counts) and ``real_tx_delta``.
+
+    The kernel's ``tx_packets`` are reported, not asserted: unrelated traffic of the
+    machine moves them; what the sniffer classifies is the honest measure."""
+    real = Sniffer().start()
+    before = real_tx_packets()
+    switch = net.sniff(3600.0)
+    seen: dict[str, object] = {}
+    yield seen
+    after = real_tx_packets()
+    counts = real.stop()
+    switch.send_signal(signal.SIGINT)  # it prints what it counted and ends
+    sw = json.loads(switch.communicate(timeout=60)[0] or b"{}")
+    seen.update(real=counts, switch=sw,
+                real_tx_delta={k: after[k] - before.get(k, 0) for k in after})
+    print(json.dumps(seen))
+    for way in ("out", "in"):
+        for kind in ("rtps", "harness_addr"):
+            key = f"{way}_{kind}"
+            assert counts.get(key, 0) == 0, f"{key} on a real interface: {counts}"
+    assert sw.get("in_rtps", 0) > 0, f"the sniffer saw no RTPS on the switch itself: {sw}"
 
 
 def _main(argv: list[str]) -> int:

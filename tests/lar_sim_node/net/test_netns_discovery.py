@@ -16,15 +16,13 @@ from __future__ import annotations
 
 import json
 import os
-import signal
 import subprocess
 import sys
-from collections.abc import Callable, Iterator
-from contextlib import contextmanager
+from collections.abc import Callable
 from pathlib import Path
 
 import pytest
-from netns_hosts import NetnsHosts, Sniffer, real_tx_packets, remove_stale
+from netns_hosts import NetnsHosts, no_leak, remove_stale
 
 pytestmark = pytest.mark.ros
 
@@ -36,27 +34,6 @@ def _env(**ros: str) -> dict[str, str]:
     env = {k: v for k, v in os.environ.items() if not k.startswith("ROS_")}
     env.update(ROS_DOMAIN_ID=DOMAIN, RMW_IMPLEMENTATION="rmw_fastrtps_cpp", **ros)
     return env
-
-
-@contextmanager
-def _no_leak(net: NetnsHosts, seconds: float) -> Iterator[dict[str, object]]:
-    """Watch the real interfaces (and, as the sniffer's own check, the switch) while the
-    body runs; assert afterwards that nothing of the test's showed up on a real one."""
-    real = Sniffer().start()
-    before = real_tx_packets()
-    switch = net.sniff(seconds)
-    seen: dict[str, object] = {}
-    yield seen
-    after = real_tx_packets()
-    counts = real.stop()
-    switch.send_signal(signal.SIGINT)  # it prints what it counted and ends
-    sw = json.loads(switch.communicate(timeout=seconds + 30)[0] or b"{}")
-    seen.update(real=counts, switch=sw,
-                real_tx_delta={k: after[k] - before.get(k, 0) for k in after})
-    print(json.dumps(seen))
-    assert counts.get("out_rtps", 0) == counts.get("in_rtps", 0) == 0, counts
-    assert counts.get("out_harness_addr", 0) == counts.get("in_harness_addr", 0) == 0, counts
-    assert sw.get("in_rtps", 0) > 0, f"the sniffer saw no RTPS on the switch itself: {sw}"
 
 
 def test_hosts_are_isolated_and_removed(netns: Callable[..., NetnsHosts]) -> None:
@@ -124,7 +101,7 @@ def test_multicast_discovery_across_hosts(netns: Callable[..., NetnsHosts]) -> N
     """SUBNET discovery (multicast) between two hosts: the messages arrive."""
     net = netns(2, multicast=True)
     env = _env(ROS_AUTOMATIC_DISCOVERY_RANGE="SUBNET")
-    with _no_leak(net, 45.0) as seen:
+    with no_leak(net) as seen:
         got = _pubsub(net, env, {"b": env}, want=40, wait_s=30.0)
         seen["ports"] = net.port_counters()
     assert got["b"]["received"] == 40, got
@@ -137,7 +114,7 @@ def test_static_peers_without_multicast(netns: Callable[..., NetnsHosts]) -> Non
     net = netns(3, multicast=False)
     a, b = net.host("a"), net.host("b")
     subnet = {"ROS_AUTOMATIC_DISCOVERY_RANGE": "SUBNET"}
-    with _no_leak(net, 45.0) as seen:
+    with no_leak(net) as seen:
         got = _pubsub(net, _env(**subnet, ROS_STATIC_PEERS=b.ip),
                       {"b": _env(**subnet, ROS_STATIC_PEERS=a.hostname), "c": _env(**subnet)},
                       want=40, wait_s=20.0)
