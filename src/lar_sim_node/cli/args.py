@@ -47,6 +47,7 @@ __all__ = [
     "add_scenario_arguments",
     "check_control_rate",
     "check_domain",
+    "check_peers",
     "check_run_window",
     "controller_name",
     "domain_id",
@@ -54,6 +55,7 @@ __all__ = [
     "int_in",
     "nonnegative_float",
     "nonnegative_int",
+    "peer_hosts",
     "positive_float",
     "positive_int",
     "positive_seconds",
@@ -213,6 +215,34 @@ def domain_id(text: str) -> int:
             f"must be in {lo}..{hi} (the ROS domain ids whose DDS ports stay clear of the "
             f"system's ephemeral ports), got {value}")
     return value
+
+
+def peer_hosts(text: str) -> tuple[str, ...]:
+    """``--peers HOST[,HOST...]``: IPv4 addresses or hostnames, comma-separated (a
+    semicolon, as in ``ROS_STATIC_PEERS``, also separates)."""
+    from lar_sim_node.ros.env import parse_peers
+
+    try:
+        return parse_peers(text)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(f"must be IPv4 addresses or hostnames separated "
+                                         f"by commas: {exc}") from None
+
+
+def check_peers(peers: tuple[str, ...] | None, network: bool) -> None:
+    """Refuse ``--peers`` without ``--network``.
+
+    Raises
+    ------
+    LarConfigError
+        ``"--peers needs --network ..."``.
+    """
+    if peers and not network:
+        from lar_sim_node.errors import LarConfigError
+
+        raise LarConfigError("--peers needs --network: static peers are for a graph on the "
+                             "network (without --network every process stays on loopback); "
+                             "add --network")
 
 
 def check_domain(value: int | None, network: bool = False) -> None:

@@ -16,12 +16,14 @@ from lar_sim_node.cli.args import (
     add_output_arguments,
     add_scenario_arguments,
     check_domain,
+    check_peers,
     check_run_window,
     domain_id,
     float_in,
     int_in,
     nonnegative_float,
     nonnegative_int,
+    peer_hosts,
     positive_seconds,
     run_controller,
     run_seed,
@@ -69,7 +71,13 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
                         "the graph claims it alone: exit 2 when another graph or a foreign "
                         "ROS node is on it")
     p.add_argument("--network", action="store_true",
-                   help="do not force LOCALHOST discovery (a real network setup)")
+                   help="do not force LOCALHOST discovery (a real network setup): "
+                        "multicast discovery by default, see --peers")
+    p.add_argument("--peers", type=peer_hosts, default=None, metavar="HOST[,HOST...]",
+                   help="with --network: the other hosts (IPv4 addresses or hostnames) as "
+                        "static discovery peers of every process (ROS_STATIC_PEERS; discovery "
+                        "range SUBNET unless ROS_AUTOMATIC_DISCOVERY_RANGE is set), for "
+                        "networks that do not carry multicast")
     p.add_argument("--stall-timeout", type=stall_seconds, default=60.0, metavar="S",
                    help="end the run as stalled (exit 1, naming the nodes that look stuck) "
                         "when the sim time has not advanced for S wall seconds after the "
@@ -114,6 +122,7 @@ def run(args: argparse.Namespace) -> int:
     from lar_sim_node.launch import LaunchOptions, launch, node_command, prepare
 
     check_domain(args.domain_id, args.network)
+    check_peers(args.peers, args.network)
     sc = scenario_from_args(args)  # every value checked before a process starts
     check_run_window(sc, sc.simulation.duration if args.duration is None else args.duration)
     if args.run_dir is not None:
@@ -128,7 +137,8 @@ def run(args: argparse.Namespace) -> int:
         scenario=str(scenario), overrides=tuple(args.overrides or ()),
         clock=ClockMode(args.clock), controller=args.controller, duration=args.duration,
         seed=args.seed, run_dir=args.run_dir, record=args.record, domain_id=args.domain_id,
-        network=args.network, grace_s=args.grace, rt_priority=args.rt_priority,
+        network=args.network, peers=args.peers or (), grace_s=args.grace,
+        rt_priority=args.rt_priority,
         respawn=args.respawn, gps_latency=args.gps_latency, by_hand=args.dry_run,
         progress=progress, controller_timeout_s=args.controller_timeout,
         stall_timeout_s=args.stall_timeout,

@@ -281,10 +281,13 @@ def _watch(plan: Plan, graph: LauncherNode, children: Children,
 def _open_graph(plan: Plan, domain: int | None) -> tuple[dict[str, str], LauncherNode]:
     """The graph's environment on ``domain`` and the launcher node on it."""
     opts = plan.options
-    env = graph_env(domain, network=opts.network)
-    for key in ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE", "RMW_IMPLEMENTATION"):
+    env = graph_env(domain, network=opts.network, peers=opts.peers)
+    for key in ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE", "ROS_STATIC_PEERS",
+                "RMW_IMPLEMENTATION"):
         if key in env:
             os.environ[key] = env[key]
+        else:  # the launcher node discovers as its children do
+            os.environ.pop(key, None)
     progress = opts.progress
     graph = LauncherNode(env, None if progress is None
                          else (lambda t: progress(t, plan.duration)), graph_id=plan.graph_id)

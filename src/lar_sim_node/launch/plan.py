@@ -70,6 +70,9 @@ class LaunchOptions:
     record : Path | None  Bag folder: also start the recorder node.
     domain_id : int | None  ``ROS_DOMAIN_ID`` (default: fresh).
     network : bool  Leave discovery to the user's environment (no LOCALHOST).
+    peers : tuple[str, ...]  With ``network``: static peers (``ROS_STATIC_PEERS``, IPv4
+        addresses or hostnames) of every process; discovery range SUBNET unless the
+        environment sets one.
     ready_timeout_s : float  Wall time allowed for the handshake [s].
     controller_timeout_s : float  With ``external``: wall time allowed for the handshake
         (the user's node included) [s].
@@ -107,6 +110,7 @@ class LaunchOptions:
     record: Path | None = None
     domain_id: int | None = None
     network: bool = False
+    peers: tuple[str, ...] = ()
     ready_timeout_s: float = 180.0
     controller_timeout_s: float = 120.0
     grace_s: float = 3.0
@@ -185,6 +189,16 @@ def prepare(opts: LaunchOptions) -> Plan:
                              f"{tm.truth_every * tm.dt:g} s and >= 0, got {opts.gps_latency!r}")
     if not (math.isfinite(opts.grace_s) and opts.grace_s >= 0.0):  # a NaN would never end
         raise LarConfigError(f"grace must be finite and >= 0 s, got {opts.grace_s!r}")
+    if opts.peers:
+        from lar_sim_node.ros.env import parse_peers
+
+        if not opts.network:
+            raise LarConfigError("static peers (--peers) are for a graph on the network: "
+                                 "add --network")
+        try:
+            parse_peers(opts.peers)
+        except ValueError as exc:
+            raise LarConfigError(f"--peers: {exc}") from None
     prio = DEFAULT_PRIORITY if opts.rt_priority is None else int(opts.rt_priority)
     if not 0 <= prio <= 99:
         raise LarConfigError(f"rt priority must be 0 (off) or 1-99, got {prio}")

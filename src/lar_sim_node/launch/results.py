@@ -20,6 +20,7 @@ import numpy as np
 
 from lar_msgs.inbox import ClockMode
 from lar_sim_node.launch.plan import Plan
+from lar_sim_node.ros.env import discovery
 from lar_sim_node.sim.loop import RunResult
 from lar_sim_node.sim.summary import Event, summarize
 
@@ -78,4 +79,5 @@ def graph_summary(plan: Plan, result: RunResult | None, diagnostics: Sequence[Ev
     out["dead_nodes"] = [r for r, _ in dead]
     out["run_dir"] = str(plan.run_dir)
     out["domain_id"] = env.get("ROS_DOMAIN_ID")
+    out["discovery"] = discovery(env)
     return out

@@ -6,11 +6,74 @@ process starts.
 
 from __future__ import annotations
 
+import ipaddress
 import os
 import random
-from collections.abc import Mapping
+import re
+from collections.abc import Mapping, Sequence
 
-__all__ = ["DOMAIN_RANGE", "fresh_domain_id", "graph_env"]
+__all__ = ["DOMAIN_RANGE", "PEERS_ENV", "RANGE_ENV", "discovery", "fresh_domain_id",
+           "graph_env", "parse_peers"]
+
+RANGE_ENV = "ROS_AUTOMATIC_DISCOVERY_RANGE"
+PEERS_ENV = "ROS_STATIC_PEERS"
+"""Semicolon-separated addresses or hostnames that discovery also contacts (unicast),
+whatever the discovery range (except OFF)."""
+
+_LABEL = re.compile(r"^[A-Za-z0-9](?:[A-Za-z0-9-]{0,61}[A-Za-z0-9])?$")
+
+
+def _peer(text: str) -> str:
+    """One peer: an IPv4 address or a hostname (RFC 1123 labels); else ValueError."""
+    if not text:
+        raise ValueError("an empty entry")
+    if re.fullmatch(r"[0-9.]+", text):  # digits and dots: meant as an address
+        try:
+            return str(ipaddress.IPv4Address(text))
+        except ValueError:
+            raise ValueError(f"{text!r} is not an IPv4 address") from None
+    if ":" in text:
+        raise ValueError(f"{text!r}: IPv6 peers are not supported (the graph's DDS "
+                         "transport is UDP over IPv4); give an IPv4 address or a hostname")
+    name = text[:-1] if text.endswith(".") else text
+    if len(name) > 253 or not all(_LABEL.match(label) for label in name.split(".")):
+        raise ValueError(f"{text!r} is neither an IPv4 address nor a valid hostname "
+                         "(letters, digits and '-' in dot-separated labels)")
+    return text
+
+
+def parse_peers(text: str | Sequence[str]) -> tuple[str, ...]:
+    """``"198.18.0.2,host-b"`` (commas or semicolons; or a list) → the peers, checked,
+    in order, each once.
+
+    Raises
+    ------
+    ValueError
+        An empty list, or an entry that is neither an IPv4 address nor a hostname.
+    """
+    items = re.split(r"[,;]", text) if isinstance(text, str) else list(text)
+    peers: list[str] = []
+    for item in items:
+        peer = _peer(item.strip())
+        if peer not in peers:
+            peers.append(peer)
+    if not peers:
+        raise ValueError("no host given")
+    return tuple(peers)
+
+
+def discovery(env: Mapping[str, str]) -> str:
+    """How the processes of ``env`` discover each other, in a few words (the run
+    summary's ``discovery``): ``localhost``, ``multicast``, ``static peers [a, b]``
+    (with SUBNET multicast discovery runs beside them), ``off``, ``system default``."""
+    rng = env.get(RANGE_ENV, "").upper() or "SUBNET"
+    peers = [p for p in env.get(PEERS_ENV, "").split(";") if p.strip()]
+    if rng == "OFF":
+        return "off"
+    if peers:
+        return f"static peers [{', '.join(p.strip() for p in peers)}]"
+    return {"LOCALHOST": "localhost", "SUBNET": "multicast"}.get(rng, rng.lower()
+                                                               .replace("_", " "))
 
 #: Domain ids picked for a fresh graph (Linux-safe range 0-101; 0 is left to users).
 DOMAIN_RANGE = (1, 101)
@@ -38,6 +101,7 @@ def fresh_domain_id(rng: random.Random | None = None) -> int:
 
 
 def graph_env(domain_id: int | None = None, *, network: bool = False,
+              peers: Sequence[str] = (),
               base: Mapping[str, str] | None = None) -> dict[str, str]:
     """Environment for the processes of one graph.
 
@@ -48,8 +112,16 @@ def graph_env(domain_id: int | None = None, *, network: bool = False,
     network : bool
         True only when the user asked for a network setup: then discovery range and
         domain id are left as the user's environment has them.
+    peers : sequence of str
+        With ``network``: ``ROS_STATIC_PEERS`` (:func:`parse_peers`), and the discovery
+        range ``SUBNET`` unless the environment sets one.
     base : mapping, optional
         Environment to start from (default: ``os.environ``).
+
+    Raises
+    ------
+    ValueError
+        ``peers`` without ``network``, or a bad peer.
     """
     env = dict(os.environ if base is None else base)
     env.setdefault("RMW_IMPLEMENTATION", "rmw_fastrtps_cpp")
@@ -57,7 +129,14 @@ def graph_env(domain_id: int | None = None, *, network: bool = False,
     if network:
         if domain_id is not None:
             env["ROS_DOMAIN_ID"] = str(int(domain_id))
+        if peers:
+            env[PEERS_ENV] = ";".join(parse_peers(peers))
+            if not env.get(RANGE_ENV):
+                env[RANGE_ENV] = "SUBNET"
         return env
-    env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+    if peers:
+        raise ValueError("static peers need a network setup (network=True)")
+    env.pop(PEERS_ENV, None)  # the user's peers would take a loopback graph off the host
+    env[RANGE_ENV] = "LOCALHOST"
     env["ROS_DOMAIN_ID"] = str(int(domain_id) if domain_id is not None else fresh_domain_id())
     return env

@@ -126,7 +126,8 @@ def test_bad_set(path: tuple[str, ...], tmp_path: Path,
 RANGED = [(p, a.option_strings[0]) for p, parser in COMMANDS.items() for a in parser._actions
           if a.option_strings and a.type not in (None, Path, cli_args.controller_name,
                                                  cli_args.replay_controller,
-                                                 cli_args.run_controller)]
+                                                 cli_args.run_controller,
+                                                 cli_args.peer_hosts)]  # names, not numbers
 
 
 def test_no_numeric_option_is_unchecked() -> None:

@@ -97,7 +97,8 @@ def _numeric_options() -> list[tuple[tuple[str, ...], str]]:
         for action in parser._actions:
             name = getattr(action.type, "__name__", "")
             if (action.option_strings and action.type not in (None, Path)
-                    and "controller" not in name and (path[0], action.option_strings[0])
+                    and "controller" not in name and name != "peer_hosts"  # host names
+                    and (path[0], action.option_strings[0])
                     not in LATER):
                 out.append((path, action.option_strings[0]))
     return out
