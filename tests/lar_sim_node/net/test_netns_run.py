@@ -1,6 +1,7 @@
-"""A whole ``lar run --network --peers`` inside one network namespace (so that
-``--network`` reaches no real network): it completes, every process of the graph sends
-discovery to the peer, and nothing leaves on a real interface."""
+"""Whole ``lar run --network --peers`` runs inside network namespaces (so that
+``--network`` reaches no real network): on one host it completes and every process of the
+graph sends discovery to the peer; with the controller on a second host it completes with
+the same trajectory; nothing leaves on a real interface."""
 
 from __future__ import annotations
 
@@ -8,15 +9,20 @@ import json
 import os
 import subprocess
 import sys
+import time
 from collections.abc import Callable
 from pathlib import Path
 
+import numpy as np
 import pytest
 from netns_hosts import NetnsHosts, no_leak
+
+from lar_sim_node.sim.chunks import load_histories
 
 pytestmark = pytest.mark.ros
 
 DOMAIN = "63"
+EXAMPLE = Path(__file__).resolve().parents[3] / "examples" / "my_controller.py"
 
 
 def test_lar_run_with_static_peers_in_a_namespace(netns: Callable[..., NetnsHosts],
@@ -41,3 +47,49 @@ def test_lar_run_with_static_peers_in_a_namespace(netns: Callable[..., NetnsHost
     # every participant (4 nodes + the launcher) announced itself to the peer: the
     # peer list reached every process, not just one
     assert seen["switch"][f"senders_to_{peer}"] >= 5, seen  # type: ignore[index]
+
+
+def _run_with_controller_on(net: NetnsHosts, where: str, run_dir: Path,
+                            domain: str) -> tuple[dict, dict[str, object]]:
+    """``lar run calm --controller external`` on host a, ``examples/my_controller.py`` on
+    host ``where``; on different hosts each names the other as its static peer (by
+    hostname), on the same one the controller has the graph's environment."""
+    env = {k: v for k, v in os.environ.items() if not k.startswith("ROS_")}
+    with no_leak(net) as seen:
+        run = net.popen("a", [sys.executable, "-m", "lar_sim_node.cli", "run", "calm",
+                              "--duration", "3", "--network", "--peers", "host-b",
+                              "--controller", "external", "--controller-timeout", "300",
+                              "--domain-id", domain, "--json", "--no-plot",
+                              "--run-dir", str(run_dir)],
+                        env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+        params = run_dir / "params.yaml"
+        while not params.exists() and run.poll() is None:
+            time.sleep(0.1)
+        ctrl = net.popen(where, [sys.executable, str(EXAMPLE), "--ros-args",
+                                 "--params-file", str(params)],
+                         env={**env, "ROS_DOMAIN_ID": domain,
+                              "ROS_AUTOMATIC_DISCOVERY_RANGE": "SUBNET",
+                              "ROS_STATIC_PEERS": "host-b" if where == "a" else "host-a"},
+                         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        out, err = run.communicate(timeout=600)
+        ctrl.terminate()
+        ctrl.wait(timeout=30)
+    assert run.returncode == 0, err.decode()[-3000:]
+    return json.loads(out), seen
+
+
+def test_controller_on_another_host(netns: Callable[..., NetnsHosts], tmp_path: Path) -> None:
+    """The field rig's split: the graph on PC a, the controller on PC b (a switch without
+    multicast, static peers by hostname). Every tick is answered across the switch (no
+    stall warning) and the trajectory is bit for bit that of the same controller on PC a."""
+    net = netns(2, multicast=False)
+    apart, seen = _run_with_controller_on(net, "b", tmp_path / "apart", "66")
+    assert apart["warnings"] == [], apart["warnings"]  # a late tick would warn
+    assert apart["discovery"] == "static peers [host-b]"
+    assert seen["switch"]["senders_to_198.18.0.1"] >= 1  # type: ignore[index]  # b → a
+    together, _ = _run_with_controller_on(net, "a", tmp_path / "together", "67")
+    assert together["warnings"] == [], together["warnings"]
+    h1, h2 = load_histories(tmp_path / "apart"), load_histories(tmp_path / "together")
+    assert h1 is not None and h2 is not None and len(h1["t"]) == 3000
+    for key in h1:
+        np.testing.assert_array_equal(h1[key], h2[key], err_msg=key)
