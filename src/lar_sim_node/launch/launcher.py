@@ -7,7 +7,8 @@ What ``lar run`` does, in order:
 2. :func:`launch` starts every node as its own process
    (:class:`~lar_sim_node.launch.processes.Children`) with
    ``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST`` and a ``ROS_DOMAIN_ID`` of its own (unless
-   a network setup is asked for), one log per node in the run folder; waits until every
+   a network setup is asked for: then the environment's discovery settings, plus
+   ``ROS_STATIC_PEERS`` from ``peers``), one log per node in the run folder; waits until every
    node has published its role on ``/lar/graph/ready``; publishes ``/lar/graph/start``
    (:class:`~lar_sim_node.launch.handshake.LauncherNode`); watches ``/diagnostics`` and
    the children. With ``--controller external`` no controller process is started: the
