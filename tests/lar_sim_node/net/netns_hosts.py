@@ -52,6 +52,7 @@ import select
 import shutil
 import signal
 import socket
+import struct
 import subprocess
 import sys
 import threading
@@ -128,6 +129,17 @@ def netns_unavailable() -> str | None:
         return f"cannot create a network namespace: {out.stderr.strip() or 'refused'}"
     _delete_ns(probe)
     return None
+
+
+def _stop(proc: subprocess.Popen[bytes]) -> None:
+    """SIGINT, wait, SIGTERM, wait, SIGKILL (as ``ros2 launch`` stops a node)."""
+    for sig, wait in ((signal.SIGINT, 3.0), (signal.SIGTERM, 2.0), (signal.SIGKILL, 2.0)):
+        if proc.poll() is not None:
+            return
+        with contextlib.suppress(ProcessLookupError):
+            proc.send_signal(sig)
+        with contextlib.suppress(subprocess.TimeoutExpired):
+            proc.wait(timeout=wait)
 
 
 @dataclass(frozen=True)
@@ -224,10 +236,8 @@ class NetnsHosts:
 
     def close(self) -> None:
         """Stop everything started inside, delete the namespaces and their files."""
-        from lar_sim_node.launch.processes import stop_process
-
         for p in self.procs:
-            stop_process(p, sigint_s=3.0, sigterm_s=2.0)
+            _stop(p)
         for ns in self._namespaces():  # whatever our processes left behind in there
             out = subprocess.run(["ip", "netns", "pids", ns], capture_output=True,
                                  text=True, timeout=30)
@@ -316,6 +326,7 @@ def real_tx_packets() -> dict[str, int]:
 
 
 _ETH_P_ALL = 0x0003
+_SOL_PACKET, _PACKET_STATISTICS = 263, 6  # <linux/if_packet.h>: struct tpacket_stats
 _PACKET_OUTGOING = 4
 _DDS_MULTICAST = ipaddress.ip_address("239.255.0.1")
 
@@ -351,21 +362,33 @@ def rtps_sender(frame: bytes) -> tuple[str, str] | None:
 
 
 class Sniffer:
-    """Count frames on the interfaces of this namespace (all but ``lo``, or ``ifaces``)
-    from :meth:`start` to :meth:`stop`: per kind (:func:`classify`) and direction
-    (``"out_rtps"``), and the same per interface (``"eth0:out_rtps"``); and
+    """Count frames on the interfaces of this namespace (all but ``lo`` present at the
+    start, or ``ifaces``) from :meth:`start` to :meth:`stop`: per kind (:func:`classify`)
+    and direction (``"out_rtps"``), and the same per interface (``"eth0:out_rtps"``); and
     ``"senders_to_<address>"``: how many distinct DDS participants sent RTPS there.
 
-    An ``AF_PACKET`` socket sees every frame the kernel sends or receives on an
-    interface, unrelated traffic included: what a test asserts is that none of it is
-    RTPS or harness-addressed."""
+    One ``AF_PACKET`` socket per interface (bound to it: the loopback traffic of
+    everything else on the machine never reaches the sniffer) sees every frame the kernel
+    sends or receives there, unrelated traffic included: what a test asserts is that none
+    of it is RTPS or harness-addressed, and that the kernel dropped none before the
+    sniffer read it (``"dropped"``)."""
 
     def __init__(self, ifaces: Sequence[str] | None = None) -> None:
-        self.ifaces = set(ifaces) if ifaces else None
+        names = list(ifaces) if ifaces else sorted(
+            n for n in os.listdir("/sys/class/net") if n != "lo")
         self.counts: dict[str, int] = {}
         self._senders: dict[str, set[str]] = {}
-        self._sock = socket.socket(socket.AF_PACKET, socket.SOCK_RAW,
-                                   socket.htons(_ETH_P_ALL))
+        self._socks: dict[socket.socket, str] = {}
+        try:
+            for name in names:
+                sock = socket.socket(socket.AF_PACKET, socket.SOCK_RAW,
+                                     socket.htons(_ETH_P_ALL))
+                self._socks[sock] = name
+                sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 4 << 20)
+                sock.bind((name, _ETH_P_ALL))
+        except BaseException:
+            self._close()
+            raise
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self._loop, daemon=True)
 
@@ -375,25 +398,40 @@ class Sniffer:
 
     def _loop(self) -> None:
         while not self._stop.is_set():
-            r, _, _ = select.select([self._sock], [], [], 0.2)
-            if not r:
-                continue
-            frame, addr = self._sock.recvfrom(65535)
-            iface, pkttype = addr[0], addr[2]
-            if iface == "lo" or (self.ifaces is not None and iface not in self.ifaces):
-                continue
-            way = "out" if pkttype == _PACKET_OUTGOING else "in"
-            if (sender := rtps_sender(frame)) is not None:
-                self._senders.setdefault(sender[0], set()).add(sender[1])
-            for kind in ("frames", *classify(frame)):
-                for key in (f"{way}_{kind}", f"{iface}:{way}_{kind}"):
+            ready, _, _ = select.select(list(self._socks), [], [], 0.2)
+            for sock in ready:
+                try:
+                    frame, addr = sock.recvfrom(65535)
+                except OSError as exc:  # e.g. ENETDOWN once for an interface going down
+                    key = f"{self._socks[sock]}:error {errno.errorcode.get(exc.errno or 0)}"
                     self.counts[key] = self.counts.get(key, 0) + 1
+                    continue
+                self._count(self._socks[sock], addr[2], frame)
+
+    def _count(self, iface: str, pkttype: int, frame: bytes) -> None:
+        way = "out" if pkttype == _PACKET_OUTGOING else "in"
+        if (sender := rtps_sender(frame)) is not None:
+            self._senders.setdefault(sender[0], set()).add(sender[1])
+        for kind in ("frames", *classify(frame)):
+            for key in (f"{way}_{kind}", f"{iface}:{way}_{kind}"):
+                self.counts[key] = self.counts.get(key, 0) + 1
+
+    def _close(self) -> int:
+        dropped = 0
+        for sock in self._socks:
+            with contextlib.suppress(OSError):
+                dropped += struct.unpack("II", sock.getsockopt(_SOL_PACKET,
+                                                               _PACKET_STATISTICS, 8))[1]
+            sock.close()
+        return dropped
 
     def stop(self) -> dict[str, int]:
+        """The counts; ``"dropped"``: frames the kernel could not queue to the sockets
+        (uncounted ones: a test must see 0 to trust a zero)."""
         self._stop.set()
         self._thread.join(timeout=5)
-        self._sock.close()
-        return {**self.counts,
+        dropped = self._close()
+        return {**self.counts, "dropped": dropped,
                 **{f"senders_to_{dst}": len(g) for dst, g in self._senders.items()}}
 
 
@@ -401,8 +439,9 @@ class Sniffer:
 def no_leak(net: NetnsHosts) -> Iterator[dict[str, object]]:
     """Watch the machine's real interfaces (:class:`Sniffer`, :func:`real_tx_packets`)
     and the switch's ports (:meth:`NetnsHosts.sniff`) while the body runs; then assert
-    that not one RTPS frame nor one frame from or to 198.18.0.0/15 showed up on a real
-    interface, and that the switch did carry RTPS (the sniffer is not blind). The dict
+    that the sniffer missed no frame (the kernel's drop count of its socket), that not one
+    RTPS frame nor one frame from or to 198.18.0.0/15 showed up on a real interface, and
+    that the switch did carry RTPS (the sniffer is not blind). The dict
     yielded gets ``real``, ``switch`` (the counts) and ``real_tx_delta``.
 
     The kernel's ``tx_packets`` are reported, not asserted: unrelated traffic of the
@@ -419,6 +458,7 @@ def no_leak(net: NetnsHosts) -> Iterator[dict[str, object]]:
     seen.update(real=counts, switch=sw,
                 real_tx_delta={k: after[k] - before.get(k, 0) for k in after})
     print(json.dumps(seen))
+    assert counts["dropped"] == 0, f"the sniffer missed frames: {counts}"
     for way in ("out", "in"):
         for kind in ("rtps", "harness_addr"):
             key = f"{way}_{kind}"
