@@ -303,12 +303,17 @@ def test_scripts_use_the_libraries_not_the_cli() -> None:
     assert not bad, "scripts importing CLI modules:\n" + "\n".join(bad)
 
 
+#: test folders that mirror no package on purpose: the network-namespace harness and the
+#: tests across hosts (they exercise the launcher, the CLI and ``ros/env.py`` together)
+NOT_MIRRORED = {Path("lar_sim_node/net")}
+
+
 def test_tests_mirror_src() -> None:
     stray = []
     for d in sorted(p for p in TESTS.rglob("*") if p.is_dir() and p.name != "__pycache__"
                     and not any(part.startswith(".") for part in p.parts)):
         rel = d.relative_to(TESTS)
-        if not any(d.rglob("*.py")):  # a folder of test data (a fuzz corpus), not tests
+        if not any(d.rglob("*.py")) or rel in NOT_MIRRORED:  # test data (a fuzz corpus)
             continue
         if not (SRC / rel / "__init__.py").is_file():
             stray.append(f"tests/{rel}/ has no package src/{rel}/")
