@@ -122,3 +122,18 @@ def test_static_peers_without_multicast(netns: Callable[..., NetnsHosts]) -> Non
     assert got["c"]["received"] == 0, got
     sw = seen["switch"]
     assert sw.get("in_dds_multicast", 0) > 0 and sw.get("out_dds_multicast", 0) == 0, sw  # type: ignore[attr-defined]
+
+
+def test_one_side_naming_the_other_suffices(netns: Callable[..., NetnsHosts]) -> None:
+    """No multicast: the talker on a names b only; b (SUBNET, no peers) hears it, and so
+    does c (LOCALHOST with a as its peer), which a does not name: the tutorial's table of
+    ranges and peers for different hosts, measured."""
+    net = netns(3, multicast=False)
+    with no_leak(net):
+        got = _pubsub(net, _env(ROS_AUTOMATIC_DISCOVERY_RANGE="SUBNET",
+                                ROS_STATIC_PEERS=net.host("b").ip),
+                      {"b": _env(ROS_AUTOMATIC_DISCOVERY_RANGE="SUBNET"),
+                       "c": _env(ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST",
+                                 ROS_STATIC_PEERS=net.host("a").ip)},
+                      want=40, wait_s=60.0)
+    assert got["b"]["received"] == 40 and got["c"]["received"] == 40, got
