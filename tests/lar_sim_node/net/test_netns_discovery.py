@@ -127,9 +127,9 @@ def test_static_peers_without_multicast(netns: Callable[..., NetnsHosts]) -> Non
 def test_one_side_naming_the_other_suffices(netns: Callable[..., NetnsHosts]) -> None:
     """No multicast: the talker on a names b only; b (SUBNET, no peers) hears it, and so
     does c (LOCALHOST with a as its peer), which a does not name: the tutorial's table of
-    ranges and peers for different hosts, measured."""
+    ranges and peers for different hosts, measured. c sends no multicast at all."""
     net = netns(3, multicast=False)
-    with no_leak(net):
+    with no_leak(net) as seen:
         got = _pubsub(net, _env(ROS_AUTOMATIC_DISCOVERY_RANGE="SUBNET",
                                 ROS_STATIC_PEERS=net.host("b").ip),
                       {"b": _env(ROS_AUTOMATIC_DISCOVERY_RANGE="SUBNET"),
@@ -137,3 +137,7 @@ def test_one_side_naming_the_other_suffices(netns: Callable[..., NetnsHosts]) ->
                                  ROS_STATIC_PEERS=net.host("a").ip)},
                       want=40, wait_s=60.0)
     assert got["b"]["received"] == 40 and got["c"]["received"] == 40, got
+    sw = seen["switch"]  # SUBNET announces by multicast too, LOCALHOST only to its peers
+    assert sw.get("p-b:in_dds_multicast", 0) > 0, sw  # type: ignore[attr-defined]
+    assert sw.get("p-c:in_dds_multicast", 0) == 0, sw  # type: ignore[attr-defined]
+    assert sw.get("p-c:in_rtps_to_198.18.0.1", 0) > 0, sw  # type: ignore[attr-defined]
