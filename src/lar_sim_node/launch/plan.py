@@ -71,8 +71,8 @@ class LaunchOptions:
     domain_id : int | None  ``ROS_DOMAIN_ID`` (default: fresh).
     network : bool  Leave discovery to the user's environment (no LOCALHOST).
     peers : tuple[str, ...]  With ``network``: static peers (``ROS_STATIC_PEERS``, IPv4
-        addresses or hostnames) of every process; discovery range SUBNET unless the
-        environment sets one.
+        addresses or hostnames, which must resolve here) of every process; discovery
+        range SUBNET unless the environment sets one.
     ready_timeout_s : float  Wall time allowed for the handshake [s].
     controller_timeout_s : float  With ``external``: wall time allowed for the handshake
         (the user's node included) [s].
@@ -190,7 +190,7 @@ def prepare(opts: LaunchOptions) -> Plan:
     if not (math.isfinite(opts.grace_s) and opts.grace_s >= 0.0):  # a NaN would never end
         raise LarConfigError(f"grace must be finite and >= 0 s, got {opts.grace_s!r}")
     if opts.peers:
-        from lar_sim_node.ros.env import parse_peers
+        from lar_sim_node.ros.env import parse_peers, unresolved
 
         if not opts.network:
             raise LarConfigError("static peers (--peers) are for a graph on the network: "
@@ -199,6 +199,10 @@ def prepare(opts: LaunchOptions) -> Plan:
             parse_peers(opts.peers)
         except ValueError as exc:
             raise LarConfigError(f"--peers: {exc}") from None
+        if bad := unresolved(opts.peers):  # else every node fails: 'Unable to resolve peer'
+            raise LarConfigError(f"--peers: {', '.join(map(repr, bad))} does not resolve to "
+                                 "an IPv4 address on this host (a typo? add it to /etc/hosts "
+                                 "or give its address)")
     prio = DEFAULT_PRIORITY if opts.rt_priority is None else int(opts.rt_priority)
     if not 0 <= prio <= 99:
         raise LarConfigError(f"rt priority must be 0 (off) or 1-99, got {prio}")

@@ -13,7 +13,7 @@ import re
 from collections.abc import Mapping, Sequence
 
 __all__ = ["DOMAIN_RANGE", "PEERS_ENV", "RANGE_ENV", "discovery", "fresh_domain_id",
-           "graph_env", "parse_peers"]
+           "graph_env", "parse_peers", "unresolved"]
 
 RANGE_ENV = "ROS_AUTOMATIC_DISCOVERY_RANGE"
 PEERS_ENV = "ROS_STATIC_PEERS"
@@ -32,6 +32,9 @@ def _peer(text: str) -> str:
             return str(ipaddress.IPv4Address(text))
         except ValueError:
             raise ValueError(f"{text!r} is not an IPv4 address") from None
+    if text.count(":") == 1:
+        raise ValueError(f"{text!r}: give the host without a port (the DDS ports follow "
+                         "from the domain id)")
     if ":" in text:
         raise ValueError(f"{text!r}: IPv6 peers are not supported (the graph's DDS "
                          "transport is UDP over IPv4); give an IPv4 address or a hostname")
@@ -60,6 +63,22 @@ def parse_peers(text: str | Sequence[str]) -> tuple[str, ...]:
     if not peers:
         raise ValueError("no host given")
     return tuple(peers)
+
+
+def unresolved(peers: Sequence[str]) -> list[str]:
+    """The hostnames of ``peers`` that do not resolve to an IPv4 address here (the
+    system's resolver: ``/etc/hosts``, then DNS). Addresses are not looked up."""
+    import socket
+
+    bad = []
+    for peer in peers:
+        if re.fullmatch(r"[0-9.]+", peer):
+            continue
+        try:
+            socket.getaddrinfo(peer, None, socket.AF_INET)
+        except (socket.gaierror, UnicodeError):
+            bad.append(peer)
+    return bad
 
 
 def discovery(env: Mapping[str, str]) -> str:

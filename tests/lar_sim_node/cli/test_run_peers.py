@@ -36,7 +36,7 @@ def test_good_peer_lists(text: str, peers: tuple[str, ...]) -> None:
     ("a..b", "neither an IPv4 address nor a valid hostname"),
     ("x" * 64, "neither an IPv4 address nor a valid hostname"),
     ("fe80::1", "IPv6 peers are not supported"),
-    ("198.18.0.2:7400", "IPv6 peers are not supported"),
+    ("198.18.0.2:7400", "without a port"),
 ])
 def test_bad_peer_lists(text: str, why: str) -> None:
     with pytest.raises(ValueError, match=why.replace(".", r"\.").replace("(", r"\(")):

@@ -93,3 +93,22 @@ def test_controller_on_another_host(netns: Callable[..., NetnsHosts], tmp_path: 
     assert h1 is not None and h2 is not None and len(h1["t"]) == 3000
     for key in h1:
         np.testing.assert_array_equal(h1[key], h2[key], err_msg=key)
+
+
+def test_a_peer_that_does_not_resolve_is_refused(netns: Callable[..., NetnsHosts],
+                                                 tmp_path: Path) -> None:
+    """Exit 2 naming the host, before any node (rmw_fastrtps would refuse to create every
+    node: "Unable to resolve peer"). Inside a namespace: the lookup reaches no real DNS."""
+    net = netns(2)
+    env = {k: v for k, v in os.environ.items() if not k.startswith("ROS_")}
+    run_dir = tmp_path / "run"
+    p = net.popen("a", [sys.executable, "-m", "lar_sim_node.cli", "run", "calm", "--network",
+                        "--peers", "host-b,nosuchhost", "--domain-id", DOMAIN,
+                        "--run-dir", str(run_dir)],
+                  env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    out, err = p.communicate(timeout=120)
+    assert p.returncode == 2 and out == b""
+    assert err.decode().strip() == (
+        "lar run: configuration error: --peers: 'nosuchhost' does not resolve to an IPv4 "
+        "address on this host (a typo? add it to /etc/hosts or give its address)")
+    assert not run_dir.exists()
