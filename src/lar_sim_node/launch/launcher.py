@@ -7,7 +7,8 @@ What ``lar run`` does, in order:
 2. :func:`launch` starts every node as its own process
    (:class:`~lar_sim_node.launch.processes.Children`) with
    ``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST`` and a ``ROS_DOMAIN_ID`` of its own (unless
-   a network setup is asked for), one log per node in the run folder; waits until every
+   a network setup is asked for: then the environment's discovery settings, plus
+   ``ROS_STATIC_PEERS`` from ``peers``), one log per node in the run folder; waits until every
    node has published its role on ``/lar/graph/ready``; publishes ``/lar/graph/start``
    (:class:`~lar_sim_node.launch.handshake.LauncherNode`); watches ``/diagnostics`` and
    the children. With ``--controller external`` no controller process is started: the
@@ -281,10 +282,13 @@ def _watch(plan: Plan, graph: LauncherNode, children: Children,
 def _open_graph(plan: Plan, domain: int | None) -> tuple[dict[str, str], LauncherNode]:
     """The graph's environment on ``domain`` and the launcher node on it."""
     opts = plan.options
-    env = graph_env(domain, network=opts.network)
-    for key in ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE", "RMW_IMPLEMENTATION"):
+    env = graph_env(domain, network=opts.network, peers=opts.peers)
+    for key in ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE", "ROS_STATIC_PEERS",
+                "RMW_IMPLEMENTATION"):
         if key in env:
             os.environ[key] = env[key]
+        else:  # the launcher node discovers as its children do
+            os.environ.pop(key, None)
     progress = opts.progress
     graph = LauncherNode(env, None if progress is None
                          else (lambda t: progress(t, plan.duration)), graph_id=plan.graph_id)
