@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import json
 import re
 import signal
@@ -326,8 +327,7 @@ def test_respawned_controller_takes_over(tmp_path: Path) -> None:
     t_new = ctrl["control_t"][len(ctrl["control_t"]) // 2:]
     reported = [float(m.group(1)) for w in summary["warnings"]
                 if (m := re.search(r"no command for tick t = ([0-9.]+) s", w))]
-    gaps = [(a, b) for a, b in zip(t_new[:-1], t_new[1:], strict=True)
-            if not b - a == pytest.approx(0.1)]
+    gaps = [(a, b) for a, b in itertools.pairwise(t_new) if b - a != pytest.approx(0.1)]
     unexplained = [(a, b) for a, b in gaps if not any(a < t < b for t in reported)]
     assert not unexplained, (unexplained, reported)
     assert len(gaps) <= len(t_new) // 10  # the new controller answers nearly every tick
