@@ -22,7 +22,15 @@ sends. The rules per topic (:func:`check`):
   sim time ahead of the node's time (the newest accepted ``/clock`` or the node's ROS
   clock, whichever is later). ``/clock`` itself never goes back and jumps at most
   ``ahead_s`` past the last accepted value (its first value is free: a node started
-  late joins a running graph).
+  late joins a running graph). Both horizons are extended by the sim time the graph can
+  have run on while the node's ``/clock`` was stale, :attr:`Expect.pace` × the wall
+  time since the newest ``/clock`` came in, and after a pause in the node's input (no
+  message for a while: the process was stopped or starved) by pace × the pause:
+  a controller stopped for 3 s finds the graph up to 3 s of sim time further on (the
+  drives run on without it at real time), and its ``/clock`` may come after the other
+  topics' newer samples (each writer repairs the samples the node lost on its own), so
+  a valid stamp can lead the stale clock by more than ``ahead_s`` — it is not
+  malformed. A stamp beyond what the pause explains still is.
 - **text**: strings (handshake, diagnostics) are at most :data:`MAX_TEXT` characters;
   diagnostic levels are 0–3.
 
@@ -53,6 +61,7 @@ from lar_msgs import topics as tp
 __all__ = [
     "LIMITS",
     "MAX_TEXT",
+    "STALL_PACE",
     "STAMP_AHEAD_S",
     "Door",
     "DropCounter",
@@ -66,6 +75,9 @@ __all__ = [
 MAX_TEXT = 4096
 #: Default of :attr:`Expect.ahead_s`: how far a stamp may lead the node's time [s].
 STAMP_AHEAD_S = 2.0
+#: Default of :attr:`Expect.pace`: sim seconds per wall second the graph can run on
+#: while a node takes no input (the drives' real-time pace without a controller).
+STALL_PACE = 1.0
 #: Magnitudes taken as corrupt: far beyond the rig (0.23 m/s drives, ~1 km tethers,
 #: kN tensions, 500 Hz batches of one control period).
 LIMITS: dict[str, float] = {
@@ -92,10 +104,15 @@ class Expect:
     ----------
     n_winches : int | None  Winches = support tethers of the rig (None: any).
     ahead_s : float  How far a stamp may lead the node's time [s of sim time].
+    pace : float  Sim time the graph can run on per wall second while this node takes
+        no input [s/s]; a pause of the node's input extends the horizon by ``pace`` ×
+        its wall time (1: the drives' real-time pace while the controller is lost, and
+        realtime runs).
     """
 
     n_winches: int | None = None
     ahead_s: float = STAMP_AHEAD_S
+    pace: float = STALL_PACE
 
 
 # ------------------------------------------------------------------ field checks
@@ -159,13 +176,43 @@ def _length(values: np.ndarray, n: int | None, what: str) -> None:
 class _Ctx:
     """What a check needs of its node: the expectations and a time reference."""
 
-    def __init__(self, expect: Expect, now: Callable[[], float]) -> None:
-        self.expect, self.now = expect, now
+    def __init__(self, expect: Expect, now: Callable[[], float],
+                 wall: Callable[[], float] = time.monotonic) -> None:
+        self.expect, self.now, self.wall = expect, now, wall
         self.clock: float | None = None  # newest accepted /clock [s]
+        self.clock_wall = 0.0  # wall time it was accepted [s]
+        self.last_wall: float | None = None  # wall time of the last message in [s]
+        # after a pause of the input: the latest the graph can have been at its end [s],
+        # and that wall time [s]
+        self.paused_at, self.paused_wall = -math.inf, 0.0
 
     def reference(self) -> float:
         ros = self.now()
         return ros if self.clock is None else max(self.clock, ros)
+
+    def _run_on(self, t: float, since: float, wall: float) -> float:
+        """``t`` [s] plus the sim time the graph can run on from wall time ``since``."""
+        return t + self.expect.pace * max(wall - since, 0.0)
+
+    def arrived(self) -> None:
+        """A message came in: after a pause the graph can be further on than the node's
+        (stale) time says."""
+        w = self.wall()
+        if self.last_wall is not None and self.clock is not None:
+            at = self._run_on(self.reference(), self.last_wall, w)
+            if at > self._run_on(self.paused_at, self.paused_wall, w):
+                self.paused_at, self.paused_wall = at, w
+        self.last_wall = w
+
+    def limit(self, ref: float) -> float:
+        """The latest stamp accepted with the node's time ``ref`` [s]: ``ahead_s`` past
+        the latest the graph can be (``ref``; the newest ``/clock`` run on at ``pace``
+        since it came in; the end of a pause run on since then)."""
+        if self.clock is None:
+            return ref + self.expect.ahead_s
+        w = self.wall()
+        return max(ref, self._run_on(self.clock, self.clock_wall, w),
+                   self._run_on(self.paused_at, self.paused_wall, w)) + self.expect.ahead_s
 
 
 def _stamp_s(stamp: Any, what: str = "stamp") -> float:
@@ -184,8 +231,8 @@ def _stamp(stamp: Any, ctx: _Ctx) -> float:
     """A data stamp [s]: well-formed and at most ``ahead_s`` past the node's time."""
     t = _stamp_s(stamp)
     ref = ctx.reference()
-    if t > ref + ctx.expect.ahead_s:
-        raise _bad(f"stamp {t:.3f} s is more than {ctx.expect.ahead_s:g} s ahead of the "
+    if t > (limit := ctx.limit(ref)):
+        raise _bad(f"stamp {t:.3f} s is more than {limit - ref:.3g} s ahead of the "
                    f"node's time {ref:.3f} s")
     return t
 
@@ -264,10 +311,10 @@ def _clock(msg: Any, ctx: _Ctx) -> None:
     if last is not None:
         if t < last:
             raise _bad(f"clock went back from {last:.3f} s to {t:.3f} s")
-        if t > last + ctx.expect.ahead_s:
+        if t > (limit := ctx.limit(last)):
             raise _bad(f"clock jumped from {last:.3f} s to {t:.3f} s "
-                       f"(more than {ctx.expect.ahead_s:g} s)")
-    ctx.clock = t
+                       f"(more than {limit - last:.3g} s)")
+    ctx.clock, ctx.clock_wall = t, ctx.wall()
 
 
 def _string(msg: Any, ctx: _Ctx) -> None:
@@ -397,14 +444,17 @@ class Door:
         parameters before messages arrive).
     now : callable  The node's time [s] (its ROS clock: sim time with ``use_sim_time``).
     on_drop : callable, optional  ``on_drop(topic)`` after each drop (the node reports).
+    wall : callable  Wall time [s] (monotonic: it runs on while the process is stopped),
+        to measure pauses of the input.
     """
 
     def __init__(self, expect: Expect | None = None, now: Callable[[], float] = lambda: 0.0,
-                 on_drop: Callable[[str], None] | None = None) -> None:
+                 on_drop: Callable[[str], None] | None = None,
+                 wall: Callable[[], float] = time.monotonic) -> None:
         self.expect = expect or Expect()
         self.counter = DropCounter()
         self.on_drop = on_drop
-        self._ctx = _Ctx(self.expect, now)
+        self._ctx = _Ctx(self.expect, now, wall)
 
     def admit(self, topic: str, msg: Any) -> bool:
         """True if ``msg`` passes ``topic``'s check (topics without one pass); else
@@ -412,6 +462,7 @@ class Door:
         fn = _CHECKS.get(topic)
         if fn is None:
             return True
+        self._ctx.arrived()
         try:
             fn(msg, self._ctx)
         except MalformedMessageError as exc:

@@ -158,7 +158,7 @@ def test_stamp_horizon_follows_the_node_time() -> None:
 
 
 def test_clock_monotonic_bounded_jumps_first_value_free() -> None:
-    door = Door(N3)
+    door = Door(N3, wall=lambda: 0.0)  # no wall time passes
     assert door.admit(tp.CLOCK, cv.clock_to_msg(30.0))  # joining a running graph
     assert door.admit(tp.CLOCK, cv.clock_to_msg(30.1))
     assert not door.admit(tp.CLOCK, cv.clock_to_msg(30.0))  # back in time
@@ -172,6 +172,40 @@ def test_clock_monotonic_bounded_jumps_first_value_free() -> None:
     # the newest accepted /clock is the stamp reference of the data topics
     assert door.admit(tp.GPS_PLATFORM, cv.point_to_msg(31.0, np.zeros(3)))
     assert not door.admit(tp.GPS_PLATFORM, cv.point_to_msg(33.0, np.zeros(3)))
+
+
+def test_a_pause_of_the_input_extends_the_stamp_horizon_by_its_wall_time() -> None:
+    """A node stopped for 3 s of wall time: the drives ran on at real time, and after it
+    resumes, newer samples of other topics may come before its /clock is repaired."""
+    wall = [100.0]
+    door = Door(N3, wall=lambda: wall[0])
+    assert door.admit(tp.CLOCK, cv.clock_to_msg(20.0))
+    wall[0] += 3.0  # SIGSTOP ... SIGCONT
+    assert door.admit(tp.CLOCK, cv.clock_to_msg(20.1))  # the backlog, still stale
+    state = cv.winch_state_to_msg(22.502, np.zeros((50, 3)), np.zeros((50, 3)))
+    assert door.admit(tp.WINCH_STATE, state)  # 2.4 s ahead: within 2 + 3 s
+    far = cv.winch_state_to_msg(25.5, np.zeros((50, 3)), np.zeros((50, 3)))
+    assert not door.admit(tp.WINCH_STATE, far)  # more than the pause explains
+    assert "4.9 s ahead of the node's time 20.100 s" in door.counter.topics[tp.WINCH_STATE].reason
+    assert door.admit(tp.CLOCK, cv.clock_to_msg(24.9))  # a /clock jump the pause explains
+    assert not door.admit(tp.CLOCK, cv.clock_to_msg(1e6))
+    # once /clock has caught up the horizon is the plain ahead_s again
+    assert not door.admit(tp.GPS_PLATFORM, cv.point_to_msg(27.0, np.zeros(3)))
+    assert door.admit(tp.GPS_PLATFORM, cv.point_to_msg(26.8, np.zeros(3)))
+    # a /clock held back (its writer repairing what the node lost) while the other
+    # topics come on: the graph ran on at most at real time meanwhile
+    wall[0] += 1.5
+    assert door.admit(tp.GPS_PLATFORM, cv.point_to_msg(28.2, np.zeros(3)))
+    assert not door.admit(tp.GPS_PLATFORM, cv.point_to_msg(28.6, np.zeros(3)))
+    # a steady stream (no pause) gets no extension
+    steady = Door(N3, wall=lambda: wall[0])
+    assert steady.admit(tp.CLOCK, cv.clock_to_msg(20.0))
+    assert not steady.admit(tp.WINCH_STATE, state)
+    # no /clock yet: nothing to extend
+    fresh = Door(N3, now=lambda: 0.0, wall=lambda: wall[0])
+    assert fresh.admit(tp.GPS_PLATFORM, cv.point_to_msg(1.0, np.zeros(3)))
+    wall[0] += 1e6
+    assert not fresh.admit(tp.GPS_PLATFORM, cv.point_to_msg(3.0, np.zeros(3)))
 
 
 def test_text_and_diagnostics_refused() -> None:
