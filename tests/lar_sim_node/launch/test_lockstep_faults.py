@@ -1,22 +1,29 @@
 """A stalled controller and a rogue commander in real graphs over Fast DDS on loopback.
 
 The stall: SIGSTOP of the controller process for 3 s, longer than the drives wait for a
-command (1 s under the launcher); after SIGCONT the run must be back in lockstep within
-one control period and report the stall. The rogue: a process of its own publishing
-``Float64MultiArray`` commands of 100 m/s on ``/lar/winch/commands``; the drives must
-ignore and report it (a lockstep run ends with an error naming it).
+command (1 s under the launcher); after SIGCONT the controller must answer again within a
+few control periods of the drives' tick at that moment, the run must then be back in
+lockstep (every tick answered) and report the stall, and no valid message may be
+dropped as malformed on the way (docs/graph.md, "Middleware profile"). The rogue: a
+process of its own publishing ``Float64MultiArray`` commands of 100 m/s on
+``/lar/winch/commands``; the drives must ignore and report it (a lockstep run ends with
+an error naming it).
 """
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import re
 import signal
 import subprocess
 import sys
+import threading
 import time
+from collections.abc import Iterator
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -45,6 +52,11 @@ while rclpy.ok():
     pub.publish(Float64MultiArray(data=[100.0, 100.0, 100.0]))  # 100 m/s
     time.sleep(0.01)
 """
+
+
+def _domain() -> int:
+    """The environment's ``ROS_DOMAIN_ID`` (as the other graph tests), else a fresh one."""
+    return int(os.environ.get("ROS_DOMAIN_ID") or fresh_domain_id())
 
 
 def _run(tmp_path: Path, domain: int, *args: str) -> subprocess.Popen[str]:
@@ -83,34 +95,135 @@ def _wait_sim_time(domain: int, t: float, proc: subprocess.Popen[str]) -> float:
     raise AssertionError(f"sim time did not reach {t} s")
 
 
+class _Wire:
+    """``/clock`` and ``/lar/winch/commands`` as they arrive, with the arrival time
+    (``time.perf_counter``), from a node of the test's own spun in a thread."""
+
+    def __init__(self) -> None:
+        self.lock = threading.Lock()
+        self.clock: list[tuple[float, float]] = []  # (wall, sim time [s])
+        self.commands: list[tuple[float, int | None]] = []  # (wall, tick)
+
+    def matched(self) -> bool:
+        """True once both topics have come in (the plant's and the controller's writers
+        matched)."""
+        with self.lock:
+            return bool(self.clock) and bool(self.commands)
+
+    def clock_at(self, wall: float) -> float:
+        """The newest ``/clock`` received by ``wall`` [s]."""
+        with self.lock:
+            return max((t for w, t in self.clock if w <= wall), default=-1.0)
+
+    def commands_after(self, wall: float) -> list[int | None]:
+        """Ticks of the commands received after ``wall``, in arrival order."""
+        with self.lock:
+            return [k for w, k in self.commands if w > wall]
+
+    def around(self, start: float, end: float) -> str:
+        """What arrived between ``start`` and ``end`` (wall time from ``start`` [s])."""
+        with self.lock:
+            rows = [(w, f"clock {t:.1f}") for w, t in self.clock if start <= w <= end]
+            rows += [(w, f"tick {k}") for w, k in self.commands if start <= w <= end]
+        return ", ".join(f"{w - start:+.3f} {what}" for w, what in sorted(rows))
+
+
+@contextlib.contextmanager
+def _listen(domain: int) -> Iterator[_Wire]:
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.qos import QoSProfile, ReliabilityPolicy
+    from rosgraph_msgs.msg import Clock
+    from std_msgs.msg import Float64MultiArray
+
+    from lar_msgs import convert as cv
+
+    wire, stop = _Wire(), threading.Event()
+    with ri.session(domain) as node:
+        qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+
+        def on_clock(m: Any) -> None:
+            with wire.lock:
+                wire.clock.append((time.perf_counter(), m.clock.sec + m.clock.nanosec * 1e-9))
+
+        def on_command(m: Any) -> None:
+            with wire.lock:
+                wire.commands.append((time.perf_counter(), cv.command_tick(m)))
+
+        node.create_subscription(Clock, "/clock", on_clock, qos)
+        node.create_subscription(Float64MultiArray, "/lar/winch/commands", on_command, qos)
+        ex = SingleThreadedExecutor(context=node.context)
+        ex.add_node(node)
+
+        def spin() -> None:
+            while not stop.is_set():
+                ex.spin_once(timeout_sec=0.05)
+
+        th = threading.Thread(target=spin, daemon=True)
+        th.start()
+        try:
+            yield wire
+        finally:
+            stop.set()
+            th.join(timeout=5.0)
+            ex.shutdown()
+
+
+#: How many control periods after the drives' tick at SIGCONT the controller may take to
+#: be obeyed again. The drives run on at real time while it is lost, so this is wall
+#: time: 10 periods = 1 s, against a recovery of the heartbeat period (50 ms, the graph's
+#: Fast DDS profile) + the repair round trip (~10 ms) + working through ~30 ticks of
+#: backlog (~0.2 s on an idle 2-core machine; measured 3-4 periods in all). Fast DDS's
+#: default 3 s heartbeat made it 25-29 periods.
+RECOVERY_PERIODS = 10
+
+
 def test_lockstep_recovers_within_a_period_after_a_controller_stall(tmp_path: Path) -> None:
-    domain = fresh_domain_id()
-    proc = _run(tmp_path, domain, "--duration", "60")
+    domain = _domain()
+    T = 180.0  # long: the listener matches the graph while it runs at ~10x real time
+    proc = _run(tmp_path, domain, "--duration", str(T))
     try:
-        _wait_sim_time(domain, 2.0, proc)
-        pid = _child_pid(proc.pid, "lar_controller.nodes.controller_node")
-        os.kill(pid, signal.SIGSTOP)
-        time.sleep(3.0)
-        os.kill(pid, signal.SIGCONT)
-        stdout, stderr = proc.communicate(timeout=600)
+        _wait_sim_time(domain, 2.0, proc)  # running: the listener is no foreign node now
+        with _listen(domain) as wire:
+            while not wire.matched():  # before the stop: a stopped node cannot match
+                assert proc.poll() is None, proc.communicate()[1][-2000:]
+                time.sleep(0.01)
+            pid = _child_pid(proc.pid, "lar_controller.nodes.controller_node")
+            stop = time.perf_counter()
+            os.kill(pid, signal.SIGSTOP)
+            time.sleep(3.0)
+            cont = time.perf_counter()  # before: the answer can beat this thread's GIL turn
+            os.kill(pid, signal.SIGCONT)
+            stdout, stderr = proc.communicate(timeout=600)
     finally:
         if proc.poll() is None:
             proc.kill()
     assert proc.returncode == 0, stderr  # a stall is a warning (docs/graph.md)
     summary = json.loads(stdout)
     warnings = summary["warnings"]
+    # no valid message dropped as malformed (a stale /clock must not make a winch state
+    # "ahead of the node's time")
+    assert summary["dropped_messages"] == {}, summary["dropped_messages"]
     lost = [w for w in warnings if "winch: controller: no command for tick" in w]
     back = [w for w in warnings if "winch: controller: commands again after a stall" in w]
     assert len(lost) == 1 and len(back) == 1, warnings
     resume = int(re.search(r"again from tick (\d+)", back[0]).group(1))  # type: ignore[union-attr]
     back_t = float(back[0].split()[0].removeprefix("t="))
     assert 0.0 <= resume / 10.0 - back_t <= 0.1 + 1e-9  # waiting again within one period
+    # the drives' tick when the controller came back (the plant had reached it), and the
+    # first command after that the drives obeyed: the one for the resume tick
+    assert wire.clock_at(stop) < T - 30.0  # the stall and the resumed lockstep are in the run
+    tick_at_cont = round(wire.clock_at(cont) * 10.0)
+    ticks = wire.commands_after(cont)
+    obeyed = [k for k in ticks if k is not None and k >= resume]
+    seen = wire.around(stop - 0.3, cont + 1.0)
+    assert obeyed and obeyed[0] == resume, (resume, seen)
+    assert 0 <= resume - tick_at_cont <= RECOVERY_PERIODS, (tick_at_cont, resume, seen)
     # the controller answers every tick from the resume tick on: one per control period
     t = np.load(tmp_path / "run" / "controller.npz")["control_t"]
     after = t[t >= resume / 10.0 - 1e-9]
     assert after[0] == pytest.approx(resume / 10.0)
     np.testing.assert_allclose(np.diff(after), 0.1, atol=1e-9)
-    assert after[-1] == pytest.approx(60.0 - 0.1, abs=0.11)  # to the end of the run
+    assert after[-1] == pytest.approx(T - 0.1, abs=0.11)  # to the end of the run
     # while lost the drives paced the plant at real time: the spell lasted about the
     # stall's wall time in sim time (not the ~30 s the plant computes in that time)
     lost_t = float(lost[0].split()[0].removeprefix("t="))
@@ -122,7 +235,8 @@ def test_lockstep_recovers_within_a_period_after_a_controller_stall(tmp_path: Pa
     held = rate[(tt > back_t - 0.3) & (tt < back_t)]
     moving = rate[(tt > resume / 10.0) & (tt < resume / 10.0 + 1.0)]
     assert held.max() < 1e-6 < moving.max(), (held.max(), moving.max())
-    print("\nstall:", *warnings, sep="\n  ")
+    print(f"\nstall: drives at tick {tick_at_cont} at SIGCONT, obeyed again from tick "
+          f"{resume} (first command after SIGCONT: tick {ticks[0]})", *warnings, sep="\n  ")
 
 
 def _rogue(tmp_path: Path, domain: int) -> subprocess.Popen[bytes]:
@@ -134,7 +248,7 @@ def _rogue(tmp_path: Path, domain: int) -> subprocess.Popen[bytes]:
 
 def test_a_rogue_commander_ends_a_lockstep_run_without_moving_the_platform(
         tmp_path: Path) -> None:
-    domain = fresh_domain_id()
+    domain = _domain()
     T = 300.0
     proc = _run(tmp_path, domain, "--duration", str(T))
     rogue: subprocess.Popen[bytes] | None = None
@@ -167,7 +281,7 @@ def test_a_rogue_commander_ends_a_lockstep_run_without_moving_the_platform(
 
 
 def test_a_rogue_commander_is_ignored_in_realtime(tmp_path: Path) -> None:
-    domain = fresh_domain_id()
+    domain = _domain()
     proc = _run(tmp_path, domain, "--duration", "12", "--clock", "realtime")
     rogue: subprocess.Popen[bytes] | None = None
     try:
