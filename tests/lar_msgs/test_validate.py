@@ -5,6 +5,7 @@ with a reason, and the counter reports drops rate-limited."""
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 import pytest
@@ -92,7 +93,7 @@ def test_commands_of_any_width_without_expectation_but_never_empty() -> None:
 
 
 def test_winch_state_refused() -> None:
-    good = clean()[tp.WINCH_STATE]
+    good: Any = clean()[tp.WINCH_STATE]
     bad = cv.winch_state_to_msg(0.1, np.zeros((2, 4)), np.zeros((2, 4)))
     _refused(tp.WINCH_STATE, bad, "winch_1..winch_3")
     nan = cv.winch_state_to_msg(0.1, np.full((2, 3), NAN), np.zeros((2, 3)))
