@@ -5,7 +5,7 @@ No rclpy import here: the launcher builds the children's environment before any
 process starts.
 
 Fast DDS profiles (:func:`fastdds_profiles_file`): the shipped file shortens the
-reliable writers' heartbeat period from Fast DDS's 3 s to 50 ms, so that a node that
+reliable writers' heartbeat period from Fast DDS's 3 s to 20 ms, so that a node that
 lost samples while stopped or starved (its shared-memory port overflowed) has them
 repaired within one control period instead of up to 3 s later (docs/graph.md,
 "Middleware profile"). It is set only when the user has no profiles of their own:

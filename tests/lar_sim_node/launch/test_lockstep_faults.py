@@ -170,10 +170,11 @@ def _listen(domain: int) -> Iterator[_Wire]:
 
 #: How many control periods after the drives' tick at SIGCONT the controller may take to
 #: be obeyed again. The drives run on at real time while it is lost, so this is wall
-#: time: 10 periods = 1 s, against a recovery of the heartbeat period (50 ms, the graph's
-#: Fast DDS profile) + the repair round trip (~10 ms) + working through ~30 ticks of
-#: backlog (~0.2 s on an idle 2-core machine; measured 3-4 periods in all). Fast DDS's
-#: default 3 s heartbeat made it 25-29 periods.
+#: time: 10 periods = 1 s, against a recovery of the heartbeat period (20 ms, the graph's
+#: Fast DDS profile) + the repair round trip (~10 ms) + working through up to ~30 ticks
+#: of backlog (up to ~0.2 s on a loaded 2-core machine; measured 0-2 periods in all), so
+#: a CI machine several times slower still passes. Fast DDS's default 3 s heartbeat made
+#: it 20-29 periods (and fails this test).
 RECOVERY_PERIODS = 10
 
 
