@@ -24,6 +24,7 @@ from __future__ import annotations
 import tempfile
 from pathlib import Path
 
+from lar_sim_node.bench.keep import failed
 from lar_sim_node.errors import LarError
 
 __all__ = ["run"]
@@ -62,7 +63,7 @@ def run(json: bool = False, *, lockstep_s: float = 30.0, realtime_s: float = 60.
                                        duration=lockstep_s, run_dir=Path(tmp) / "lockstep"),
                          reraise_interrupt=True)
         if not lock.ok:
-            raise LarError(f"bench graph: lockstep run failed: {lock.message}")
+            raise failed("bench graph: lockstep run", Path(tmp) / "lockstep", lock.message)
         out["rtf_lockstep"] = lock.summary["rtf"]
         out["lockstep_duration_s"] = lockstep_s
         if foxglove:
@@ -76,7 +77,8 @@ def run(json: bool = False, *, lockstep_s: float = 30.0, realtime_s: float = 60.
                                          run_dir=Path(tmp) / f"realtime{suffix}"),
                            reraise_interrupt=True)
             if not rt.ok:
-                raise LarError(f"bench graph: realtime{suffix} run failed: {rt.message}")
+                raise failed(f"bench graph: realtime{suffix} run",
+                             Path(tmp) / f"realtime{suffix}", rt.message)
             if not suffix:
                 out["rtf_realtime"] = rt.summary["rtf"]
                 out["realtime"] = rt.summary.get("realtime")

@@ -24,8 +24,6 @@ import time
 from pathlib import Path
 from typing import Any
 
-from lar_sim_node.errors import LarError
-
 __all__ = ["bench_foxglove"]
 
 
@@ -83,7 +81,9 @@ def _lockstep(name: str, overrides: tuple[str, ...], seconds: float, run_dir: Pa
                                   foxglove_max_rate_hz=max_rate_hz),
                     reraise_interrupt=True)
     if not out.ok:
-        raise LarError(f"bench graph --foxglove: lockstep run failed: {out.message}")
+        from lar_sim_node.bench.keep import failed
+
+        raise failed("bench graph --foxglove: lockstep run", run_dir, out.message)
     ru1 = resource.getrusage(resource.RUSAGE_CHILDREN)
     cpu = (ru1.ru_utime + ru1.ru_stime) - (ru0.ru_utime + ru0.ru_stime)
     return float(out.summary["rtf"]), cpu / seconds  # type: ignore[arg-type]

@@ -103,7 +103,7 @@ def run(minutes: float, *, record: bool = False) -> dict[str, object]:
     once the graph is stopped."""
     from lar_msgs.inbox import ClockMode
     from lar_sim_node.bench.graph import _scenario
-    from lar_sim_node.errors import LarError
+    from lar_sim_node.bench.keep import failed
     from lar_sim_node.launch import LaunchOptions, run_graph
 
     name, overrides, label = _scenario()
@@ -123,8 +123,8 @@ def run(minutes: float, *, record: bool = False) -> dict[str, object]:
             sampler.stop.set()
             sampler.join()
         parts = len(list((Path(tmp) / "run" / "plant.parts").glob("part-*.npz")))
-    if not out.ok:
-        raise LarError(f"bench soak: the run failed: {out.message}")
+        if not out.ok:  # keep the evidence: the temporary folder goes when this ends
+            raise failed("bench soak: the run", Path(tmp) / "run", out.message)
     rss = sampler.figures()
     return {"scenario": label, "controller": "pid", "clock": "realtime",
             "minutes": minutes, "rtf": out.summary.get("rtf"),

@@ -4,13 +4,16 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import pytest
 
+from lar_sim_node.bench.keep import failed
 from lar_sim_node.bench.soak import rss_lines, rss_mb
 from lar_sim_node.ros.env import fresh_domain_id, graph_env
 
@@ -25,6 +28,24 @@ def test_rss_of_this_process_and_of_none() -> None:
                                 "growth_mb": 1.5, "growth_mb_per_h": 30.0, "hours": 0.05}})
     assert line == {"rss_plant": "start 300.0 MB, end 301.5, peak 302.0, growth +1.5 MB "
                                  "(+30.0 MB/h)"}
+
+
+def test_a_failed_benchmark_run_keeps_its_folder_and_names_it(tmp_path: Path) -> None:
+    run = tmp_path / "run"
+    run.mkdir()
+    (run / "plant.log").write_text("NumericalInstabilityError: non-finite state\n")
+    err = failed("bench soak: the run", run, f"node 'plant' (exit 1) died (logs in {run})")
+    kept = Path(str(err).split("logs in ")[1].split(")")[0])
+    try:
+        assert not run.exists() and kept != run and kept.name == "run"
+        assert "non-finite" in (kept / "plant.log").read_text()
+        assert str(err).startswith("bench soak: the run failed: node 'plant' (exit 1) died")
+        assert str(err).endswith(f"(run folder kept in {kept})")
+    finally:
+        shutil.rmtree(kept.parent)
+    # nothing to keep (the run never made its folder): said so, the message unchanged
+    gone = failed("bench graph: lockstep run", tmp_path / "none", "timed out")
+    assert str(gone) == "bench graph: lockstep run failed: timed out (it left no run folder)"
 
 
 @pytest.mark.parametrize("args", [["graph", "--minutes", "3"], ["soak", "--minutes", "0"],
