@@ -22,7 +22,14 @@ sends. The rules per topic (:func:`check`):
   sim time ahead of the node's time (the newest accepted ``/clock`` or the node's ROS
   clock, whichever is later). ``/clock`` itself never goes back and jumps at most
   ``ahead_s`` past the last accepted value (its first value is free: a node started
-  late joins a running graph).
+  late joins a running graph) — unless the jump is confirmed: :data:`CLOCK_RESYNC`
+  values in a row, each past the last accepted one by more than ``ahead_s`` and each at
+  most ``ahead_s`` past the previous one, are the graph's clock that moved on while this
+  node missed it (the node, or its publisher, was starved for seconds and the reader's
+  queue kept only the newest): the last of them is accepted and the node follows the
+  clock again. A lone value far ahead (or one interleaved with the real clock) stays
+  dropped. Without this a single stall longer than ``ahead_s`` froze the node's time for
+  the rest of the run, and with it every stamped input it accepts.
 - **text**: strings (handshake, diagnostics) are at most :data:`MAX_TEXT` characters;
   diagnostic levels are 0–3.
 
@@ -51,6 +58,7 @@ import numpy as np
 from lar_msgs import topics as tp
 
 __all__ = [
+    "CLOCK_RESYNC",
     "LIMITS",
     "MAX_TEXT",
     "STAMP_AHEAD_S",
@@ -66,6 +74,8 @@ __all__ = [
 MAX_TEXT = 4096
 #: Default of :attr:`Expect.ahead_s`: how far a stamp may lead the node's time [s].
 STAMP_AHEAD_S = 2.0
+#: ``/clock`` values in a row that confirm a jump of more than ``ahead_s`` (see above).
+CLOCK_RESYNC = 3
 #: Magnitudes taken as corrupt: far beyond the rig (0.23 m/s drives, ~1 km tethers,
 #: kN tensions, 500 Hz batches of one control period).
 LIMITS: dict[str, float] = {
@@ -162,6 +172,7 @@ class _Ctx:
     def __init__(self, expect: Expect, now: Callable[[], float]) -> None:
         self.expect, self.now = expect, now
         self.clock: float | None = None  # newest accepted /clock [s]
+        self.jump: list[float] = []  # dropped /clock values in a row that jumped ahead
 
     def reference(self) -> float:
         ros = self.now()
@@ -264,10 +275,14 @@ def _clock(msg: Any, ctx: _Ctx) -> None:
     if last is not None:
         if t < last:
             raise _bad(f"clock went back from {last:.3f} s to {t:.3f} s")
-        if t > last + ctx.expect.ahead_s:
-            raise _bad(f"clock jumped from {last:.3f} s to {t:.3f} s "
-                       f"(more than {ctx.expect.ahead_s:g} s)")
-    ctx.clock = t
+        ahead = ctx.expect.ahead_s
+        if t > last + ahead:
+            run = ctx.jump
+            ctx.jump = [*run, t] if run and run[-1] < t <= run[-1] + ahead else [t]
+            if len(ctx.jump) < CLOCK_RESYNC:
+                raise _bad(f"clock jumped from {last:.3f} s to {t:.3f} s "
+                           f"(more than {ahead:g} s)")
+    ctx.clock, ctx.jump = t, []
 
 
 def _string(msg: Any, ctx: _Ctx) -> None:

@@ -14,6 +14,7 @@ from diagnostic_msgs.msg import KeyValue
 from lar_msgs import convert as cv
 from lar_msgs import topics as tp
 from lar_msgs.validate import (
+    CLOCK_RESYNC,
     LIMITS,
     MAX_TEXT,
     Door,
@@ -172,6 +173,26 @@ def test_clock_monotonic_bounded_jumps_first_value_free() -> None:
     # the newest accepted /clock is the stamp reference of the data topics
     assert door.admit(tp.GPS_PLATFORM, cv.point_to_msg(31.0, np.zeros(3)))
     assert not door.admit(tp.GPS_PLATFORM, cv.point_to_msg(33.0, np.zeros(3)))
+
+
+def test_a_clock_that_moved_on_while_the_node_missed_it_is_followed_again() -> None:
+    # a node starved for 4 s: its queue kept only the newest /clock values, 3 s past the
+    # last one it accepted; before, every later /clock was dropped and its time froze
+    door = Door(N3)
+    assert door.admit(tp.CLOCK, cv.clock_to_msg(15.07))
+    assert not door.admit(tp.CLOCK, cv.clock_to_msg(18.11))
+    assert not door.admit(tp.CLOCK, cv.clock_to_msg(18.12))
+    assert not door.admit(tp.GPS_PLATFORM, cv.point_to_msg(18.1, np.zeros(3)))  # still 15.07
+    assert door.admit(tp.CLOCK, cv.clock_to_msg(18.13))  # CLOCK_RESYNC values in a row
+    assert door.admit(tp.GPS_PLATFORM, cv.point_to_msg(18.1, np.zeros(3)))
+    assert door.admit(tp.CLOCK, cv.clock_to_msg(18.14))
+    assert door.counter.counts() == {tp.CLOCK: CLOCK_RESYNC - 1, tp.GPS_PLATFORM: 1}
+    # a lone value far ahead, or far-ahead values interleaved with the real clock: dropped
+    for t in (1e6, 18.15, 1e6 + 1.0, 18.16, 1e6 + 2.0, 18.17):
+        assert door.admit(tp.CLOCK, cv.clock_to_msg(t)) == (t < 100.0)
+    # values far ahead that do not continue each other are no confirmation either
+    assert not any(door.admit(tp.CLOCK, cv.clock_to_msg(t)) for t in (1e6, 2e6, 3e6, 4e6))
+    assert door.admit(tp.CLOCK, cv.clock_to_msg(18.2))
 
 
 def test_text_and_diagnostics_refused() -> None:
