@@ -39,7 +39,7 @@ from scipy.linalg import expm
 from lar_sim_node.errors import LarConfigError
 from lar_sim_node.model.scenario import WinchParams
 
-__all__ = ["WinchBank", "drive_rows", "winch_matrices"]
+__all__ = ["WinchBank", "drive_rows", "free_run", "ramp_slope", "winch_matrices"]
 
 
 def winch_matrices(params: WinchParams) -> tuple[np.ndarray, np.ndarray]:
@@ -48,6 +48,36 @@ def winch_matrices(params: WinchParams) -> tuple[np.ndarray, np.ndarray]:
     A = np.array([[-2.0 * z * w, -w * w, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
     B = np.array([w * w, 0.0, 0.0])
     return A, B
+
+
+def ramp_slope(params: WinchParams) -> float:
+    """Slope of the set-point ramp [m/s²]: ``max_accel / (1 + M_p)`` (see the module
+    docstring: the loop's acceleration then stays within ``max_accel``)."""
+    z = params.zeta
+    mp = math.exp(-math.pi * z / math.sqrt(1.0 - z * z)) if z < 1.0 else 0.0
+    return params.max_accel / (1.0 + mp)
+
+
+def free_run(u: np.ndarray, u_dot: np.ndarray, tau: float,
+             params: WinchParams) -> tuple[np.ndarray, np.ndarray]:
+    """Payout [m] and rate [m/s] ``tau`` [s] after the sample ``(u, u_dot)`` of drives
+    that get no new command: at most what they do before their watchdog stops them.
+
+    A drive's watchdog counts from its last command, which came no later than the
+    sample, so it keeps ``u_dot`` for at most ``watchdog_s`` and then ramps to zero speed
+    at :func:`ramp_slope` (the in-loop overshoot neglected): the payout never moves more
+    than ``|u̇| watchdog_s + u̇² / (2 a)`` however long no sample comes.
+    """
+    u, u_dot = np.asarray(u, dtype=float), np.asarray(u_dot, dtype=float)
+    hold = min(max(tau, 0.0), params.watchdog_s)
+    pay = u + u_dot * hold
+    s = max(tau - params.watchdog_s, 0.0)
+    if s <= 0.0:
+        return pay, u_dot.copy()
+    a = ramp_slope(params)
+    s_i = np.minimum(s, np.abs(u_dot) / a)  # each drive stops after |u̇|/a
+    sign = np.sign(u_dot)
+    return pay + u_dot * s_i - sign * a * s_i * s_i / 2.0, u_dot - sign * a * s_i
 
 
 def _check(params: WinchParams) -> None:
@@ -89,9 +119,7 @@ class WinchBank:
         E = expm(M * self.period)
         self._phi_T = E[:3, :3].T.copy()
         self._g0, self._g1 = E[:3, 3].copy(), E[:3, 4].copy()
-        z = params.zeta
-        mp = math.exp(-math.pi * z / math.sqrt(1.0 - z * z)) if z < 1.0 else 0.0
-        self.ramp_slope = params.max_accel / (1.0 + mp)  # [m/s²]
+        self.ramp_slope = ramp_slope(params)  # [m/s²]
         self._watchdog_ticks = round(params.watchdog_s / self.period)
         self._t0 = float(t0)
         self.j = 0  # index of the current sample

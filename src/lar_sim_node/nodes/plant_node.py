@@ -6,7 +6,8 @@ the anemometer (control rate) and ``/clock``. ``clock`` = ``lockstep``: one cont
 period per drive batch (reproduces :func:`lar_sim_node.sim.loop.run_in_process`);
 ``realtime``: wall-paced windows of ``realtime_window_s`` (10 ms), lateness measured,
 under ``SCHED_FIFO`` ``realtime_priority`` (default 20, 0 = off) on the last CPU when
-permitted (:mod:`lar_sim_node.sim.realtime`). The GPS gets each window's truth as one
+permitted (:mod:`lar_sim_node.sim.realtime`); drive samples older than the watchdog
+time are reported (``plant: drive samples``). The GPS gets each window's truth as one
 batch; the per-sample truth, twist and wind topics go out while someone subscribes.
 The histories go into ``run_dir`` in parts while it runs (``plant.parts/``,
 :mod:`lar_sim_node.sim.chunks`); at the end the last part and ``plant_timing.json``, exit 0.
@@ -72,8 +73,8 @@ class PlantNode(LarNode):
         for out in self.core.windows() if not self.done else ():  # /clock first: the
             # controller's reply to the window's outputs must follow it (its log time)
             self._pubs[tp.CLOCK].publish(cv.clock_to_msg(float(out.t[-1])))
-            self._truth(out, list(self.core.truth_rows(out)))
-            self._sensors(out, len(out.t) - 1)
+            publish_truth(self._pubs, out, list(self.core.truth_rows(out)))
+            publish_sensors(self._pubs, out, len(out.t) - 1)
             self._slack(out)
         if self.core.finished:
             self._finish()
@@ -97,20 +98,16 @@ class PlantNode(LarNode):
             self.diag(float(out.t[-1]), cv.DiagLevel.WARN, "late steps",
                       f"{100 * late[0]:.1f} % of the last second's steps late, worst "
                       f"{late[1] * 1e3:.2f} ms", (("fraction", f"{late[0]:.4f}"),))
+        for e in self.core.take_events():  # drive-sample starvation (plant_stepper)
+            self.diag(e.t, cv.DiagLevel(int(e.level)), e.name, e.message, e.values)
         marks = list(self.core.realtime_marks(k, n))
-        self._truth(out, [i for i, truth, _ in marks if truth])
+        publish_truth(self._pubs, out, [i for i, truth, _ in marks if truth])
         for i, truth, sensors in marks:
             if truth:
                 self._pubs[tp.CLOCK].publish(cv.clock_to_msg(float(out.t[i])))
             if sensors:
-                self._sensors(out, i)
+                publish_sensors(self._pubs, out, i)
         self._slack(out)
-
-    def _truth(self, out: PlantOutputs, rows: list[int]) -> None:
-        publish_truth(self._pubs, out, rows)
-
-    def _sensors(self, out: PlantOutputs, i: int) -> None:
-        publish_sensors(self._pubs, out, i)
 
     def _slack(self, out: PlantOutputs) -> None:
         if (slack := self.core.first_slack(out)) is not None:

@@ -14,6 +14,16 @@ publishes what :class:`PlantStepper` computes:
     newest samples received (extrapolated at their speed when late) and
     :class:`Lateness` measures each step's lateness (the wall time its output was ready
     minus its deadline ``t0_wall + t_{k+1}``).
+
+    Drive-sample starvation: when the newest sample is more than the drives' watchdog
+    time (``winch.watchdog_s``, 0.5 s) old — the drive node, the middleware or the door
+    of this node held them back — the payout is no longer extrapolated at the sample's
+    speed but follows :func:`~lar_sim_node.devices.winch.free_run`, what drives without
+    new commands do (their watchdog ramps them to zero speed), so a stall of any length
+    moves the payout by centimetres, not by the last speed times the stall. Each such
+    spell is reported (:meth:`PlantStepper.take_events`: when it starts and when samples
+    come again, with the payout step the plant then takes) and counted in
+    :meth:`PlantStepper.timing` (``drive_sample_gaps``, ``drive_sample_gap_max_s``).
 """
 
 from __future__ import annotations
@@ -28,11 +38,12 @@ from pathlib import Path
 import numpy as np
 
 from lar_msgs.inbox import Inbox
-from lar_sim_node.devices.winch import drive_rows
+from lar_sim_node.devices.winch import drive_rows, free_run
 from lar_sim_node.model.scenario import Scenario
 from lar_sim_node.plant import Plant, PlantOutputs
 from lar_sim_node.sim.chunks import StreamedHistory
 from lar_sim_node.sim.loop import History, loop_timing
+from lar_sim_node.sim.summary import Event, EventLevel
 
 __all__ = ["Lateness", "PlantStepper"]
 
@@ -128,6 +139,11 @@ class PlantStepper:
         #: realtime: what was in effect (:meth:`lar_sim_node.sim.realtime.RealtimeSetup.as_dict`)
         self.realtime_setup: dict[str, object] | None = None
         self._slack_reported = False
+        self.winch = scenario.winch
+        self.gaps, self.gap_max = 0, 0.0  # drive-sample starvation spells, longest [s]
+        self._gap: tuple[int, float] | None = None  # (newest sample, longest age) in a spell
+        self._prev: tuple[np.ndarray, np.ndarray] | None = None  # the last row (pay, rate)
+        self._events: list[Event] = []
 
     # ------------------------------------------------------------ inputs
     def drive_batch(self, t0: float, payout: np.ndarray, payout_rate: np.ndarray) -> None:
@@ -163,7 +179,8 @@ class PlantStepper:
     # ------------------------------------------------------------ realtime
     def realtime_rows(self, k0: int, n: int) -> tuple[np.ndarray, np.ndarray]:
         """Payout [m] and rate [m/s] rows of steps ``k0 … k0 + n - 1`` from the newest
-        drive sample at or before each step (extrapolated at its rate)."""
+        drive sample at or before each step: extrapolated at its rate, for at most the
+        watchdog time, then as drives without commands (module docstring)."""
         spt, dt = self.tm.steps_per_tick, self.tm.dt
         pay, rate = np.empty((n, self.n)), np.empty((n, self.n))
         box = self.inbox
@@ -175,9 +192,49 @@ class PlantStepper:
             while not box.has("drive", j):
                 j = j - 1 if j > 0 else newest
             u, ud = box.get("drive", j)
-            pay[i] = u + ud * (k * dt - j * self.h)
-            rate[i] = ud
+            age = k * dt - j * self.h
+            if age > self.winch.watchdog_s:
+                self._starved(k, j, age)
+                pay[i], rate[i] = free_run(u, ud, age, self.winch)
+            else:
+                pay[i], rate[i] = u + ud * age, ud
+                if self._gap is not None:
+                    self._fed(k, pay[i])
+            self._prev = pay[i], rate[i]
         return pay, rate
+
+    def _starved(self, k: int, j: int, age: float) -> None:
+        """Step ``k`` has no drive sample newer than ``j``, ``age`` [s] old."""
+        self.gap_max = max(self.gap_max, age)
+        if self._gap is not None:
+            self._gap = (self._gap[0], max(self._gap[1], age))
+            return
+        self._gap, self.gaps = (j, age), self.gaps + 1
+        t, tj = k * self.tm.dt, j * self.h
+        self._events.append(Event(
+            t, EventLevel.WARN, "drive samples",
+            f"no drive sample newer than t = {tj:.3f} s at t = {t:.3f} s (more than the "
+            f"drives' {self.winch.watchdog_s:g} s watchdog): the payout follows drives "
+            "without commands (ramped to zero speed) until samples come again",
+            (("newest_sample_s", f"{tj:.3f}"), ("t_s", f"{t:.3f}"))))
+
+    def _fed(self, k: int, pay: np.ndarray) -> None:
+        """Samples came again at step ``k``: report the spell and the payout step."""
+        assert self._gap is not None and self._prev is not None
+        (j0, longest), self._gap = self._gap, None
+        jump = float(np.max(np.abs(pay - (self._prev[0] + self._prev[1] * self.tm.dt))))
+        t = k * self.tm.dt
+        self._events.append(Event(
+            t, EventLevel.WARN, "drive samples",
+            f"drive samples again at t = {t:.3f} s after a gap (newest sample up to "
+            f"{longest:.3f} s old); the payout stepped by up to {jump * 1e3:.1f} mm to the "
+            "drives' own", (("gap_s", f"{longest:.3f}"), ("payout_step_m", f"{jump:.4f}"),
+                            ("since_s", f"{j0 * self.h:.3f}"))))
+
+    def take_events(self) -> list[Event]:
+        """The drive-sample events since the last call (the node publishes them)."""
+        out, self._events = self._events, []
+        return out
 
     def realtime_advance(self, k0: int, n: int) -> tuple[PlantOutputs, np.ndarray, np.ndarray]:
         """Advance ``n`` steps from step ``k0`` on :meth:`realtime_rows`; drop old samples."""
@@ -239,12 +296,14 @@ class PlantStepper:
         return float(out.t[i]), int(out.slack.max())
 
     def timing(self, wall: float) -> dict[str, object]:
-        """Wall-clock figures of the run: rtf, wall and sim time, late steps (and, in
-        realtime, the scheduling that was in effect under ``"realtime"``)."""
+        """Wall-clock figures of the run: rtf, wall and sim time, late steps, drive-sample
+        starvation spells and the longest (and, in realtime, the scheduling that was in
+        effect under ``"realtime"``)."""
         sim = self.steps * self.tm.dt
         out: dict[str, object] = {"rtf": sim / wall if wall > 0 else math.inf,
                                   "wall_time_s": wall, "sim_time_s": sim,
-                                  **self.lateness.stats()}
+                                  **self.lateness.stats(), "drive_sample_gaps": self.gaps,
+                                  "drive_sample_gap_max_s": self.gap_max}
         if self.realtime_setup is not None:
             out["realtime"] = self.realtime_setup
         return out

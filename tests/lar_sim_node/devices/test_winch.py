@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from scipy.linalg import expm
 
-from lar_sim_node.devices.winch import WinchBank, drive_rows, winch_matrices
+from lar_sim_node.devices.winch import WinchBank, drive_rows, free_run, ramp_slope, winch_matrices
 from lar_sim_node.errors import LarConfigError
 from lar_sim_node.model.scenario import WinchParams
 
@@ -114,3 +114,21 @@ def test_drive_rows_hold_is_continuous() -> None:
     pay, rate = drive_rows(u, ud, 2, 0.001)
     np.testing.assert_allclose(pay[:, 0], [0.0, 0.001, 0.002, 0.003])
     np.testing.assert_allclose(rate[:, 0], 1.0)
+
+
+def test_free_run_goes_no_farther_than_a_bank_left_without_commands() -> None:
+    # the bank commanded at t = 0 and then silent: its watchdog stops it; free_run from
+    # the sample at t = 0 (age counted from there) bounds where it goes
+    bank = WinchBank(2, P)
+    u, ud = bank.step_many(0.0, np.array([0.2, -0.1]), 250)  # at speed by t = 0.5 s
+    u0, ud0 = u[-1], ud[-1]
+    bank_u, _ = bank.step_many(bank.t, None, 2000)  # 4 s of silence
+    pay, rate = free_run(u0, ud0, 4.0, P)
+    np.testing.assert_array_equal(rate, 0.0)
+    assert np.all(np.abs(pay - u0) <= np.abs(ud0) * P.watchdog_s + ud0**2 / (2 * ramp_slope(P))
+                  + 1e-12)
+    assert np.all(np.abs(bank_u[-1] - u0) <= np.abs(pay - u0) + 1e-3)  # the bank: within
+    np.testing.assert_allclose(free_run(u0, ud0, 0.3, P)[0], u0 + ud0 * 0.3)  # extrapolated
+    mid, mid_rate = free_run(u0, ud0, P.watchdog_s + 0.01, P)  # on the ramp
+    np.testing.assert_allclose(mid_rate, ud0 - np.sign(ud0) * ramp_slope(P) * 0.01)
+    assert np.all(np.abs(mid - u0) < np.abs(pay - u0))

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from lar_sim_node.config.loader import load_scenario
+from lar_sim_node.devices.winch import ramp_slope
 from lar_sim_node.sim.drive_stepper import DriveStepper
 from lar_sim_node.sim.loop import run_in_process
 from lar_sim_node.sim.plant_stepper import Lateness, PlantStepper
@@ -55,6 +56,36 @@ def test_realtime_rows_extrapolate_the_newest_sample(scenario) -> None:  # type:
     # steps 2 … 5 hold j = 1 (t = 2 ms), extrapolated at 0.1 m/s
     np.testing.assert_allclose(pay[2:, 0], 0.5 + 0.1 * (np.arange(2, 6) * 1e-3 - 2e-3))
     np.testing.assert_array_equal(rate[2:], 0.1)
+
+
+def test_a_drive_sample_gap_longer_than_the_watchdog_is_bounded_and_reported(scenario) -> None:  # type: ignore[no-untyped-def]
+    # samples stop at t = 1 s (the drives paying out at their 0.23 m/s limit) and come
+    # again 30 s later: before, the plant paid out 0.23 m/s x 30 s = 6.9 m more
+    plant = PlantStepper(scenario, seed=1, duration=40.0)
+    w, v = scenario.winch, scenario.winch.max_speed
+    plant.drive_batch(1.0, np.full((1, 3), 0.1), np.full((1, 3), v))  # sample j = 500
+    assert plant.realtime_rows(1000, 400)[0][-1, 0] == pytest.approx(0.1 + v * 0.399)
+    assert plant.take_events() == [] and plant.gaps == 0  # 0.4 s old: extrapolated
+    pay, rate = plant.realtime_rows(1400, 29_600)  # t = 1.4 … 31 s without a sample
+    a = ramp_slope(w)
+    bound = 0.1 + v * w.watchdog_s + v * v / (2.0 * a)  # watchdog, then the ramp to zero
+    assert pay.max() == pytest.approx(bound) and np.all(pay <= bound + 1e-12)
+    assert np.all(np.diff(pay[:, 0]) >= 0.0) and np.all(rate[-1] == 0.0)
+    assert rate[: int(0.1 / 1e-3)].min() == pytest.approx(v)  # before the watchdog: v
+    [start] = plant.take_events()
+    assert start.level is EventLevel.WARN and start.name == "drive samples"
+    assert "no drive sample newer than t = 1.000 s" in start.message
+    assert plant.gaps == 1 and plant.gap_max == pytest.approx(31.0 - 1e-3 - 1.0)
+    # the drives' own samples come again (they had stopped): the spell ends, reported
+    # with the payout step the plant takes to them
+    plant.drive_batch(31.0, np.full((1, 3), bound - 0.002), np.zeros((1, 3)))
+    pay2, _ = plant.realtime_rows(31_000, 10)
+    np.testing.assert_allclose(pay2, bound - 0.002)
+    [end] = plant.take_events()
+    assert dict(end.values)["payout_step_m"] == "0.0020" and plant.gaps == 1
+    timing = plant.timing(31.0)
+    assert timing["drive_sample_gaps"] == 1
+    assert timing["drive_sample_gap_max_s"] == pytest.approx(30.0 - 1e-3)
 
 
 def test_lateness_and_slack_reports() -> None:
