@@ -7,8 +7,8 @@ The plant's histories (``plant.parts/``, :mod:`lar_sim_node.sim.chunks`), its
 (:func:`lar_sim_node.sim.summary.summarize`) plus ``rtf``, ``late_steps_fraction``,
 ``step_lateness_p99_ms``, the warnings seen on ``/diagnostics`` and the nodes' exit
 status; a realtime run adds ``step_lateness_max_ms``, ``drive_sample_gaps`` and
-``drive_sample_gap_max_s`` (spells without a drive sample newer than the watchdog
-time, and the longest sample age, :mod:`lar_sim_node.sim.plant_stepper`) and
+``drive_sample_age_max_s`` (spells without a drive sample newer than the watchdog
+time, and the oldest the newest drive sample got, :mod:`lar_sim_node.sim.plant_stepper`) and
 ``realtime`` (the scheduler,
 CPUs, GC and deadline wait the plant had in effect, :mod:`lar_sim_node.sim.realtime`).
 """
@@ -74,7 +74,7 @@ def graph_summary(plan: Plan, result: RunResult | None, diagnostics: Sequence[Ev
     if plan.options.clock is ClockMode.REALTIME:
         out["step_lateness_max_ms"] = timing.get("step_lateness_max_ms", math.nan)
         out["drive_sample_gaps"] = int(timing.get("drive_sample_gaps", 0))
-        out["drive_sample_gap_max_s"] = timing.get("drive_sample_gap_max_s", math.nan)
+        out["drive_sample_age_max_s"] = timing.get("drive_sample_age_max_s", math.nan)
         out["realtime"] = _realtime_setup(plan)
     warnings = [e for e in diagnostics if e.is_warning]
     out["watchdog_tripped"] = any(e.name == "winch: watchdog" for e in warnings)

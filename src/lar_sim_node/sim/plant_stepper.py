@@ -23,7 +23,7 @@ publishes what :class:`PlantStepper` computes:
     moves the payout by centimetres, not by the last speed times the stall. Each such
     spell is reported (:meth:`PlantStepper.take_events`: when it starts and when samples
     come again, with the payout step the plant then takes) and counted in
-    :meth:`PlantStepper.timing` (``drive_sample_gaps``, ``drive_sample_gap_max_s``).
+    :meth:`PlantStepper.timing` (``drive_sample_gaps``; ``drive_sample_age_max_s``: the oldest the newest sample got).
 """
 
 from __future__ import annotations
@@ -140,7 +140,7 @@ class PlantStepper:
         self.realtime_setup: dict[str, object] | None = None
         self._slack_reported = False
         self.winch = scenario.winch
-        self.gaps, self.gap_max = 0, 0.0  # drive-sample starvation spells, longest [s]
+        self.gaps, self.age_max = 0, 0.0  # starvation spells; oldest newest sample [s]
         self._gap: tuple[int, float] | None = None  # (newest sample, longest age) in a spell
         self._prev: tuple[np.ndarray, np.ndarray] | None = None  # the last row (pay, rate)
         self._events: list[Event] = []
@@ -193,6 +193,7 @@ class PlantStepper:
                 j = j - 1 if j > 0 else newest
             u, ud = box.get("drive", j)
             age = k * dt - j * self.h
+            self.age_max = max(self.age_max, age)
             if age > self.winch.watchdog_s:
                 self._starved(k, j, age)
                 pay[i], rate[i] = free_run(u, ud, age, self.winch)
@@ -205,7 +206,6 @@ class PlantStepper:
 
     def _starved(self, k: int, j: int, age: float) -> None:
         """Step ``k`` has no drive sample newer than ``j``, ``age`` [s] old."""
-        self.gap_max = max(self.gap_max, age)
         if self._gap is not None:
             self._gap = (self._gap[0], max(self._gap[1], age))
             return
@@ -297,13 +297,13 @@ class PlantStepper:
 
     def timing(self, wall: float) -> dict[str, object]:
         """Wall-clock figures of the run: rtf, wall and sim time, late steps, drive-sample
-        starvation spells and the longest (and, in realtime, the scheduling that was in
+        starvation spells and the oldest a step's drive sample was (and, in realtime, the scheduling that was in
         effect under ``"realtime"``)."""
         sim = self.steps * self.tm.dt
         out: dict[str, object] = {"rtf": sim / wall if wall > 0 else math.inf,
                                   "wall_time_s": wall, "sim_time_s": sim,
                                   **self.lateness.stats(), "drive_sample_gaps": self.gaps,
-                                  "drive_sample_gap_max_s": self.gap_max}
+                                  "drive_sample_age_max_s": self.age_max}
         if self.realtime_setup is not None:
             out["realtime"] = self.realtime_setup
         return out

@@ -75,7 +75,7 @@ def test_a_drive_sample_gap_longer_than_the_watchdog_is_bounded_and_reported(sce
     [start] = plant.take_events()
     assert start.level is EventLevel.WARN and start.name == "drive samples"
     assert "no drive sample newer than t = 1.000 s" in start.message
-    assert plant.gaps == 1 and plant.gap_max == pytest.approx(31.0 - 1e-3 - 1.0)
+    assert plant.gaps == 1 and plant.age_max == pytest.approx(31.0 - 1e-3 - 1.0)
     # the drives' own samples come again (they had stopped): the spell ends, reported
     # with the payout step the plant takes to them
     plant.drive_batch(31.0, np.full((1, 3), bound - 0.002), np.zeros((1, 3)))
@@ -85,7 +85,7 @@ def test_a_drive_sample_gap_longer_than_the_watchdog_is_bounded_and_reported(sce
     assert dict(end.values)["payout_step_m"] == "0.0020" and plant.gaps == 1
     timing = plant.timing(31.0)
     assert timing["drive_sample_gaps"] == 1
-    assert timing["drive_sample_gap_max_s"] == pytest.approx(30.0 - 1e-3)
+    assert timing["drive_sample_age_max_s"] == pytest.approx(30.0 - 1e-3)
 
 
 def test_lateness_and_slack_reports() -> None:
