@@ -30,7 +30,15 @@ sends. The rules per topic (:func:`check`):
   drives run on without it at real time), and its ``/clock`` may come after the other
   topics' newer samples (each writer repairs the samples the node lost on its own), so
   a valid stamp can lead the stale clock by more than ``ahead_s`` — it is not
-  malformed. A stamp beyond what the pause explains still is.
+  malformed. A stamp beyond what the pause explains still is. A jump of ``/clock``
+  beyond even that is accepted when it is confirmed: :data:`CLOCK_RESYNC`
+  values in a row, each beyond that horizon and each at
+  most ``ahead_s`` past the previous one, are the graph's clock that moved on while this
+  node missed it (the node, or its publisher, was starved for seconds and the reader's
+  queue kept only the newest): the last of them is accepted and the node follows the
+  clock again. A lone value far ahead (or one interleaved with the real clock) stays
+  dropped. Without this a single stall longer than ``ahead_s`` froze the node's time for
+  the rest of the run, and with it every stamped input it accepts.
 - **text**: strings (handshake, diagnostics) are at most :data:`MAX_TEXT` characters;
   diagnostic levels are 0–3.
 
@@ -59,6 +67,7 @@ import numpy as np
 from lar_msgs import topics as tp
 
 __all__ = [
+    "CLOCK_RESYNC",
     "LIMITS",
     "MAX_TEXT",
     "STALL_PACE",
@@ -78,6 +87,8 @@ STAMP_AHEAD_S = 2.0
 #: Default of :attr:`Expect.pace`: sim seconds per wall second the graph can run on
 #: while a node takes no input (the drives' real-time pace without a controller).
 STALL_PACE = 1.0
+#: ``/clock`` values in a row that confirm a jump of more than ``ahead_s`` (see above).
+CLOCK_RESYNC = 3
 #: Magnitudes taken as corrupt: far beyond the rig (0.23 m/s drives, ~1 km tethers,
 #: kN tensions, 500 Hz batches of one control period).
 LIMITS: dict[str, float] = {
@@ -185,6 +196,7 @@ class _Ctx:
         # after a pause of the input: the latest the graph can have been at its end [s],
         # and that wall time [s]
         self.paused_at, self.paused_wall = -math.inf, 0.0
+        self.jump: list[float] = []  # dropped /clock values in a row that jumped ahead
 
     def reference(self) -> float:
         ros = self.now()
@@ -312,9 +324,13 @@ def _clock(msg: Any, ctx: _Ctx) -> None:
         if t < last:
             raise _bad(f"clock went back from {last:.3f} s to {t:.3f} s")
         if t > (limit := ctx.limit(last)):
-            raise _bad(f"clock jumped from {last:.3f} s to {t:.3f} s "
-                       f"(more than {limit - last:.3g} s)")
-    ctx.clock, ctx.clock_wall = t, ctx.wall()
+            ahead = ctx.expect.ahead_s
+            run = ctx.jump
+            ctx.jump = [*run, t] if run and run[-1] < t <= run[-1] + ahead else [t]
+            if len(ctx.jump) < CLOCK_RESYNC:
+                raise _bad(f"clock jumped from {last:.3f} s to {t:.3f} s "
+                           f"(more than {limit - last:.3g} s)")
+    ctx.clock, ctx.clock_wall, ctx.jump = t, ctx.wall(), []
 
 
 def _string(msg: Any, ctx: _Ctx) -> None:
