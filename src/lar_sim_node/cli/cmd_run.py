@@ -46,7 +46,11 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p = sub.add_parser("run", help="run the rig as a ROS 2 graph (one process per node)",
                        description="Start plant, GPS, winch-drive and controller nodes as "
                                    "separate processes over Fast DDS (loopback), run the "
-                                   "scenario, stop them and print the summary.")
+                                   "scenario, stop them and print the summary. Across hosts: "
+                                   "each host runs 'lar run SCENARIO --nodes ROLES --graph-id "
+                                   "ID --network' with the same scenario, options and "
+                                   "ROS_DOMAIN_ID, one of them with --lead (docs/graph.md, "
+                                   "'Across hosts').")
     add_scenario_arguments(p)
     p.add_argument("--clock", choices=[m.value for m in ClockMode], default="lockstep",
                    help="lockstep: deterministic, as fast as the graph goes (default); "
@@ -70,6 +74,24 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
                         "ROS node is on it")
     p.add_argument("--network", action="store_true",
                    help="do not force LOCALHOST discovery (a real network setup)")
+    p.add_argument("--nodes", type=node_list, default=None, metavar="ROLES",
+                   help="across hosts: start only these roles here, a comma list of plant, "
+                        "gps, winch, controller (needs --graph-id; the other hosts start the "
+                        "rest)")
+    p.add_argument("--graph-id", type=graph_id_arg, default=None, metavar="ID",
+                   help="the graph's id (default: a fresh one); with --nodes the same on "
+                        "every host: a letter, then letters, digits, '_'")
+    p.add_argument("--lead", action="store_true",
+                   help="with --nodes: this host leads the handshake (exactly one host): it "
+                        "starts the graph once every role is ready on some host and prints "
+                        "the summary; the others wait for its start")
+    p.add_argument("--host-name", type=host_label, default=None, metavar="NAME",
+                   help="with --nodes: this host's name in the handshake and its messages "
+                        "(default <hostname>-<pid>)")
+    p.add_argument("--ready-timeout", type=seconds_in(MAX_WAIT_S), default=180.0, metavar="S",
+                   help="wall seconds for every node to be ready (180); across hosts the "
+                        "lead then names the roles no host started, a follower the missing "
+                        "start (exit 1)")
     p.add_argument("--stall-timeout", type=stall_seconds, default=60.0, metavar="S",
                    help="end the run as stalled (exit 1, naming the nodes that look stuck) "
                         "when the sim time has not advanced for S wall seconds after the "
@@ -96,6 +118,39 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
                    help="validate, write RUN_DIR/params.yaml for nodes started by hand and "
                         "print their command lines; start nothing")
     p.set_defaults(func=run)
+
+
+def node_list(text: str) -> tuple[str, ...]:
+    """``--nodes``: a comma list of the rig's roles."""
+    from lar_sim_node.errors import LarConfigError
+    from lar_sim_node.launch.hosts import parse_nodes
+
+    roles = ("plant", "gps", "winch", "controller")  # lar_sim_node.launch.plan.ROLES
+    try:
+        return parse_nodes(text, roles)
+    except LarConfigError as exc:
+        raise argparse.ArgumentTypeError(str(exc).partition(": ")[2] or str(exc)) from None
+
+
+def graph_id_arg(text: str) -> str:
+    """``--graph-id``: a letter, then letters, digits, ``_`` (at most 64)."""
+    from lar_sim_node.errors import LarConfigError
+    from lar_sim_node.launch.hosts import check_graph_id
+
+    try:
+        return check_graph_id(text)
+    except LarConfigError as exc:
+        raise argparse.ArgumentTypeError(str(exc).partition(": ")[2] or str(exc)) from None
+
+
+def host_label(text: str) -> str:
+    """``--host-name``: letters, digits, ``_ . -`` (at most 64)."""
+    import re
+
+    if not re.fullmatch(r"[A-Za-z0-9_.-]{1,64}", text):
+        raise argparse.ArgumentTypeError(f"{text[:80]!r}: use letters, digits, '_', '.', '-' "
+                                         "(at most 64)")
+    return text
 
 
 def _bag_in_run_dir(args: argparse.Namespace, name: str) -> Path:
@@ -133,7 +188,9 @@ def run(args: argparse.Namespace) -> int:
         progress=progress, controller_timeout_s=args.controller_timeout,
         stall_timeout_s=args.stall_timeout,
         foxglove=(args.foxglove_host, args.foxglove_port) if args.foxglove else None,
-        foxglove_max_rate_hz=args.foxglove_max_rate)
+        foxglove_max_rate_hz=args.foxglove_max_rate, nodes=args.nodes,
+        graph_id=args.graph_id, lead=args.lead, host=args.host_name,
+        ready_timeout_s=args.ready_timeout)
     plan = prepare(opts)  # the last check (controller parameters): nothing started yet
     if args.dry_run:
         for role in (*plan.roles, *(["foxglove"] if args.foxglove else [])):

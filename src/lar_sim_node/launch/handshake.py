@@ -12,6 +12,12 @@ Isolation: the launcher counts only announcements of its own graph id and its go
 that id (:mod:`lar_msgs.handshake`); other graphs' announcements are kept apart in
 :attr:`LauncherNode.foreign` (for the error messages). Before any node starts,
 :meth:`LauncherNode.foreign_nodes` probes the domain for ROS nodes that are not ours.
+
+Over several hosts (:mod:`lar_sim_node.launch.hosts`) every host's launcher publishes its
+host record on ``/lar/graph/ready`` (:meth:`LauncherNode.announce`) and collects the
+others' of its graph id in :attr:`LauncherNode.hosts`; a follower's launcher notes the
+lead's go (:attr:`LauncherNode.go`). The launchers of the graph's other hosts and the
+nodes of roles started there are not foreign (:attr:`LauncherNode.allowed`).
 """
 
 from __future__ import annotations
@@ -24,6 +30,7 @@ from typing import Any
 from lar_msgs import handshake as hs
 from lar_msgs.topics import HEARTBEAT_CHECK, INPUT_CHECK
 from lar_msgs.validate import Door
+from lar_sim_node.launch.hosts import HOST_NODE_PREFIX, HostRecord, host_text, parse_host
 from lar_sim_node.sim.summary import Event, EventLevel
 
 __all__ = ["LauncherNode"]
@@ -39,11 +46,13 @@ class LauncherNode:
     env : mapping  The graph's environment (its ``ROS_DOMAIN_ID``).
     on_clock : callable, optional  ``on_clock(t)`` on every ``/clock`` [s].
     graph_id : str  This graph's id (:func:`lar_msgs.handshake.new_graph_id`).
+    name : str  The node name (a follower host's launcher has its own,
+        :func:`lar_sim_node.launch.hosts.host_node_name`).
     """
 
     def __init__(self, env: Mapping[str, str],
                  on_clock: Callable[[float], None] | None = None,
-                 graph_id: str = "") -> None:
+                 graph_id: str = "", name: str = "lar_launcher") -> None:
         import rclpy
         from rclpy.node import Node
         from rclpy.signals import SignalHandlerOptions
@@ -59,7 +68,7 @@ class LauncherNode:
         rclpy.init(args=["lar_launcher"], context=self.ctx,
                    domain_id=int(env["ROS_DOMAIN_ID"]) if "ROS_DOMAIN_ID" in env else None,
                    signal_handler_options=SignalHandlerOptions.NO)  # Ctrl-C is ours
-        self.node = Node("lar_launcher", context=self.ctx, start_parameter_services=False)
+        self.node = Node(name, context=self.ctx, start_parameter_services=False)
         self.executor = make_executor(context=self.ctx)
         self.executor.add_node(self.node)
         self.graph_id = graph_id
@@ -76,6 +85,12 @@ class LauncherNode:
         #: monotonic time [s] at which /clock last advanced (None before the first one)
         self.clock_moved: float | None = None
         self.door = Door(now=lambda: self.sim_t, on_drop=self._on_drop)
+        #: host records of this graph id, by host label (newest of each)
+        self.hosts: dict[str, HostRecord] = {}
+        #: node names that are this graph's though started elsewhere (other hosts)
+        self.allowed: set[str] = set()
+        self.go = False  # the go of this graph id was seen (a follower's wait)
+        self.split = False  # one graph over several hosts: hosts judged by their records
 
         def sub(name: str, cb: Callable[[Any], None]) -> None:
             row = tp.TOPIC_BY_NAME[name]
@@ -85,17 +100,38 @@ class LauncherNode:
         sub(tp.GRAPH_READY, self._on_ready)
         sub(tp.DIAGNOSTICS, self._on_diag)
         sub(tp.CLOCK, self._on_clock)
+        sub(tp.GRAPH_START, self._on_start)
         start = tp.TOPIC_BY_NAME[tp.GRAPH_START]
         self.start_pub = self.node.create_publisher(cv.msg_class(start.msg_type),
                                                     tp.GRAPH_START, to_rclpy(start.qos))
+        ready = tp.TOPIC_BY_NAME[tp.GRAPH_READY]
+        self.ready_pub = self.node.create_publisher(cv.msg_class(ready.msg_type),
+                                                    tp.GRAPH_READY, to_rclpy(ready.qos))
 
     def _on_ready(self, msg: Any) -> None:
         text = self.cv.string_from_msg(msg)
+        rec = parse_host(text)
+        if rec is not None:
+            if rec.graph_id == self.graph_id:
+                self.hosts[rec.host] = rec
+                self.allowed.add(rec.node)
+            else:
+                self.foreign.add(text.partition("#")[0])
+            return
         role, gid = hs.parse_ready(text)
         if gid == self.graph_id:
             self.ready.add(role)
         else:
             self.foreign.add(text)
+
+    def _on_start(self, msg: Any) -> None:
+        if self.cv.string_from_msg(msg) == self.graph_id:
+            self.go = True
+
+    def announce(self, rec: HostRecord) -> None:
+        """Publish this host's record (latched; a newer one, e.g. ``done``, supersedes)."""
+        self.hosts[rec.host] = rec
+        self.ready_pub.publish(self.cv.string_to_msg(host_text(rec)))
 
     def _on_drop(self, topic: str) -> None:
         """One of the launcher's own inputs was malformed: counted; the first per topic
@@ -189,8 +225,9 @@ class LauncherNode:
         found: set[str] = set()
         pending = False
         for name, ns in self.node.get_node_names_and_namespaces():
-            if name == me or name.startswith("_"):
-                continue
+            if name == me or name.startswith("_") or name in self.allowed or (
+                    self.split and name.startswith(HOST_NODE_PREFIX)):
+                continue  # a host of a split graph: its record tells whose (split.py)
             if name in ours:
                 found.add(name)
                 continue

@@ -30,6 +30,12 @@ What ``lar run`` does, in order:
    SIGINT, wait, SIGTERM, wait, SIGKILL.
 4. The run folder becomes a :class:`~lar_sim_node.sim.loop.RunResult` and the summary
    (:mod:`lar_sim_node.launch.results`).
+
+Over several hosts (``--nodes``, :mod:`lar_sim_node.launch.split`) this host starts only
+its roles; the lead waits for every role of the plan on any host and gives the go, a
+follower waits for it; a follower joins the domain's lock of its graph id
+(:func:`~lar_sim_node.ros.domain_lock.join_domain`) instead of claiming it; the run ends
+here when it ends on the plant's host.
 """
 
 from __future__ import annotations
@@ -44,11 +50,19 @@ from lar_msgs import handshake as hs
 from lar_msgs.errors import UserError
 from lar_sim_node.errors import LarError
 from lar_sim_node.io.run_folder import clear_stale_results
+from lar_sim_node.launch import split
 from lar_sim_node.launch.handshake import LauncherNode
+from lar_sim_node.launch.hosts import host_node_name
 from lar_sim_node.launch.plan import LaunchOptions, Plan, prepare
 from lar_sim_node.launch.processes import Children, node_commands
-from lar_sim_node.launch.results import collect, graph_summary
-from lar_sim_node.ros.domain_lock import DomainLock, DomainTakenError, claim_domain, try_claim
+from lar_sim_node.launch.results import collect, graph_summary, split_summary
+from lar_sim_node.ros.domain_lock import (
+    DomainLock,
+    DomainTakenError,
+    claim_domain,
+    join_domain,
+    try_claim,
+)
 from lar_sim_node.ros.env import fresh_domain_id, graph_env
 from lar_sim_node.sim.authority import AUTHORITY_CHECK
 from lar_sim_node.sim.loop import RunResult
@@ -162,11 +176,7 @@ def _wait_ready(plan: Plan, graph: LauncherNode, children: Children) -> None:
             next_check = time.perf_counter() + 0.5
             _refuse_intruders(plan, graph, wanted, "before the graph was ready",
                               publishers=True)
-        if gone := children.dead():
-            role, rc = gone[0]
-            raise NodeDiedError(f"node {role!r} exited with status {rc} before the graph "
-                                f"was ready (log: {plan.run_dir / (role + '.log')})"
-                                f"{children.reason(role)}")
+        _check_alive(plan, children)
         if time.perf_counter() > t_end:
             if plan.external and "controller" not in graph.ready:
                 raise ExternalControllerTimeoutError(
@@ -175,6 +185,15 @@ def _wait_ready(plan: Plan, graph: LauncherNode, children: Children) -> None:
             missing = ", ".join(sorted(wanted - graph.ready))
             raise NodeDiedError(f"graph not ready after {timeout} s: "
                                 f"waiting for {missing}")
+
+
+def _check_alive(plan: Plan, children: Children) -> None:
+    """Raise :class:`NodeDiedError` for a node that ended before the start."""
+    if gone := children.dead():
+        role, rc = gone[0]
+        raise NodeDiedError(f"node {role!r} exited with status {rc} before the graph "
+                            f"was ready (log: {plan.run_dir / (role + '.log')})"
+                            f"{children.reason(role)}")
 
 
 def _refuse_intruders(plan: Plan, graph: LauncherNode, roles: set[str] | list[str],
@@ -243,17 +262,19 @@ def _watch(plan: Plan, graph: LauncherNode, children: Children,
     opts = plan.options
     died_at: float | None = None
     started = time.monotonic()
-    wanted = set(children.procs) | set(plan.external)
+    wanted = set(children.procs) | set(plan.external) | set(plan.remote)
     next_check = 0.0
     while True:
         graph.spin(0.05)
         if (e := _foreign_command(graph)) is not None:
             raise ForeignCommandError(f"foreign commands at t = {e.t:.3f} s: {e.message}")
-        plant = children.poll("plant")
+        plant = children.poll("plant") if "plant" in children.procs else None
         if plant is not None:
             if plant != 0 and not dead:
                 dead.append(("plant", plant))
             return None
+        if plan.remote and (end := split.remote_end(plan, graph))[0]:
+            return end[1]
         now = time.monotonic()
         idle = now - max(started, graph.clock_moved or started)
         if idle > opts.stall_timeout_s:
@@ -286,8 +307,12 @@ def _open_graph(plan: Plan, domain: int | None) -> tuple[dict[str, str], Launche
         if key in env:
             os.environ[key] = env[key]
     progress = opts.progress
+    name = host_node_name(plan.host, plan.lead) if plan.split else "lar_launcher"
     graph = LauncherNode(env, None if progress is None
-                         else (lambda t: progress(t, plan.duration)), graph_id=plan.graph_id)
+                         else (lambda t: progress(t, plan.duration)), graph_id=plan.graph_id,
+                         name=name)
+    graph.allowed |= {hs.node_name(r) for r in plan.remote}  # another host's nodes
+    graph.split = plan.split
     return env, graph
 
 
@@ -306,8 +331,10 @@ def _claim_domain(plan: Plan) -> tuple[dict[str, str], LauncherNode, DomainLock]
     tries = 1 if asked is not None else DOMAIN_TRIES
     seen: list[str] = []
     for _ in range(tries):
-        if asked is not None:
-            lock = claim_domain(asked)
+        if asked is not None and not plan.lead:
+            lock = join_domain(asked, plan.graph_id)  # the lead's claim is the graph's
+        elif asked is not None:
+            lock = claim_domain(asked, plan.graph_id)
         else:
             maybe = try_claim(fresh_domain_id())
             if maybe is None:
@@ -318,7 +345,8 @@ def _claim_domain(plan: Plan) -> tuple[dict[str, str], LauncherNode, DomainLock]
         except BaseException:
             lock.release()
             raise
-        roles = [*plan.roles, *plan.external, "launcher", "recorder", "foxglove"]
+        roles = [*plan.roles, *plan.external, "launcher", "recorder", "foxglove"] \
+            if plan.lead else list(plan.roles)  # a follower expects the lead's launcher
         foreign = [] if opts.network or opts.probe_s <= 0 \
             else graph.foreign_nodes(opts.probe_s, roles)
         if not foreign:
@@ -337,10 +365,22 @@ def _claim_domain(plan: Plan) -> tuple[dict[str, str], LauncherNode, DomainLock]
                            f"({'; '.join(seen) or 'all locked by other graphs'})")
 
 
+def _wait_split(plan: Plan, graph: LauncherNode, children: Children) -> None:
+    """Over several hosts: the lead waits for every role, a follower for the go."""
+    def watch() -> None:
+        _check_alive(plan, children)
+        _refuse_intruders(plan, graph, split.all_roles(plan), "before the graph was ready",
+                          publishers=True)
+
+    (split.wait_lead if plan.lead else split.wait_follower)(plan, graph, watch)
+
+
 def _launch(plan: Plan) -> GraphRun:
     env, graph, lock = _claim_domain(plan)
     try:
         clear_stale_results(plan.run_dir)  # a reused run folder never reports an earlier run
+        if plan.split:
+            graph.announce(split.record(plan))  # before any node: the others check it
         children = Children(node_commands(plan), env, plan.run_dir)
     except BaseException:
         graph.close()
@@ -349,17 +389,28 @@ def _launch(plan: Plan) -> GraphRun:
     respawns: dict[str, int] = {}
     dead: list[tuple[str, int | None]] = []
     message: str | None = None
+    ended = ""  # why this host ended early, for the other hosts
     try:
-        _wait_ready(plan, graph, children)
-        graph.start()
+        if plan.split:
+            _wait_split(plan, graph, children)
+        else:
+            _wait_ready(plan, graph, children)
+        if plan.lead:
+            graph.start()
         message = _watch(plan, graph, children, dead, respawns)
         graph.spin(0.5)  # last diagnostics; the GPS fix of T reaches the recorder
     except KeyboardInterrupt:
         message = INTERRUPTED
     except ForeignCommandError as exc:
         message = str(exc)
+    except BaseException as exc:
+        ended = str(exc) or type(exc).__name__
+        raise
     finally:
         codes = children.stop_all()
+        if plan.split:  # the other hosts end with this one
+            graph.announce(split.record(plan, "done", ended or message or ""))
+            graph.spin(0.3)
         graph.close()
         lock.release()
     if dead and message is None:
@@ -372,6 +423,8 @@ def _launch(plan: Plan) -> GraphRun:
     summary["dropped_messages"] = {r: dict(c) for r, c in sorted(graph.dropped.items())}
     summary["graph_id"] = plan.graph_id
     summary["foreign_handshakes"] = sorted(graph.foreign)  # seen, not counted
+    if plan.split:
+        summary = split_summary(plan, summary, graph.hosts, graph.sim_t)
     return GraphRun(plan, result, summary, codes, dead, graph.diagnostics, message)
 
 

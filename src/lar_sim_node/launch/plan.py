@@ -13,7 +13,7 @@ import sys
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 import yaml
@@ -22,10 +22,12 @@ from lar_controller.errors import ControllerConfigError
 from lar_controller.registry import make_controller
 from lar_msgs.handshake import new_graph_id
 from lar_msgs.inbox import ClockMode
-from lar_sim_node.config.loader import load_scenario
+from lar_sim_node.config.loader import load_scenario, scenario_to_dict
 from lar_sim_node.devices.gps import fix_lag
 from lar_sim_node.errors import LarConfigError
+from lar_sim_node.io.jsonable import to_jsonable
 from lar_sim_node.io.run_folder import default_run_dir
+from lar_sim_node.launch.hosts import check_graph_id, default_host, parse_nodes, scenario_hash
 from lar_sim_node.model.scenario import Scenario
 from lar_sim_node.seeds import STREAMS
 from lar_sim_node.sim.loop import controller_context, controller_params, loop_timing
@@ -94,6 +96,13 @@ class LaunchOptions:
         node (:mod:`lar_sim_node.nodes.foxglove_node`; docs/foxglove.md).
     foxglove_max_rate_hz : float  The bridge forwards at most this many messages per
         channel and wall second (100; 0: every message).
+    nodes : tuple[str, ...] | None  One graph over several hosts: the roles this host
+        starts (None: every role, one host); needs ``graph_id``
+        (:mod:`lar_sim_node.launch.hosts`).
+    graph_id : str | None  The graph id (default: a fresh one); the same on every host.
+    lead : bool  With ``nodes``: this host leads the handshake (one host of the graph).
+    host : str | None  This host's label in the handshake (default
+        :func:`~lar_sim_node.launch.hosts.default_host`).
     """
 
     scenario: str
@@ -120,6 +129,10 @@ class LaunchOptions:
     progress: Callable[[float, float], None] | None = None
     foxglove: tuple[str, int] | None = None
     foxglove_max_rate_hz: float = 100.0
+    nodes: tuple[str, ...] | None = None
+    graph_id: str | None = None
+    lead: bool = False
+    host: str | None = None
 
 
 @dataclass(frozen=True)
@@ -138,6 +151,19 @@ class Plan:
     """Roles of the handshake that the launcher does not start (``("controller",)``)."""
     graph_id: str = ""
     """This run's graph id (parameter ``graph_id`` of every node; :mod:`lar_msgs.handshake`)."""
+    remote: tuple[str, ...] = ()
+    """Roles of the graph that other hosts start (``--nodes``)."""
+    scenario_hash: str = ""
+    """Hash of what this host resolved (:func:`~lar_sim_node.launch.hosts.scenario_hash`)."""
+    host: str = ""
+    """This host's label in the handshake (``--nodes``; "" on a single host)."""
+    lead: bool = True
+    """False on a follower host (``--nodes`` without ``--lead``): it waits for the lead's go."""
+
+    @property
+    def split(self) -> bool:
+        """True when the graph runs over several hosts (``--nodes``)."""
+        return bool(self.host)
 
 
 def _float_list(a: np.ndarray) -> list[float]:
@@ -203,10 +229,12 @@ def prepare(opts: LaunchOptions) -> Plan:
             raise LarConfigError(str(exc)) from None
     external = ("controller",) if name == EXTERNAL else ()
     roles = tuple(r for r in ROLES if r not in external)
+    remote = _check_split(opts, name)
+    roles = tuple(r for r in roles if r not in remote)
     graph_roles = [*ROLES] + ([] if opts.by_hand else ["launcher"]) \
         + (["recorder"] if opts.record else []) + (["foxglove"] if opts.foxglove else [])
     run_dir = (opts.run_dir or default_run_dir(sc.name)).resolve()  # a fresh one by default
-    graph_id = new_graph_id()
+    graph_id = check_graph_id(opts.graph_id) if opts.graph_id else new_graph_id()
     common: dict[str, object] = {
         "scenario": str(Path(sc.source_path).resolve()) if sc.source_path else opts.scenario,
         "overrides": list(opts.overrides) or [""], "seed": seed, "clock": opts.clock.value,
@@ -248,7 +276,38 @@ def prepare(opts: LaunchOptions) -> Plan:
     run_dir.mkdir(parents=True, exist_ok=True)
     doc = {f"lar_{role}": {"ros__parameters": p} for role, p in params.items()}
     (run_dir / "params.yaml").write_text(yaml.dump(doc, Dumper=_NoAliasDumper, sort_keys=True))
-    return Plan(opts, sc, name, seed, T, roles, params, run_dir, external, graph_id)
+    split = opts.nodes is not None
+    resolved = cast(dict[str, object], to_jsonable(scenario_to_dict(sc)))
+    digest = scenario_hash(resolved, overrides=list(opts.overrides), seed=seed,
+                           duration_s=float(T), clock=opts.clock.value, controller=name,
+                           controller_params=dict(sorted(opts.controller_params.items())),
+                           gps_latency_s=float(opts.gps_latency))
+    return Plan(opts, sc, name, seed, T, roles, params, run_dir, external, graph_id, remote,
+                digest, (opts.host or default_host()) if split else "",
+                opts.lead or not split)
+
+
+def _check_split(opts: LaunchOptions, controller: str) -> tuple[str, ...]:
+    """The roles other hosts start (``--nodes``; none on a single host); what does not go
+    with a split is refused."""
+    if opts.nodes is None:
+        if opts.lead:
+            raise LarConfigError("--lead is for a graph over several hosts (with --nodes)")
+        return ()
+    if not opts.graph_id:
+        raise LarConfigError("--nodes needs --graph-id ID, the same on every host of the "
+                             "graph")
+    if opts.domain_id is None and not opts.network:
+        raise LarConfigError("--nodes needs --domain-id N (or --network and ROS_DOMAIN_ID), "
+                             "the same on every host of the graph")
+    what = [w for w, on in (("--controller external", controller == EXTERNAL),
+                            ("--record", opts.record is not None),
+                            ("--foxglove", opts.foxglove is not None)) if on]
+    if what:
+        raise LarConfigError(f"--nodes does not go with {', '.join(what)} yet (one host "
+                             "only)")
+    local = parse_nodes(",".join(opts.nodes), ROLES)
+    return tuple(r for r in ROLES if r not in local)
 
 
 def node_command(role: str, params_file: Path) -> list[str]:

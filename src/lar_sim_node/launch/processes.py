@@ -137,7 +137,8 @@ class Children:
         """Stop every process (the plant after the others, the recorder last, after a
         moment to drain what is still in flight); close the logs; the exit codes."""
         codes: dict[str, int | None] = {}
-        order = [r for r in self.procs if r not in ("plant", "recorder")] + ["plant"]
+        order = [r for r in self.procs if r not in ("plant", "recorder")] \
+            + (["plant"] if "plant" in self.procs else [])  # another host's, across hosts
         for role in order:
             codes[role] = stop_process(self.procs[role])
         if "recorder" in self.procs:

@@ -19,11 +19,17 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 
 from lar_msgs.inbox import ClockMode
+from lar_sim_node.launch.hosts import HostRecord
 from lar_sim_node.launch.plan import Plan
 from lar_sim_node.sim.loop import RunResult
 from lar_sim_node.sim.summary import Event, summarize
 
-__all__ = ["collect", "graph_summary"]
+__all__ = ["collect", "graph_summary", "split_summary"]
+
+#: The keys of a follower host's short summary (``lar run --nodes`` without ``--lead``)
+FOLLOWER_KEYS = ("host", "lead", "nodes", "graph_id", "scenario_hash", "clock",
+                 "sim_time_s", "exit_codes", "dead_nodes", "warnings", "dropped_messages",
+                 "run_dir", "domain_id", "hosts")
 
 
 def collect(plan: Plan, diagnostics: Sequence[Event]) -> RunResult | None:
@@ -79,3 +85,21 @@ def graph_summary(plan: Plan, result: RunResult | None, diagnostics: Sequence[Ev
     out["run_dir"] = str(plan.run_dir)
     out["domain_id"] = env.get("ROS_DOMAIN_ID")
     return out
+
+
+def split_summary(plan: Plan, summary: Mapping[str, object],
+                  hosts: Mapping[str, HostRecord], sim_t: float) -> dict[str, object]:
+    """A graph over several hosts: the lead's summary plus the hosts; a follower's is
+    short, about its own nodes (:data:`FOLLOWER_KEYS`)."""
+    out = dict(summary)
+    out.update({"host": plan.host, "lead": plan.lead, "nodes": list(plan.roles),
+                "scenario_hash": plan.scenario_hash, "sim_time_s": sim_t,
+                "hosts": {h: {"roles": list(r.roles), "lead": r.lead, "run_dir": r.run_dir,
+                              "state": r.state} for h, r in sorted(hosts.items())}})
+    if plan.lead:
+        return out
+    mine = tuple(f"{role}: " for role in plan.roles)  # "t=1.234 s winch: watchdog: ..."
+    warnings = out.get("warnings")
+    out["warnings"] = [w for w in (warnings if isinstance(warnings, list) else [])
+                       if str(w).partition(" s ")[2].startswith(mine)]
+    return {k: out[k] for k in FOLLOWER_KEYS if k in out}
