@@ -226,7 +226,8 @@ class LauncherNode:
         pending = False
         for name, ns in self.node.get_node_names_and_namespaces():
             if name == me or name.startswith("_") or name in self.allowed or (
-                    self.split and name.startswith(HOST_NODE_PREFIX)):
+                    self.split and (name.startswith(HOST_NODE_PREFIX)
+                                    or name == hs.node_name("launcher"))):
                 continue  # a host of a split graph: its record tells whose (split.py)
             if name in ours:
                 found.add(name)

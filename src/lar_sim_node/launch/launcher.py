@@ -349,6 +349,14 @@ def _claim_domain(plan: Plan) -> tuple[dict[str, str], LauncherNode, DomainLock]
             if plan.lead else list(plan.roles)  # a follower expects the lead's launcher
         foreign = [] if opts.network or opts.probe_s <= 0 \
             else graph.foreign_nodes(opts.probe_s, roles)
+        if not foreign and plan.split:
+            try:
+                graph.spin(0.5 if opts.network or opts.probe_s <= 0 else 0.0)  # no probe: a look
+                split.refuse_others(plan, graph)  # before any node of ours starts
+            except BaseException:
+                graph.close()
+                lock.release()
+                raise
         if not foreign:
             return env, graph, lock
         graph.close()

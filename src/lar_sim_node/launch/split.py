@@ -19,7 +19,6 @@ from lar_msgs import handshake as hs
 from lar_sim_node.errors import LarError
 from lar_sim_node.launch.handshake import LauncherNode
 from lar_sim_node.launch.hosts import (
-    HOST_PREFIX,
     HostConflictError,
     HostRecord,
     conflict,
@@ -29,8 +28,8 @@ from lar_sim_node.launch.hosts import missing as missing_text
 from lar_sim_node.launch.plan import Plan
 from lar_sim_node.ros.domain_lock import DomainTakenError
 
-__all__ = ["HostEndedError", "SplitTimeoutError", "all_roles", "record", "remote_end",
-           "wait_follower", "wait_lead"]
+__all__ = ["HostEndedError", "SplitTimeoutError", "all_roles", "record", "refuse_others",
+           "remote_end", "wait_follower", "wait_lead"]
 
 
 def all_roles(plan: Plan) -> tuple[str, ...]:
@@ -50,15 +49,22 @@ def _check(plan: Plan, graph: LauncherNode) -> None:
     mine = record(plan)
     if (why := conflict(mine, graph.hosts)) is not None:
         raise HostConflictError(why)
-    if other := sorted(t for t in graph.foreign if t.startswith(HOST_PREFIX)):
-        raise DomainTakenError(
-            f"ROS domain {os.environ.get('ROS_DOMAIN_ID', '0')} has hosts of another graph "
-            f"({', '.join(other[:4])}), not graph {plan.graph_id}: refused, nothing mixed; "
-            "pick another --domain-id")
+    refuse_others(plan, graph)
     for rec in graph.hosts.values():
         if rec.host != plan.host and rec.state == "done":
             raise HostEndedError(f"{rec.line()} ended before the start"
                                  f"{': ' + rec.message if rec.message else ''}")
+
+
+def refuse_others(plan: Plan, graph: LauncherNode) -> None:
+    """Raise :class:`DomainTakenError` once the handshake of another graph id (a host
+    record or a node's announcement) is seen on the domain: a graph over several hosts
+    has the domain to itself, as a single-host one does."""
+    if other := sorted(graph.foreign):
+        raise DomainTakenError(
+            f"ROS domain {os.environ.get('ROS_DOMAIN_ID', '0')} has the handshake of another "
+            f"graph ({', '.join(other[:4])}), not graph {plan.graph_id}: refused, nothing "
+            "mixed; pick another --domain-id (or check --graph-id on every host)")
 
 
 class HostEndedError(LarError, RuntimeError):
