@@ -121,7 +121,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
 
 
 def node_list(text: str) -> tuple[str, ...]:
-    """``--nodes``: a comma list of the rig's roles."""
+    """``--nodes``: a comma list of the rig's roles, each once."""
     from lar_sim_node.errors import LarConfigError
     from lar_sim_node.launch.hosts import parse_nodes
 
@@ -129,7 +129,9 @@ def node_list(text: str) -> tuple[str, ...]:
     try:
         return parse_nodes(text, roles)
     except LarConfigError as exc:
-        raise argparse.ArgumentTypeError(str(exc).partition(": ")[2] or str(exc)) from None
+        why = str(exc).partition(": ")[2].partition(";")[0]
+        raise argparse.ArgumentTypeError(f"must be a comma list of {', '.join(roles)}, each "
+                                         f"once, got {text[:80]!r} ({why})") from None
 
 
 def graph_id_arg(text: str) -> str:
@@ -139,8 +141,9 @@ def graph_id_arg(text: str) -> str:
 
     try:
         return check_graph_id(text)
-    except LarConfigError as exc:
-        raise argparse.ArgumentTypeError(str(exc).partition(": ")[2] or str(exc)) from None
+    except LarConfigError:
+        raise argparse.ArgumentTypeError(f"must be a letter, then letters, digits or '_' (at "
+                                         f"most 64), got {text[:80]!r}") from None
 
 
 def host_label(text: str) -> str:
@@ -148,8 +151,8 @@ def host_label(text: str) -> str:
     import re
 
     if not re.fullmatch(r"[A-Za-z0-9_.-]{1,64}", text):
-        raise argparse.ArgumentTypeError(f"{text[:80]!r}: use letters, digits, '_', '.', '-' "
-                                         "(at most 64)")
+        raise argparse.ArgumentTypeError(f"must be letters, digits, '_', '.' or '-' (at most "
+                                         f"64), got {text[:80]!r}")
     return text
 
 

@@ -100,7 +100,7 @@ class LauncherNode:
         sub(tp.GRAPH_READY, self._on_ready)
         sub(tp.DIAGNOSTICS, self._on_diag)
         sub(tp.CLOCK, self._on_clock)
-        sub(tp.GRAPH_START, self._on_start)
+        self._sub = sub
         start = tp.TOPIC_BY_NAME[tp.GRAPH_START]
         self.start_pub = self.node.create_publisher(cv.msg_class(start.msg_type),
                                                     tp.GRAPH_START, to_rclpy(start.qos))
@@ -123,6 +123,12 @@ class LauncherNode:
             self.ready.add(role)
         else:
             self.foreign.add(text)
+
+    def follow_start(self) -> None:
+        """Note the go of this graph id (:attr:`go`): a follower host's wait."""
+        from lar_msgs import topics as tp
+
+        self._sub(tp.GRAPH_START, self._on_start)
 
     def _on_start(self, msg: Any) -> None:
         if self.cv.string_from_msg(msg) == self.graph_id:

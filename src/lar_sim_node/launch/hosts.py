@@ -29,9 +29,9 @@ from dataclasses import asdict, dataclass
 from lar_msgs.errors import UserError
 from lar_sim_node.errors import LarConfigError, LarError
 
-__all__ = ["HOST_NODE_PREFIX", "HOST_PREFIX", "HostConflictError", "HostRecord", "check_graph_id", "conflict",
-           "default_host", "host_node_name", "host_text", "missing", "parse_host",
-           "parse_nodes", "scenario_hash"]
+__all__ = ["HOST_NODE_PREFIX", "HOST_PREFIX", "HostConflictError", "HostRecord",
+           "check_graph_id", "conflict", "default_host", "host_node_name", "host_text",
+           "missing", "parse_host", "parse_nodes", "scenario_hash"]
 
 HOST_PREFIX = "host:"
 #: Node name prefix of a follower host's launcher (:func:`host_node_name`)

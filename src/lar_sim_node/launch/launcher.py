@@ -313,6 +313,8 @@ def _open_graph(plan: Plan, domain: int | None) -> tuple[dict[str, str], Launche
                          name=name)
     graph.allowed |= {hs.node_name(r) for r in plan.remote}  # another host's nodes
     graph.split = plan.split
+    if not plan.lead:
+        graph.follow_start()
     return env, graph
 
 
@@ -377,7 +379,7 @@ def _wait_split(plan: Plan, graph: LauncherNode, children: Children) -> None:
     """Over several hosts: the lead waits for every role, a follower for the go."""
     def watch() -> None:
         _check_alive(plan, children)
-        _refuse_intruders(plan, graph, split.all_roles(plan), "before the graph was ready",
+        _refuse_intruders(plan, graph, list(split.all_roles(plan)), "before the graph was ready",
                           publishers=True)
 
     (split.wait_lead if plan.lead else split.wait_follower)(plan, graph, watch)

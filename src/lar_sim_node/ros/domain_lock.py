@@ -135,7 +135,6 @@ def try_claim(domain: int, graph_id: str = "") -> DomainLock | None:
     other process holds it and no follower host of another graph id is on it; None
     otherwise."""
     import fcntl
-
     import time
 
     path = _path(domain)
@@ -187,11 +186,11 @@ def claim_domain(domain: int, graph_id: str = "") -> DomainLock:
     if lock is None:
         pid, gid = holder(domain), _lead_file(domain)[1]
         if pid is None and (others := _other_followers(domain, graph_id)):
-            who = f"hosts of graph {others[0]} on this machine"
+            who = f"(hosts of graph {others[0]} on this machine)"
         else:
-            who = (f"pid {pid}" if pid else "another process") + (f", graph {gid}" if gid
-                                                                 else "")
-        raise DomainTakenError(f"ROS domain {domain} is in use by another graph ({who}); "
+            who = f"({f'pid {pid}' if pid else 'another process'})" \
+                + (f", graph id {gid}" if gid else "")
+        raise DomainTakenError(f"ROS domain {domain} is in use by another graph {who}; "
                                "pick another --domain-id or leave it out for a free one")
     return lock
 

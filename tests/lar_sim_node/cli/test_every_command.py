@@ -18,7 +18,7 @@ from pathlib import Path
 import pytest
 
 from lar_sim_node.cli import args as cli_args
-from lar_sim_node.cli import build_parser, iter_commands, main
+from lar_sim_node.cli import build_parser, cmd_run, iter_commands, main
 
 REPO = Path(__file__).resolve().parents[3]
 RECORD = str(REPO / "src" / "lar_sim_node" / "resources" / "data" / "flights"
@@ -123,10 +123,13 @@ def test_bad_set(path: tuple[str, ...], tmp_path: Path,
     assert list(tmp_path.iterdir()) == []
 
 
+#: typed options whose values are words, not numbers ("nan" is a fine graph id or host name)
+WORDS = (cmd_run.graph_id_arg, cmd_run.host_label)
+
 RANGED = [(p, a.option_strings[0]) for p, parser in COMMANDS.items() for a in parser._actions
           if a.option_strings and a.type not in (None, Path, cli_args.controller_name,
                                                  cli_args.replay_controller,
-                                                 cli_args.run_controller)]
+                                                 cli_args.run_controller, *WORDS)]
 
 
 def test_no_numeric_option_is_unchecked() -> None:

@@ -89,6 +89,10 @@ def test_bad_command_line_is_one_line_exit_2(argv: str, expect: str, tmp_path: P
 LATER = {("simulate", "--skip"), ("run", "--rt-priority"), ("run", "--grace")}
 
 
+#: option types whose values are words ("inf" is a fine graph id or host name)
+WORD_TYPES = ("graph_id_arg", "host_label")
+
+
 def _numeric_options() -> list[tuple[tuple[str, ...], str]]:
     from lar_sim_node.cli import build_parser, iter_commands
 
@@ -97,7 +101,8 @@ def _numeric_options() -> list[tuple[tuple[str, ...], str]]:
         for action in parser._actions:
             name = getattr(action.type, "__name__", "")
             if (action.option_strings and action.type not in (None, Path)
-                    and "controller" not in name and (path[0], action.option_strings[0])
+                    and "controller" not in name and name not in WORD_TYPES
+                    and (path[0], action.option_strings[0])
                     not in LATER):
                 out.append((path, action.option_strings[0]))
     return out

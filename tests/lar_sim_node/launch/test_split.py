@@ -102,7 +102,7 @@ def test_split_realtime_completes(tmp_path: Path) -> None:
     args = ("--clock", "realtime", "--duration", "3", "--rt-priority", "0")
     follower = _run(tmp_path / "b", domain, "gsplit_rt", *args, *FOLLOW)
     lead = _run(tmp_path / "a", domain, "gsplit_rt", *args, *LEAD)
-    (lc, lout, lerr), (fc, fout, ferr) = _finish(lead, follower)
+    (lc, _lout, lerr), (fc, fout, ferr) = _finish(lead, follower)
     assert lc == 0 and fc == 0, (lerr[-1500:], ferr[-1500:])
     g = load_histories(tmp_path / "a")
     assert g is not None and len(g["t"]) == 3000

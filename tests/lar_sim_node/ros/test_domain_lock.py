@@ -88,3 +88,42 @@ def test_fresh_domain_skips_held_domains() -> None:
     finally:
         for lock in held:
             lock.release()
+
+
+def _follower_process(domain: int, graph_id: str) -> subprocess.Popen[str]:
+    """A process that joins ``domain`` as a follower host of ``graph_id`` and sleeps."""
+    code = ("import time; from lar_sim_node.ros.domain_lock import join_domain; "
+            f"lock = join_domain({domain}, {graph_id!r}); print('held', flush=True); "
+            "time.sleep(600)")
+    proc = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True,
+                            env=dict(os.environ))
+    assert proc.stdout is not None and proc.stdout.readline().strip() == "held"
+    return proc
+
+
+def test_hosts_of_one_graph_share_a_domain_and_another_graph_is_refused() -> None:
+    follower = _follower_process(46, "ga")  # a follower host of graph ga on this machine
+    try:
+        with pytest.raises(dl.DomainTakenError, match=r"in use by another graph \(hosts of "
+                                                      r"graph ga on this machine\)"):
+            dl.claim_domain(46, "gb")  # the lead of another graph
+        with pytest.raises(dl.DomainTakenError, match="in use by another graph"):
+            dl.claim_domain(46)  # a single-host graph
+        lead = dl.claim_domain(46, "ga")  # graph ga's lead joins its follower
+        second = dl.join_domain(46, "ga")  # a second follower host of ga
+        with pytest.raises(dl.DomainTakenError,
+                           match=rf"pid {os.getpid()}, graph ga\), not graph gb"):
+            dl.join_domain(46, "gb")  # a follower of another graph: refused
+        second.release()
+        lead.release()
+    finally:
+        follower.kill()
+        follower.wait()
+    assert dl.claim_domain(46, "gb").held  # both gone: the domain is free again
+
+
+def test_a_follower_alone_leaves_the_lead_lock_free() -> None:
+    with dl.join_domain(47, "ga") as lock:
+        assert lock.held and dl.holder(47) is None
+    with dl.claim_domain(47, "gb"):
+        pass
