@@ -129,7 +129,8 @@ WORDS = (cmd_run.graph_id_arg, cmd_run.host_label)
 RANGED = [(p, a.option_strings[0]) for p, parser in COMMANDS.items() for a in parser._actions
           if a.option_strings and a.type not in (None, Path, cli_args.controller_name,
                                                  cli_args.replay_controller,
-                                                 cli_args.run_controller, *WORDS)]
+                                                 cli_args.run_controller,
+                                                 cli_args.peer_hosts, *WORDS)]  # names
 
 
 def test_no_numeric_option_is_unchecked() -> None:

@@ -89,8 +89,8 @@ def test_bad_command_line_is_one_line_exit_2(argv: str, expect: str, tmp_path: P
 LATER = {("simulate", "--skip"), ("run", "--rt-priority"), ("run", "--grace")}
 
 
-#: option types whose values are words ("inf" is a fine graph id or host name)
-WORD_TYPES = ("graph_id_arg", "host_label")
+#: option types whose values are words ("inf" is a fine graph id, host name or peer)
+WORD_TYPES = ("graph_id_arg", "host_label", "peer_hosts")
 
 
 def _numeric_options() -> list[tuple[tuple[str, ...], str]]:
