@@ -422,15 +422,15 @@ def _launch(plan: Plan) -> GraphRun:
         raise
     finally:
         codes = children.stop_all()
+        if dead and message is None:
+            names = ", ".join(f"{r!r} (exit {rc})" for r, rc in dead)
+            message = (f"node {names} died during the run (logs in {plan.run_dir})"
+                       f"{children.reason(dead[0][0])}")
         if plan.split:  # the other hosts end with this one
             graph.announce(split.record(plan, "done", ended or message or ""))
             graph.spin(0.3)
         graph.close()
         lock.release()
-    if dead and message is None:
-        names = ", ".join(f"{r!r} (exit {rc})" for r, rc in dead)
-        message = (f"node {names} died during the run (logs in {plan.run_dir})"
-                   f"{children.reason(dead[0][0])}")
     result = collect(plan, graph.diagnostics)
     summary = graph_summary(plan, result, graph.diagnostics, codes, dead, env)
     summary["respawns"] = respawns

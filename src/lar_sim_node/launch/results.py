@@ -30,7 +30,7 @@ __all__ = ["collect", "graph_summary", "split_summary"]
 #: The keys of a follower host's short summary (``lar run --nodes`` without ``--lead``)
 FOLLOWER_KEYS = ("host", "lead", "nodes", "graph_id", "scenario_hash", "clock",
                  "sim_time_s", "exit_codes", "dead_nodes", "warnings", "dropped_messages",
-                 "run_dir", "domain_id", "hosts")
+                 "run_dir", "domain_id", "discovery", "hosts")
 
 
 def collect(plan: Plan, diagnostics: Sequence[Event]) -> RunResult | None:

@@ -131,6 +131,55 @@ def test_scenario_hash_mismatch_is_refused_by_both(tmp_path: Path) -> None:
     assert load_histories(tmp_path / "a") is None  # nothing ran
 
 
+def _pid_of(cmd_part: str) -> int:
+    """Pid of the one process whose command line contains ``cmd_part``."""
+    pids = []
+    for d in Path("/proc").iterdir():
+        try:
+            cmd = (d / "cmdline").read_bytes().replace(b"\0", b" ").decode(errors="replace")
+        except OSError:  # not a process, or it ended meanwhile
+            continue
+        if d.name.isdigit() and cmd_part in cmd:
+            pids.append(int(d.name))
+    assert len(pids) == 1, pids
+    return pids[0]
+
+
+def test_a_host_whose_node_dies_ends_every_host(tmp_path: Path) -> None:
+    """The controller's host loses its node mid-run: it ends (exit 1, naming the node)
+    and so does the lead, naming that host and why; the histories up to then are kept."""
+    import signal
+    import time
+
+    from lar_sim_node.ros import introspect as ri
+
+    domain = _domain()
+    args = ("--duration", "600", "--grace", "1")
+    follower = _run(tmp_path / "b", domain, "gsplit_kill", *args, *FOLLOW)
+    lead = _run(tmp_path / "a", domain, "gsplit_kill", *args, *LEAD)
+    try:
+        with ri.session(domain) as node:
+            end = time.perf_counter() + 300.0
+            while time.perf_counter() < end and lead.poll() is None:
+                try:
+                    msg = ri.echo(node, "/clock", count=1, timeout_s=5.0)[0]
+                except ri.IntrospectionError:
+                    continue
+                if msg.clock.sec >= 2:
+                    break
+        os.kill(_pid_of(f"controller_node --ros-args -r __node:=lar_controller "
+                        f"--params-file {tmp_path / 'b'}"), signal.SIGKILL)
+    finally:
+        (lc, _lout, lerr), (fc, _fout, ferr) = _finish(lead, follower)
+    assert fc == 1, ferr[-1500:]
+    assert "node 'controller' (exit -9) died during the run" in ferr.strip().splitlines()[-1]
+    line = lerr.strip().splitlines()[-1]
+    assert lc == 1 and line.startswith("lar run: error: host 'hostB' (controller) ended "
+                                       "during the run: node 'controller' (exit -9) died"), line
+    g = load_histories(tmp_path / "a")
+    assert g is not None and 2.0 <= g["t"][-1] < 600.0
+
+
 def test_missing_host_is_named_after_the_timeout(tmp_path: Path) -> None:
     domain = _domain()
     lead = _run(tmp_path / "a", domain, "gsplit_to", "--duration", "5", "--ready-timeout",
