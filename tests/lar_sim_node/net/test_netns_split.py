@@ -64,8 +64,13 @@ def test_controller_host_apart_equals_in_process(netns: Callable[..., NetnsHosts
         np.testing.assert_allclose(c["commands"][:n], ref["commands"], rtol=1e-9, atol=1e-15)
     assert np.abs(ref["commands"]).max() > 1e-3  # the controller across the switch acted
     s, f = json.loads(lout), json.loads(fout)
+    print(json.dumps({"rtf": s["rtf"], "wall_s": s["wall_s"]}))  # reported, not asserted
     assert s["warnings"] == [] and f["warnings"] == []  # every tick answered in time
     assert s["hosts"]["host-b"]["roles"] == ["controller"] and f["lead"] is False
     assert s["discovery"] == "static peers [host-b]"
-    # the controller's host talked to the plant's host over the switch (b → a)
-    assert seen["switch"][f"senders_to_{net.host('a').ip}"] >= 1  # type: ignore[index]
+    # the data crossed the switch (not shared memory): each of the 100 lockstep windows
+    # needs the controller's command b → a and the window's sensors a → b, and a window
+    # waits for the one before, so no frame can carry two windows' messages
+    sw = seen["switch"]
+    assert sw[f"out_rtps_to_{net.host('a').ip}"] >= 100, sw  # type: ignore[index]
+    assert sw[f"out_rtps_to_{net.host('b').ip}"] >= 100, sw  # type: ignore[index]
