@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 import dataclasses
+import os
 from pathlib import Path
 
 import pytest
@@ -111,3 +112,24 @@ def test_nodes_check_is_the_plan_roles() -> None:
     assert h.parse_nodes("controller, plant", ROLES) == ("plant", "controller")
     with pytest.raises(LarConfigError, match="nothing named"):
         h.parse_nodes(" , ", ROLES)
+
+
+def test_a_follower_on_a_domain_of_another_graph_is_refused(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+        capsys: pytest.CaptureFixture[str]) -> None:
+    """Another graph's lead holds the domain: a follower host of graph gx is refused by
+    the lock, before any node starts (exit 2, naming the holder and both graph ids)."""
+    from lar_sim_node.ros import domain_lock as dl
+
+    (tmp_path / "xdg").mkdir(mode=0o700)
+    monkeypatch.setenv("XDG_RUNTIME_DIR", str(tmp_path / "xdg"))
+    with dl.claim_domain(44, "gother"):
+        code = main(["run", "calm", "--duration", "1", "--nodes", "controller",
+                     "--graph-id", "gx", "--domain-id", "44", "--run-dir",
+                     str(tmp_path / "r")])
+    err = capsys.readouterr().err
+    assert code == 2, err
+    assert err.strip().splitlines()[-1] == (
+        "lar run: configuration error: ROS domain 44 is in use by another graph (pid "
+        f"{os.getpid()}, graph gother), not graph gx; pick another --domain-id")
+    assert not list((tmp_path / "r").glob("*.log"))  # no node started
