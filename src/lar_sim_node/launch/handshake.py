@@ -91,6 +91,8 @@ class LauncherNode:
         self.allowed: set[str] = set()
         self.go = False  # the go of this graph id was seen (a follower's wait)
         self.split = False  # one graph over several hosts: hosts judged by their records
+        self.host = ""  # this host's label, once announced
+        self.clash: HostRecord | None = None  # a record of another host with our label
 
         def sub(name: str, cb: Callable[[Any], None]) -> None:
             row = tp.TOPIC_BY_NAME[name]
@@ -112,7 +114,10 @@ class LauncherNode:
         text = self.cv.string_from_msg(msg)
         rec = parse_host(text)
         if rec is not None:
-            if rec.graph_id == self.graph_id:
+            mine = self.hosts.get(rec.host) if rec.host == self.host else None
+            if mine is not None and rec.graph_id == self.graph_id and not rec.same_host(mine):
+                self.clash = rec  # another host of our name (split.py refuses it)
+            elif rec.graph_id == self.graph_id:
                 self.hosts[rec.host] = rec
                 self.allowed.add(rec.node)
             else:
@@ -136,6 +141,7 @@ class LauncherNode:
 
     def announce(self, rec: HostRecord) -> None:
         """Publish this host's record (latched; a newer one, e.g. ``done``, supersedes)."""
+        self.host = rec.host
         self.hosts[rec.host] = rec
         self.ready_pub.publish(self.cv.string_to_msg(host_text(rec)))
 

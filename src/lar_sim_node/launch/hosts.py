@@ -58,6 +58,11 @@ class HostRecord:
     state: str = "up"
     message: str = ""
 
+    def same_host(self, other: HostRecord) -> bool:
+        """True when ``other`` is a record of the same host (its state aside)."""
+        keys = ("graph_id", "scenario_hash", "roles", "lead", "node", "run_dir")
+        return all(getattr(self, k) == getattr(other, k) for k in keys)
+
     def line(self) -> str:
         """``host 'a' (lead: plant, gps, winch)`` for messages."""
         return f"host {self.host!r} ({'lead: ' if self.lead else ''}{', '.join(self.roles)})"

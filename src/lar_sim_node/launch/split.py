@@ -47,6 +47,10 @@ def record(plan: Plan, state: str = "up", message: str = "") -> HostRecord:
 def _check(plan: Plan, graph: LauncherNode) -> None:
     """Raise on a conflict of the host records, or when another host ended already."""
     mine = record(plan)
+    if graph.clash is not None:
+        raise HostConflictError(f"graph {plan.graph_id}: two hosts named {plan.host!r}, "
+                                f"{graph.clash.line()} and this {mine.line()}; give each "
+                                "host its own --host-name")
     if (why := conflict(mine, graph.hosts)) is not None:
         raise HostConflictError(why)
     refuse_others(plan, graph)

@@ -190,3 +190,13 @@ def test_missing_host_is_named_after_the_timeout(tmp_path: Path) -> None:
     assert line.startswith("lar run: error: graph not ready after 20 s: no host runs "
                            "controller;"), line
     assert "hostA" in line
+
+
+def test_two_hosts_of_one_name_are_refused(tmp_path: Path) -> None:
+    domain = _domain()
+    follower = _run(tmp_path / "b", domain, "gsplit_nm", "--duration", "5", "--nodes",
+                    "controller", "--host-name", "hostA")
+    lead = _run(tmp_path / "a", domain, "gsplit_nm", "--duration", "5", *LEAD)
+    for code, _out, err in _finish(lead, follower):
+        line = err.strip().splitlines()[-1]
+        assert code == 2 and "two hosts named 'hostA'" in line, line
