@@ -19,6 +19,8 @@ pytestmark = pytest.mark.skipif(not sys.platform.startswith("linux"),
 CHILD = """
 import signal, sys, time
 from lar_msgs.lifetime import die_with_parent
+# a job started in the background by a script inherits SIGINT ignored; a node has a handler
+signal.signal(signal.SIGINT, signal.default_int_handler)
 die_with_parent(grace_s=float(sys.argv[2]))
 if sys.argv[3] == "ignore":
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # a node that does not stop by itself
