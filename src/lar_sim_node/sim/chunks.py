@@ -35,10 +35,18 @@ _SINGLE = "plant.npz"  # the one-file form of earlier run folders
 class StreamedHistory(History):
     """A :class:`History` that moves its rows into ``folder/plant.parts`` every
     ``chunk_rows`` rows (see the module docstring). Parts of an earlier run in the same
-    folder are removed first, so the folder never mixes two runs."""
+    folder are removed first, so the folder never mixes two runs.
 
-    def __init__(self, folder: str | Path, chunk_rows: int = CHUNK_ROWS) -> None:
+    ``deferred``: :meth:`plant` only marks a part as due and the owner writes it with
+    :meth:`flush_due` when it has time — the realtime plant after a window's outputs are
+    published, in the slack before the next window (writing a part takes a few ms, which
+    made the steps of every fifth second late when it was done inside the window).
+    """
+
+    def __init__(self, folder: str | Path, chunk_rows: int = CHUNK_ROWS, *,
+                 deferred: bool = False) -> None:
         super().__init__()
+        self.deferred = bool(deferred)
         self.dir = Path(folder) / PARTS
         self.chunk_rows = int(chunk_rows)
         self.flushed = 0  # rows already on disk
@@ -56,8 +64,15 @@ class StreamedHistory(History):
 
     def plant(self, out: object, payout: np.ndarray, rate: np.ndarray) -> None:
         super().plant(out, payout, rate)
-        if super().rows >= self.chunk_rows:
+        if not self.deferred and super().rows >= self.chunk_rows:
             self.flush()
+
+    def flush_due(self) -> bool:
+        """Write a part if ``chunk_rows`` rows are held (``deferred`` mode); True if one was."""
+        if super().rows < self.chunk_rows:
+            return False
+        self.flush()
+        return True
 
     def flush(self) -> None:
         """Write the rows held in RAM as the next part (nothing when none are held)."""

@@ -260,6 +260,9 @@ class PlantStepper:
         """
         tm = self.tm
         W, N = max(1, round(window_s / tm.dt)), tm.n_periods * tm.steps_per_period
+        streamed = self.history if isinstance(self.history, StreamedHistory) else None
+        if streamed is not None:  # parts written after a window's outputs, in its slack
+            streamed.deferred = True
         gc.collect()
         gc.freeze()  # the start-up objects are never collected again
         gc.disable()
@@ -275,6 +278,8 @@ class PlantStepper:
                 out, *_ = self.realtime_advance(k, n)
                 self.lateness.add(time.perf_counter(), wall0 + (k + 1 + np.arange(n)) * tm.dt)
                 on_window(out, k, n)
+                if streamed is not None:
+                    streamed.flush_due()
                 k += n
         finally:
             gc.enable()

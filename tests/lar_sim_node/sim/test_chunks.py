@@ -104,3 +104,24 @@ def test_lateness_statistics_are_bounded_and_close_to_exact(late_share: float) -
         assert s["step_lateness_p99_ms"] == pytest.approx(p99, rel=0.025)
     assert s["step_lateness_p99_ms"] <= s["step_lateness_max_ms"]
     assert lat.hist.nbytes < 10_000  # the same few kB however many steps
+
+
+def test_deferred_parts_are_written_only_when_asked(tmp_path: Path) -> None:
+    # the realtime plant writes a part in the slack after a window's outputs, not inside
+    disk = StreamedHistory(tmp_path, chunk_rows=100, deferred=True)
+    ram = History()
+    rng_d, rng_r = np.random.default_rng(1), np.random.default_rng(1)
+    for w in range(3):
+        disk.plant(*_window(rng_d, w * 100, 100))
+        ram.plant(*_window(rng_r, w * 100, 100))
+    assert not any((tmp_path / PARTS).iterdir())  # nothing written by plant() itself
+    assert disk.flush_due() and not disk.flush_due()  # 300 rows held: one part of all
+    disk.plant(*_window(rng_d, 300, 30))
+    ram.plant(*_window(rng_r, 300, 30))
+    assert not disk.flush_due()  # 30 < chunk_rows
+    disk.flush()
+    assert len(list((tmp_path / PARTS).iterdir())) == 2
+    got = load_histories(tmp_path)
+    assert got is not None
+    for k, v in ram.histories().items():
+        np.testing.assert_array_equal(got[k], v)
