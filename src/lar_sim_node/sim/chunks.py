@@ -24,7 +24,7 @@ from lar_sim_node.sim.loop import History
 __all__ = ["CHUNK_ROWS", "PARTS", "StreamedHistory", "has_histories", "load_histories"]
 
 #: Plant steps per part (5 s at the 1 kHz plant rate; a part is written in the slack of a
-#: realtime window, a millisecond or two).
+#: realtime window, after the window's outputs: a few milliseconds).
 CHUNK_ROWS = 5_000
 #: Folder of the parts in a run folder.
 PARTS = "plant.parts"
