@@ -136,8 +136,10 @@ def test_reused_run_dir_never_reports_the_earlier_run(main_job_twice: list[Path]
     folder holds only what the second run's plant wrote before it died), exit 1."""
     run = main_job_twice[1]
     assert has_histories(run)
+    # 600 s: long enough to be still running when the plant is killed (lockstep runs at
+    # about 25x real time on a quiet machine, so 60 s could be over before the kill)
     proc = subprocess.Popen([*LAR, "run", "symmetric", "--clock", "lockstep", "--duration",
-                             "60", "--seed", "7", "--run-dir", str(run), "--domain-id",
+                             "600", "--seed", "7", "--run-dir", str(run), "--domain-id",
                              str(DOMAIN), "--no-plot"], cwd=run.parent, env=_env(),
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
