@@ -14,12 +14,12 @@ catches it, and any ROS process that is no ``lar`` graph.
 
 One graph over several hosts (``lar run --nodes ... --graph-id ID``) may have two or more
 of its hosts on one machine (network namespaces share the file system). The lock is
-therefore keyed by domain *and graph id*: the lead of a graph (and every single-host
-run) holds ``domain-<id>.lock`` exclusively, its file naming pid and graph id
+therefore keyed by domain *and graph id*: the leading host of a graph (``--lead``, and
+every single-host run) holds ``domain-<id>.lock`` exclusively, its file naming pid and graph id
 (:func:`try_claim`); a follower host holds a *shared* lock on ``domain-<id>@<graph
 id>.lock`` (:func:`join_domain`). Each side takes its own lock first and then looks at the
-other's: a lead refuses a domain whose follower locks of another graph id are held, a
-follower one whose lead lock is held under another graph id. Whichever comes second sees
+other's: a leading host refuses a domain whose follower locks of another graph id are
+held, a follower one whose leader's lock is held under another graph id. Whichever comes second sees
 the first, so a second, different graph on the domain is still refused.
 """
 
@@ -113,7 +113,8 @@ def _held(path: Path) -> bool:
 
 
 def _lead_file(domain: int) -> tuple[int | None, str]:
-    """``(pid, graph id)`` the lead lock file of ``domain`` names (no lock taken)."""
+    """``(pid, graph id)`` named in the leading host's lock file of ``domain`` (no lock
+    taken)."""
     try:
         words = _path(domain).read_text(errors="replace").split()
     except OSError:
@@ -131,7 +132,7 @@ def _other_followers(domain: int, graph_id: str) -> list[str]:
 
 
 def try_claim(domain: int, graph_id: str = "") -> DomainLock | None:
-    """Claim ``domain`` for the lead of graph ``graph_id`` (or a single-host graph) if no
+    """Claim ``domain`` for the leading host of graph ``graph_id`` (or a single-host graph) if no
     other process holds it and no follower host of another graph id is on it; None
     otherwise."""
     import fcntl
@@ -181,7 +182,7 @@ def holder(domain: int) -> int | None:
 
 
 def claim_domain(domain: int, graph_id: str = "") -> DomainLock:
-    """Claim ``domain`` (lead) or raise :class:`DomainTakenError` naming the holder."""
+    """Claim ``domain`` as the leading host or raise :class:`DomainTakenError` naming the holder."""
     lock = try_claim(domain, graph_id)
     if lock is None:
         pid, gid = holder(domain), _lead_file(domain)[1]
@@ -197,14 +198,14 @@ def claim_domain(domain: int, graph_id: str = "") -> DomainLock:
 
 def join_domain(domain: int, graph_id: str) -> DomainLock:
     """Join ``domain`` as a follower host of graph ``graph_id``: a shared lock that the
-    graph's other hosts on this machine share; :class:`DomainTakenError` when the lead
-    lock of ``domain`` is held under another graph id (or none)."""
+    graph's other hosts on this machine share; :class:`DomainTakenError` when the leading
+    host's lock of ``domain`` is held under another graph id (or none)."""
     import fcntl
 
     path = _path(domain, graph_id)
     fd = os.open(path, os.O_RDWR | os.O_CREAT | os.O_APPEND | os.O_CLOEXEC, 0o600)
     try:
-        fcntl.flock(fd, fcntl.LOCK_SH)  # a lead's look holds it for microseconds
+        fcntl.flock(fd, fcntl.LOCK_SH)  # the leading host's look holds it for µs
         os.write(fd, f"{os.getpid()}\n".encode())
     except BaseException:
         os.close(fd)
