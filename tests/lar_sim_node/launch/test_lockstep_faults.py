@@ -225,10 +225,13 @@ def test_lockstep_recovers_within_a_period_after_a_controller_stall(tmp_path: Pa
     assert after[0] == pytest.approx(resume / 10.0)
     np.testing.assert_allclose(np.diff(after), 0.1, atol=1e-9)
     assert after[-1] == pytest.approx(T - 0.1, abs=0.11)  # to the end of the run
-    # while lost the drives paced the plant at real time: the spell lasted about the
-    # stall's wall time in sim time (not the ~30 s the plant computes in that time)
+    # while lost the drives paced the plant at (at most) real time: the spell lasted no
+    # more sim time than the stall's wall time plus the recovery allowance (not the ~30 s
+    # the plant computes in that time), and at least the stall minus the drives' 1 s
+    # command timeout, less a second for a slow machine's pacing
     lost_t = float(lost[0].split()[0].removeprefix("t="))
-    assert 1.0 < back_t - lost_t < 10.0, (lost_t, back_t)
+    spell, stall = back_t - lost_t, cont - stop
+    assert stall - 2.0 < spell <= stall + RECOVERY_PERIODS / 10.0, (lost_t, back_t, stall)
     # the drives obeyed it again: the watchdog had zeroed them, the PID moves them again
     z = load_histories(tmp_path / "run")
     assert z is not None

@@ -3,18 +3,25 @@ removes them (and any stale namespaces of a crashed earlier run) whatever the ou
 
 from __future__ import annotations
 
+import os
 from collections.abc import Callable, Iterator
 
 import pytest
 from netns_hosts import NetnsHosts, netns_unavailable, remove_stale
 
+#: ``LAR_NO_NETNS=1`` leaves these tests out of the collection (a machine where namespaces
+#: cannot be made: not root, or no ``ip netns``); otherwise they must run.
+collect_ignore_glob = ["test_*.py"] if os.environ.get("LAR_NO_NETNS") == "1" else []
+
 
 @pytest.fixture(scope="session")
 def netns_ok() -> None:
-    """Skip (one line) where network namespaces cannot be made; clear stale ones."""
+    """Fail (one line, with the way out) where network namespaces cannot be made; clear
+    stale ones."""
     reason = netns_unavailable()
     if reason is not None:
-        pytest.skip(reason)
+        pytest.fail(f"{reason}: these tests need root and iproute2's `ip netns`; set "
+                    "LAR_NO_NETNS=1 to leave them out", pytrace=False)
     remove_stale()
 
 
